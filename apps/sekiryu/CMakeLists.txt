@@ -1,0 +1,8 @@
+add_executable(sekiryu main.cpp cmd_run.cpp cmd_bench.cpp)
+target_link_libraries(sekiryu PRIVATE sekiryu_sim sekiryu_post sekiryu_warnings)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(sekiryu PRIVATE CLI11::CLI11)
+endif()
+target_compile_definitions(sekiryu PRIVATE SEKIRYU_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(sekiryu PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -1,0 +1,3 @@
+add_library(sekiryu_post src/vtk_writer.cpp)
+target_include_directories(sekiryu_post PUBLIC include)
+target_link_libraries(sekiryu_post PUBLIC sekiryu_sim sekiryu_warnings)

@@ -1,0 +1,26 @@
+#pragma once
+// ParaView output: one .vtu (XML UnstructuredGrid of vertices, binary appended raw data)
+// per snapshot and a .pvd collection that lists them with their times.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sekiryu/sim/particles.h"
+
+namespace sekiryu::post {
+
+// Writes particles as VTK vertices with point data for every field of the particle list
+// (names and units from SEKIRYU_PARTICLE_FIELDS). Written to a temporary name, then renamed.
+void write_vtu(const std::string& path, const ParticleSet& p, const SnapshotMeta& meta);
+
+// Keeps the .pvd index of a series up to date; each add() rewrites it atomically.
+class PvdSeries {
+ public:
+  explicit PvdSeries(std::string pvd_path);
+  void add(double time, const std::string& vtu_file_relative);
+ private:
+  std::string path_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace sekiryu::post

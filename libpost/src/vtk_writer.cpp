@@ -1,0 +1,153 @@
+// VTK XML with raw appended data: no base64 and no per-value formatting, so a snapshot of
+// millions of particles costs about one pass over its arrays.
+#include "sekiryu/post/vtk_writer.h"
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sekiryu::post {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "files declare byte_order=\"LittleEndian\" and hold raw memory");
+
+template <class T> constexpr const char* vtk_type();
+template <> constexpr const char* vtk_type<double>() { return "Float64"; }
+template <> constexpr const char* vtk_type<float>() { return "Float32"; }
+template <> constexpr const char* vtk_type<uint32_t>() { return "UInt32"; }
+template <> constexpr const char* vtk_type<uint8_t>() { return "UInt8"; }
+
+// ParaView may reload a series while the run writes it: it must never see a partial file.
+void write_atomically(const std::string& path, const std::function<void(std::FILE*)>& body) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write " + path + ": cannot create " + tmp + ": " + std::strerror(errno));
+  int err = 0;
+  try {
+    body(f);
+    if (std::ferror(f)) err = errno ? errno : EIO;
+  } catch (...) {
+    std::fclose(f);
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::fclose(f) != 0 && !err) err = errno;
+  std::error_code ec;
+  if (!err) std::filesystem::rename(tmp, path, ec);
+  if (err || ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + (err ? std::strerror(err) : ec.message()));
+  }
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string r;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': r += "&amp;"; break;
+      case '<': r += "&lt;"; break;
+      case '>': r += "&gt;"; break;
+      case '"': r += "&quot;"; break;
+      default: r += ch;
+    }
+  }
+  return r;
+}
+
+// One appended array. Without data it is an Int64 sequence iota, iota + 1, ... (cell arrays,
+// generated in pieces rather than held in memory).
+struct Block {
+  uint64_t bytes;
+  const void* data;
+  int64_t iota;
+};
+
+}  // namespace
+
+void write_vtu(const std::string& path, const ParticleSet& p, const SnapshotMeta& meta) {
+  const uint64_t n = p.size();
+  const std::string ns = std::to_string(n);
+  std::vector<Block> blocks;
+  uint64_t offset = 0;
+  std::string xml;
+  auto array = [&](const char* type, const char* name, int comps, Block b, const char* extra = "") {
+    xml += std::string("        <DataArray type=\"") + type + "\" Name=\"" + name + "\"" +
+           (comps > 1 ? " NumberOfComponents=\"" + std::to_string(comps) + "\"" : "") + extra +
+           " format=\"appended\" offset=\"" + std::to_string(offset) + "\"/>\n";
+    offset += sizeof(uint64_t) + b.bytes;
+    blocks.push_back(b);
+  };
+
+  std::string units = "<!-- sekiryu particles:";
+#define SK_UNITS(m, T, C, unit, desc)                                                             \
+  if (p.m.size() != n) throw std::invalid_argument("write_vtu " + path + ": field " #m " has " + \
+                                                   std::to_string(p.m.size()) + " entries, pos has " + ns); \
+  units += " " #m " [" unit "] " desc ";";
+  SEKIRYU_PARTICLE_FIELDS(SK_UNITS)
+#undef SK_UNITS
+
+  xml = "<?xml version=\"1.0\"?>\n" + units + " -->\n" +
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        "  <UnstructuredGrid>\n"
+        "    <FieldData>\n";
+  array("Float64", "TimeValue", 1, {sizeof meta.time, &meta.time, 0}, " NumberOfTuples=\"1\"");
+  xml += "    </FieldData>\n    <Piece NumberOfPoints=\"" + ns + "\" NumberOfCells=\"" + ns + "\">\n      <PointData>\n";
+#define SK_POINT_DATA(m, T, C, unit, desc) \
+  if (std::string_view(#m) != "pos") array(vtk_type<T>(), #m, C, {n * C * sizeof(T), p.m.data(), 0});
+  SEKIRYU_PARTICLE_FIELDS(SK_POINT_DATA)
+#undef SK_POINT_DATA
+  xml += "      </PointData>\n      <Points>\n";
+  array("Float64", "pos", 3, {n * sizeof(Vec3d), p.pos.data(), 0});
+  xml += "      </Points>\n      <Cells>\n";
+  const std::vector<uint8_t> types(n, 1);  // VTK_VERTEX
+  array("Int64", "connectivity", 1, {n * sizeof(int64_t), nullptr, 0});
+  array("Int64", "offsets", 1, {n * sizeof(int64_t), nullptr, 1});
+  array("UInt8", "types", 1, {n, types.data(), 0});
+  xml += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
+
+  write_atomically(path, [&](std::FILE* f) {
+    std::fwrite(xml.data(), 1, xml.size(), f);
+    std::vector<int64_t> buf(std::min<uint64_t>(n, 1 << 16));
+    for (const Block& b : blocks) {
+      std::fwrite(&b.bytes, sizeof b.bytes, 1, f);
+      if (b.data) {
+        std::fwrite(b.data, 1, b.bytes, f);
+        continue;
+      }
+      for (uint64_t i = 0; i < n; i += buf.size()) {
+        const uint64_t k = std::min<uint64_t>(buf.size(), n - i);
+        for (uint64_t j = 0; j < k; ++j) buf[j] = b.iota + int64_t(i + j);
+        std::fwrite(buf.data(), sizeof(int64_t), k, f);
+      }
+    }
+    static constexpr std::string_view tail = "\n  </AppendedData>\n</VTKFile>\n";
+    std::fwrite(tail.data(), 1, tail.size(), f);
+  });
+}
+
+PvdSeries::PvdSeries(std::string pvd_path) : path_(std::move(pvd_path)) {}
+
+void PvdSeries::add(double time, const std::string& vtu_file_relative) {
+  entries_.emplace_back(time, vtu_file_relative);
+  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                    "  <Collection>\n";
+  for (const auto& [t, file] : entries_) {
+    char ts[32];
+    std::snprintf(ts, sizeof ts, "%.9g", t);
+    xml += std::string("    <DataSet timestep=\"") + ts + "\" part=\"0\" file=\"" + xml_escape(file) + "\"/>\n";
+  }
+  xml += "  </Collection>\n</VTKFile>\n";
+  write_atomically(path_, [&](std::FILE* f) { std::fwrite(xml.data(), 1, xml.size(), f); });
+}
+
+}  // namespace sekiryu::post

@@ -1,0 +1,22 @@
+add_library(sekiryu_sim
+  src/host/scene_yaml.cpp
+  src/host/geometry.cpp
+  src/host/engine_factory.cpp
+  src/host/snapshot_io.cpp
+  src/host/run.cpp
+  src/host/cases.cpp
+  src/cpu/engine_cpu.cpp)
+target_include_directories(sekiryu_sim PUBLIC include PRIVATE physics src)
+target_link_libraries(sekiryu_sim
+  PUBLIC sekiryu_warnings
+  PRIVATE OpenMP::OpenMP_CXX yaml-cpp ${HDF5_C_LIBRARIES})
+target_include_directories(sekiryu_sim PRIVATE ${HDF5_C_INCLUDE_DIRS})
+# Fast float math in the particle loops is not wanted: results must match between backends.
+if(SEKIRYU_CUDA)
+  target_sources(sekiryu_sim PRIVATE src/cuda/engine_cuda.cu)
+  target_compile_definitions(sekiryu_sim PUBLIC SEKIRYU_HAVE_CUDA=1)
+  target_compile_options(sekiryu_sim PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall -lineinfo>)
+  set_target_properties(sekiryu_sim PROPERTIES CUDA_RUNTIME_LIBRARY Static)
+  target_link_libraries(sekiryu_sim PRIVATE CUDA::cudart_static)
+endif()

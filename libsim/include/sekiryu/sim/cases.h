@@ -1,0 +1,18 @@
+#pragma once
+// Built-in scenes used by `sekiryu bench` and the tests.
+#include "sekiryu/sim/scene.h"
+
+namespace sekiryu {
+
+// DualSPHysics' first example (CaseDambreak): tank 1.6 x 0.67 x 0.4 m, open top; water column
+// 0.4 x 0.67 x 0.3 m at the origin; obstacle 0.12 x 0.12 x 0.45 m at (0.9, 0.24, 0).
+// dualsphysics_settings: cubic spline, h = sqrt(3) dp, artificial viscosity 0.1, Fourtakas
+// delta 0.1, Verlet Ns 40, CFL 0.2, c0 = 20 sqrt(g 0.3), gamma 7. Otherwise this project's
+// defaults (Wendland C2, Symplectic, same viscosity and diffusion).
+SceneConfig dambreak3d_scene(double dp, bool dualsphysics_settings);
+
+// dp at which dambreak3d_scene holds about n particles (128,310 fluid + 43,186 boundary
+// at dp = 0.0085 m in DualSPHysics; fluid scales as dp^-3, boundary as dp^-2).
+double dambreak3d_dp_for(double n);
+
+}  // namespace sekiryu

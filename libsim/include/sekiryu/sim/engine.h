@@ -1,0 +1,65 @@
+#pragma once
+// The solver's public face: build an engine from a scene and its particles, step it, read
+// particles back. Backends (OpenMP CPU, CUDA) share one generic implementation; this header
+// needs no CUDA.
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "sekiryu/sim/particles.h"
+#include "sekiryu/sim/scene.h"
+
+namespace sekiryu {
+
+enum class Device { cpu, cuda, automatic };
+Device parse_device(const std::string& s);  // "cpu" | "cuda" | "auto"
+const char* device_name(Device d);
+bool cuda_available();        // built with CUDA and a device is present
+std::string cuda_device_name();  // empty without one
+
+// The run cannot go on (NaN, particles leaving the domain, dt collapse): the message says
+// which particle, where and why.
+struct SimulationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Wall time per named phase, accumulated since the last reset (seconds).
+struct PhaseTimes {
+  double sort = 0, neighbours = 0, forces = 0, integrate = 0;
+  double total() const { return sort + neighbours + forces + integrate; }
+};
+
+// Derived constants, computed once from the scene (and reported by `run` and `bench`).
+struct Derived {
+  double h = 0, c0 = 0, mass = 0, b = 0;
+  Vec3d domain_min{}, domain_max{};
+  int ncell[3] = {1, 1, 1};
+};
+Derived derive(const SceneConfig& s, const ParticleSet& p);
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual void step() = 0;                       // one time step; throws SimulationError
+  virtual double time() const = 0;               // s
+  virtual double dt() const = 0;                 // s, last step
+  virtual long steps() const = 0;
+  virtual size_t size() const = 0;
+  virtual void download(ParticleSet& out) const = 0;  // in id order
+  virtual SnapshotMeta meta() const = 0;
+  virtual size_t device_bytes() const = 0;       // bytes held by particle/grid buffers
+  virtual const Derived& derived() const = 0;
+  virtual Device device() const = 0;
+  virtual void set_profiling(bool on) = 0;       // per-phase timing (synchronises phases)
+  virtual PhaseTimes phase_times() const = 0;
+  virtual void reset_phase_times() = 0;
+};
+
+// Particles must be in id order (id[i] == i). Throws InputError on an inconsistent scene.
+std::unique_ptr<Engine> make_engine(const SceneConfig& scene, const ParticleSet& particles,
+                                    Device device);
+
+// Lattice particles for the scene's fluid and boundary boxes (boundary wins where they meet).
+ParticleSet build_particles(const SceneConfig& scene);
+
+}  // namespace sekiryu

@@ -1,0 +1,56 @@
+#pragma once
+// Host-side particle state in structure-of-arrays, in id order: what snapshots hold and what
+// the engine is built from. The single list of fields (name, type, unit) below drives
+// allocation, HDF5/VTK names and docs/fields.md.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sekiryu/sim/vec.h"
+
+namespace sekiryu {
+
+enum class Kind : uint8_t { fluid = 0, boundary_fixed = 1, boundary_moving = 2 };
+
+//  X(member, element type, components, unit, description)
+#define SEKIRYU_PARTICLE_FIELDS(X)                                                     \
+  X(pos, double, 3, "m", "position")                                                   \
+  X(vel, float, 3, "m/s", "velocity")                                                  \
+  X(rho, float, 1, "kg/m3", "density")                                                 \
+  X(id, uint32_t, 1, "1", "particle id, stable over the run")                          \
+  X(kind, uint8_t, 1, "1", "0 fluid, 1 fixed boundary, 2 moving boundary")            \
+  X(group, uint8_t, 1, "1", "index of the prescribed motion of a moving boundary")
+
+struct ParticleSet {
+  std::vector<Vec3d> pos;
+  std::vector<Vec3f> vel;
+  std::vector<float> rho;
+  std::vector<uint32_t> id;
+  std::vector<uint8_t> kind;
+  std::vector<uint8_t> group;
+
+  size_t size() const { return pos.size(); }
+  void resize(size_t n) {
+    pos.resize(n); vel.resize(n); rho.resize(n); id.resize(n); kind.resize(n); group.resize(n);
+  }
+  size_t count(Kind k) const {
+    size_t c = 0;
+    for (auto v : kind) c += (v == uint8_t(k));
+    return c;
+  }
+};
+
+struct SnapshotMeta {
+  double time = 0.0;   // s
+  long step = 0;
+  double dt = 0.0;     // s, last step
+  double dp = 0.0;     // m
+  double h = 0.0;      // m
+  double rho0 = 0.0;   // kg/m3
+  double mass = 0.0;   // kg, particle mass (uniform)
+  int dimension = 3;
+  std::string scene;   // scene name
+  std::string scene_file;
+};
+
+}  // namespace sekiryu

@@ -1,0 +1,45 @@
+#pragma once
+// The run driver: the one time loop with its triggers (snapshots every output.every of
+// simulated time, progress every wall second) around Engine::step.
+#include <functional>
+#include <string>
+
+#include "sekiryu/sim/engine.h"
+
+namespace sekiryu {
+
+struct RunOptions {
+  std::string out_dir;       // snapshots go to out_dir/snapshots/snap_NNNN.h5
+  Device device = Device::automatic;
+  double t_end = 0;          // s; 0: the scene's time.end
+  long max_steps = 0;        // 0: unlimited
+};
+
+struct Progress {
+  double time, t_end, dt, wall, eta;
+  long steps;
+  size_t particles;
+};
+
+struct RunHooks {
+  // After each snapshot file is written (e.g. for VTK output).
+  std::function<void(const ParticleSet&, const SnapshotMeta&, const std::string& snapshot_path, int index)>
+      on_snapshot;
+  std::function<void(const Progress&)> on_progress;
+  std::function<void(const std::string&)> log;
+};
+
+struct RunResult {
+  bool ok = true;
+  std::string error;          // SimulationError message if !ok
+  std::string last_snapshot;  // last good snapshot on disk
+  int snapshots = 0;
+  long steps = 0;
+  double time = 0, wall = 0;
+  size_t particles = 0;
+  Device device = Device::cpu;
+};
+
+RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks);
+
+}  // namespace sekiryu

@@ -1,0 +1,123 @@
+#pragma once
+// The scene: what a user writes (YAML), validated, in SI units. Pure data; the parser
+// (scene_yaml.cpp) fills it and reports errors with file, line, key and value.
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sekiryu/sim/vec.h"
+
+namespace sekiryu {
+
+// Raised for any invalid input; the message already names file, line, key and value.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class KernelKind { wendland, cubic };
+enum class ViscosityKind { artificial, laminar, laminar_sps };
+enum class DensityDiffusionKind { none, molteni, fourtakas };
+enum class IntegratorKind { symplectic, verlet };
+
+struct KernelConfig {
+  KernelKind kind = KernelKind::wendland;
+  double h_over_dp = 0.0;  // 0: default sqrt(dimension), i.e. h = sqrt(3) dp in 3-D, sqrt(2) dp in 2-D
+};
+
+struct EosConfig {
+  double rho0 = 1000.0;    // kg/m3
+  double gamma = 7.0;
+  double c0 = 0.0;         // m/s; 0: c0 = zeta * sqrt(|g| * h_ref)
+  double zeta = 20.0;      // coefficient of sound
+  double h_ref = 0.0;      // m; 0: the tallest fluid block
+};
+
+struct ViscosityConfig {
+  ViscosityKind kind = ViscosityKind::artificial;
+  double alpha = 0.01;     // artificial viscosity coefficient
+  double nu = 1.0e-6;      // m2/s kinematic viscosity (laminar, laminar_sps)
+  double cs = 0.12;        // Smagorinsky constant (SPS)
+  double ci = 0.0066;      // Yoshizawa constant (SPS)
+  bool boundary = true;    // apply viscosity in fluid-boundary pairs
+};
+
+struct DensityDiffusionConfig {
+  DensityDiffusionKind kind = DensityDiffusionKind::fourtakas;
+  double delta = 0.1;
+};
+
+struct IntegratorConfig {
+  IntegratorKind kind = IntegratorKind::symplectic;
+  int verlet_ns = 40;           // Euler step every Ns steps
+  double cfl = 0.2;             // Courant number of 2.55
+  double viscous_dt_coef = 0.125;  // dt <= coef * h^2 / nu
+  double dt_fixed = 0.0;        // s; > 0 disables variable dt
+  double dt_min = 1.0e-9;       // s; the run stops if dt falls below this
+};
+
+// A boundary (or fluid) region built from an axis-aligned box on the dp lattice.
+enum class BoxFill { solid, surface };
+struct BoxFaces {  // which faces a surface box draws
+  bool xmin = true, xmax = true, ymin = true, ymax = true, zmin = true, zmax = true;
+};
+
+struct FluidBox {
+  Vec3d min{}, max{};       // m
+  Vec3d velocity{};         // m/s initial velocity
+  bool hydrostatic = true;  // initial density from the Tait hydrostatic profile
+  std::string line;         // "file:line" where it was defined, for messages
+};
+
+struct BoundaryBox {
+  Vec3d min{}, max{};
+  BoxFill fill = BoxFill::surface;
+  BoxFaces faces{};
+  int layers = 1;           // surface boxes: layers drawn outward from each face
+  std::string motion;       // name of a motion, or empty for fixed
+  std::string line;
+};
+
+// Prescribed rigid translation: velocity between t_start and t_end, at rest otherwise.
+struct Motion {
+  std::string name;
+  Vec3d velocity{};         // m/s
+  double t_start = 0.0;     // s
+  double t_end = 1.0e30;    // s
+};
+
+struct DomainConfig {
+  std::optional<Vec3d> min, max;   // m; default: particle bounding box plus margin
+  std::array<bool, 3> periodic{false, false, false};
+};
+
+struct OutputConfig {
+  double every = 0.0;       // s of simulated time between snapshots; 0: only the last
+  bool vtk = true;          // write .vtu + .pvd beside the HDF5 snapshots
+};
+
+struct SceneConfig {
+  std::string file;         // where it came from (for messages)
+  std::string name = "scene";
+  int dimension = 3;        // 2: the x-z plane (y = 0), as DualSPHysics does
+  double dp = 0.0;          // m, particle spacing (required)
+  Vec3d gravity{0.0, 0.0, -9.81};  // m/s2
+  double t_end = 0.0;       // s (required)
+  KernelConfig kernel;
+  EosConfig eos;
+  ViscosityConfig viscosity;
+  DensityDiffusionConfig density_diffusion;
+  IntegratorConfig integrator;
+  DomainConfig domain;
+  OutputConfig output;
+  std::vector<FluidBox> fluid;
+  std::vector<BoundaryBox> boundaries;
+  std::vector<Motion> motions;
+};
+
+// Parses and validates a YAML scene. Throws InputError naming file, line, key and value.
+SceneConfig load_scene(const std::string& path);
+SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_for_messages);
+
+}  // namespace sekiryu

@@ -1,0 +1,356 @@
+#pragma once
+// The one time loop, generic over the backend (CpuBackend, CudaBackend). Included by exactly
+// one translation unit per backend; nothing here is backend specific.
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
+#include "sekiryu/sim/engine.h"
+#include "passes.h"
+
+namespace sekiryu::detail {
+
+template <class T> struct TypeTag { using type = T; };
+
+// Runtime scene choices -> compile-time specialisations, in one place (STYLE.md 5).
+template <class F>
+void dispatch_physics(const SceneConfig& s, F&& f) {
+  auto with_ddt = [&](auto k, auto v) {
+    switch (s.density_diffusion.kind) {
+      case DensityDiffusionKind::none:
+        return f(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::none>{});
+      case DensityDiffusionKind::molteni:
+        return f(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::molteni>{});
+      case DensityDiffusionKind::fourtakas:
+        return f(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::fourtakas>{});
+    }
+  };
+  auto with_visc = [&](auto k) {
+    switch (s.viscosity.kind) {
+      case ViscosityKind::artificial:
+        return with_ddt(k, std::integral_constant<ViscosityKind, ViscosityKind::artificial>{});
+      case ViscosityKind::laminar:
+        return with_ddt(k, std::integral_constant<ViscosityKind, ViscosityKind::laminar>{});
+      case ViscosityKind::laminar_sps:
+        return with_ddt(k, std::integral_constant<ViscosityKind, ViscosityKind::laminar_sps>{});
+    }
+  };
+  switch (s.kernel.kind) {
+    case KernelKind::wendland: return with_visc(TypeTag<sph::WendlandC2>{});
+    case KernelKind::cubic: return with_visc(TypeTag<sph::CubicSpline>{});
+  }
+}
+
+template <class B>
+class EngineT final : public Engine {
+  template <class T> using Buf = typename B::template Buffer<T>;
+
+ public:
+  EngineT(const SceneConfig& scene, const ParticleSet& ps, Device dev)
+      : scene_(scene), d_(derive(scene, ps)), dev_(dev), n_(uint32_t(ps.size())) {
+    allocate();
+    upload(ps);
+    setup_params();
+  }
+
+  void step() override {
+    auto t0 = clock();
+    sort_and_reorder();
+    auto t1 = lap(t0, times_.sort);
+    build_cells();
+    auto t2 = lap(t1, times_.neighbours);
+    compute_forces();
+    const double dt = next_dt();
+    auto t3 = lap(t2, times_.forces);
+    StepParams sp = step_params(dt);
+    const ParticlesView pv = pview();
+    if (scene_.integrator.kind == IntegratorKind::verlet) {
+      const bool euler = steps_ == 0 || (steps_ + 1) % scene_.integrator.verlet_ns == 0;
+      B::for_each(n_, VerletPass{pv, fout(), vel_m1_.data(), rho_m1_.data(), sp, euler});
+      lap(t3, times_.integrate);
+    } else {
+      B::for_each(n_, SymplecticPredictPass{pv, fout(), x0_.data(), y0_.data(), z0_.data(),
+                                            vel0_.data(), rho0_.data(), sp});
+      auto t4 = lap(t3, times_.integrate);
+      compute_forces();
+      auto t5 = lap(t4, times_.forces);
+      B::for_each(n_, SymplecticCorrectPass{pv, fout(), x0_.data(), y0_.data(), z0_.data(),
+                                            vel0_.data(), rho0_.data(), sp});
+      lap(t5, times_.integrate);
+    }
+    time_ += dt;
+    dt_ = dt;
+    ++steps_;
+  }
+
+  double time() const override { return time_; }
+  double dt() const override { return dt_; }
+  long steps() const override { return steps_; }
+  size_t size() const override { return n_; }
+  const Derived& derived() const override { return d_; }
+  Device device() const override { return dev_; }
+  void set_profiling(bool on) override { profile_ = on; }
+  PhaseTimes phase_times() const override { return times_; }
+  void reset_phase_times() override { times_ = PhaseTimes{}; }
+
+  SnapshotMeta meta() const override {
+    SnapshotMeta m;
+    m.time = time_; m.step = steps_; m.dt = dt_; m.dp = scene_.dp; m.h = d_.h;
+    m.rho0 = scene_.eos.rho0; m.mass = d_.mass; m.dimension = scene_.dimension;
+    m.scene = scene_.name; m.scene_file = scene_.file;
+    return m;
+  }
+
+  size_t device_bytes() const override {
+    size_t b = x_.bytes() + y_.bytes() + z_.bytes() + vel_.bytes() + rho_.bytes() + id_.bytes() +
+               kind_.bytes() + group_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
+               key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
+               rho_m1_.bytes() + x0_.bytes() + y0_.bytes() + z0_.bytes() + vel0_.bytes() +
+               rho0_.bytes() + tau_.bytes();
+    return b + backend_.scratch_bytes();
+  }
+
+  void download(ParticleSet& out) const override {
+    ParticleSet s;
+    s.resize(n_);
+    std::vector<double> x(n_), y(n_), z(n_);
+    B::download(x.data(), x_.data(), n_);
+    B::download(y.data(), y_.data(), n_);
+    B::download(z.data(), z_.data(), n_);
+    B::download(s.vel.data(), vel_.data(), n_);
+    B::download(s.rho.data(), rho_.data(), n_);
+    B::download(s.id.data(), id_.data(), n_);
+    B::download(s.kind.data(), kind_.data(), n_);
+    B::download(s.group.data(), group_.data(), n_);
+    out.resize(n_);
+    for (uint32_t i = 0; i < n_; ++i) {  // back to id order
+      const uint32_t k = s.id[i];
+      out.pos[k] = {x[i], y[i], z[i]};
+      out.vel[k] = s.vel[i]; out.rho[k] = s.rho[i]; out.id[k] = k;
+      out.kind[k] = s.kind[i]; out.group[k] = s.group[i];
+    }
+  }
+
+  // Public so that CUDA can instantiate the device code it launches (nvcc restriction on
+  // private member templates that launch kernels).
+  template <class K, ViscosityKind V, DensityDiffusionKind D>
+  void forces_impl() {
+    const K k = K::make(float(d_.h), scene_.dimension);
+    const ParticlesView pv = pview();
+    const GridView g = gview();
+    if constexpr (V == ViscosityKind::laminar_sps) {
+      B::for_each(n_, SpsPass<K>{pv, g, fp_, k, tau_.data(), float(scene_.dp),
+                                 float(scene_.viscosity.cs), float(scene_.viscosity.ci)});
+    }
+    B::for_each(n_, ForcePass<K, V, D>{pv, g, fout(), fp_, k, tau_.data()});
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point clock() const {
+    if (profile_) B::sync();
+    return Clock::now();
+  }
+  Clock::time_point lap(Clock::time_point t0, double& acc) const {
+    if (!profile_) return t0;
+    B::sync();
+    const auto t1 = Clock::now();
+    acc += std::chrono::duration<double>(t1 - t0).count();
+    return t1;
+  }
+
+  void allocate() {
+    for (auto* b : {&x_, &y_, &z_}) b->resize(n_);
+    vel_.resize(n_); rho_.resize(n_); id_.resize(n_); kind_.resize(n_); group_.resize(n_);
+    acc_.resize(n_); drho_.resize(n_); vsig_.resize(n_); key_.resize(n_); perm_.resize(n_);
+    // One scratch buffer serves every reorder: 8 bytes (a double) per particle is the widest
+    // component that moves alone; Vec3f moves as 12 bytes, so size for the larger.
+    tmp_.resize(size_t(n_) * 3);
+    const uint32_t nc = uint32_t(d_.ncell[0]) * uint32_t(d_.ncell[1]) * uint32_t(d_.ncell[2]);
+    cbegin_.resize(size_t(nc) + 1);
+    // Module fields exist only when the scene enables the module.
+    if (scene_.integrator.kind == IntegratorKind::verlet) {
+      vel_m1_.resize(n_); rho_m1_.resize(n_);
+    } else {
+      x0_.resize(n_); y0_.resize(n_); z0_.resize(n_); vel0_.resize(n_); rho0_.resize(n_);
+    }
+    if (scene_.viscosity.kind == ViscosityKind::laminar_sps) tau_.resize(n_);
+  }
+
+  void upload(const ParticleSet& ps) {
+    std::vector<double> c(n_);
+    for (int a = 0; a < 3; ++a) {
+      for (uint32_t i = 0; i < n_; ++i) c[i] = component(ps.pos[i], a);
+      B::upload((a == 0 ? x_ : a == 1 ? y_ : z_).data(), c.data(), n_);
+    }
+    B::upload(vel_.data(), ps.vel.data(), n_);
+    B::upload(rho_.data(), ps.rho.data(), n_);
+    B::upload(id_.data(), ps.id.data(), n_);
+    B::upload(kind_.data(), ps.kind.data(), n_);
+    B::upload(group_.data(), ps.group.data(), n_);
+    if (scene_.integrator.kind == IntegratorKind::verlet) {
+      B::copy(vel_m1_.data(), vel_.data(), n_);
+      B::copy(rho_m1_.data(), rho_.data(), n_);
+    }
+  }
+
+  void setup_params() {
+    const auto& s = scene_;
+    fp_.h = float(d_.h);
+    fp_.eta2 = float(0.01 * d_.h * d_.h);
+    fp_.r2max = float(4.0 * d_.h * d_.h);
+    fp_.mass = float(d_.mass);
+    fp_.c0 = float(d_.c0);
+    fp_.alpha = float(s.viscosity.alpha);
+    fp_.nu = float(s.viscosity.nu);
+    fp_.dh_c0 = float(s.density_diffusion.delta * d_.h * d_.c0);
+    fp_.rho0 = float(s.eos.rho0);
+    fp_.inv_b = float(1.0 / d_.b);
+    fp_.inv_gamma = float(1.0 / s.eos.gamma);
+    fp_.gravity = to_float(s.gravity);
+    fp_.visc_boundary = s.viscosity.boundary;
+    fp_.eos = sph::Tait::make(float(s.eos.rho0), float(d_.c0), float(s.eos.gamma));
+  }
+
+  ParticlesView pview() {
+    return {x_.data(), y_.data(), z_.data(), vel_.data(), rho_.data(), id_.data(), kind_.data(),
+            group_.data()};
+  }
+  ForceOut fout() { return {acc_.data(), drho_.data(), vsig_.data()}; }
+  GridView gview() const {
+    GridView g{};
+    g.ox = d_.domain_min.x; g.oy = d_.domain_min.y; g.oz = d_.domain_min.z;
+    g.lx = d_.domain_max.x - g.ox; g.ly = d_.domain_max.y - g.oy; g.lz = d_.domain_max.z - g.oz;
+    g.nx = d_.ncell[0]; g.ny = d_.ncell[1]; g.nz = d_.ncell[2];
+    g.cx = g.lx / g.nx; g.cy = g.ly / g.ny; g.cz = g.lz / g.nz;
+    g.px = scene_.domain.periodic[0]; g.py = scene_.domain.periodic[1]; g.pz = scene_.domain.periodic[2];
+    g.cbegin = cbegin_.data();
+    return g;
+  }
+
+  template <class T>
+  void reorder(Buf<T>& b) {
+    T* tmp = reinterpret_cast<T*>(tmp_.data());
+    B::for_each(n_, GatherPass<T>{tmp, b.data(), perm_.data()});
+    B::copy(b.data(), tmp, n_);
+  }
+
+  void sort_and_reorder() {
+    B::for_each(n_, KeyPass{pview(), gview(), key_.data()});
+    const uint32_t nc = gview().ncells();
+    backend_.sort(key_.data(), perm_.data(), n_, nc);
+    if (n_ > 0 && B::read(key_.data() + (n_ - 1)) >= nc) {
+      reorder_all();  // keep the state consistent for the report
+      throw SimulationError(describe_bad_particle());
+    }
+    reorder_all();
+  }
+  void reorder_all() {
+    reorder(x_); reorder(y_); reorder(z_); reorder(vel_); reorder(rho_); reorder(id_);
+    reorder(kind_); reorder(group_);
+    if (scene_.integrator.kind == IntegratorKind::verlet) { reorder(vel_m1_); reorder(rho_m1_); }
+  }
+
+  void build_cells() {
+    const uint32_t nc = gview().ncells();
+    B::for_each(n_ + 1, CellBeginPass{key_.data(), cbegin_.data(), n_, nc});
+  }
+
+  void compute_forces() {
+    dispatch_physics(scene_, [this](auto k, auto v, auto d) {
+      this->template forces_impl<typename decltype(k)::type, decltype(v)::value, decltype(d)::value>();
+    });
+  }
+
+  double next_dt() {
+    const auto& ic = scene_.integrator;
+    if (ic.dt_fixed > 0) return ic.dt_fixed;
+    const DtSignal sig = backend_.reduce(n_, DtSignal{0.0f, 0.0f}, DtSignalOf{fout()}, DtSignalMax{});
+    const double h = d_.h;
+    const double dt_f = sig.amax > 0 ? std::sqrt(h / sig.amax) : 1e30;
+    const double dt_cv = h / (d_.c0 + sig.vmax);
+    double dt = ic.cfl * std::min(dt_f, dt_cv);
+    const bool viscous = scene_.viscosity.kind != ViscosityKind::artificial && scene_.viscosity.nu > 0;
+    if (viscous) dt = std::min(dt, ic.viscous_dt_coef * h * h / scene_.viscosity.nu);
+    if (!(dt >= ic.dt_min)) {
+      std::ostringstream os;
+      os << "time step collapsed at t = " << time_ << " s (step " << steps_ << "): dt = " << dt
+         << " s is below integrator.dt_min = " << ic.dt_min << " s; largest fluid acceleration "
+         << sig.amax << " m/s2 (force limit " << dt_f << " s), largest viscous signal "
+         << sig.vmax << " m/s (acoustic limit " << dt_cv << " s)";
+      throw SimulationError(os.str());
+    }
+    return dt;
+  }
+
+  StepParams step_params(double dt) const {
+    StepParams sp{};
+    sp.dt = dt;
+    sp.rho0 = float(scene_.eos.rho0);
+    sp.g = gview();
+    for (size_t m = 0; m < scene_.motions.size() && m < size_t(kMaxMotions); ++m) {
+      const Motion& mo = scene_.motions[m];
+      const double tm = time_ + 0.5 * dt;
+      sp.motion_vel[m] = (tm >= mo.t_start && tm < mo.t_end) ? to_float(mo.velocity) : Vec3f{0, 0, 0};
+    }
+    return sp;
+  }
+
+  std::string describe_bad_particle() const {
+    ParticleSet s;
+    download(s);
+    const Vec3d lo = d_.domain_min, hi = d_.domain_max;
+    for (size_t i = 0; i < s.size(); ++i) {
+      const Vec3d p = s.pos[i];
+      const Vec3f v = s.vel[i];
+      const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+                          std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
+                          std::isfinite(s.rho[i]);
+      const bool inside = p.x >= lo.x && p.x < hi.x && p.y >= lo.y && p.y < hi.y && p.z >= lo.z && p.z < hi.z;
+      if (finite && inside) continue;
+      std::ostringstream os;
+      os << "stopped at t = " << time_ << " s (step " << steps_ << "): particle " << s.id[i]
+         << " (" << (s.kind[i] == 0 ? "fluid" : "boundary") << ") "
+         << (finite ? "left the domain" : "has a non-finite state (NaN/Inf)") << " at ("
+         << p.x << ", " << p.y << ", " << p.z << ") m with velocity (" << v.x << ", " << v.y
+         << ", " << v.z << ") m/s and density " << s.rho[i] << " kg/m3; domain is ("
+         << lo.x << ", " << lo.y << ", " << lo.z << ") .. (" << hi.x << ", " << hi.y << ", "
+         << hi.z << ") m";
+      if (finite) os << " (enlarge domain.min/max if the flow may go there)";
+      else os << " (try a smaller integrator.cfl or more viscosity)";
+      return os.str();
+    }
+    return "stopped: a particle left the domain (not found on download)";
+  }
+
+  SceneConfig scene_;
+  Derived d_;
+  Device dev_;
+  uint32_t n_;
+  B backend_;
+  ForceParams fp_{};
+  double time_ = 0, dt_ = 0;
+  long steps_ = 0;
+  bool profile_ = false;
+  PhaseTimes times_;
+
+  Buf<double> x_, y_, z_;
+  Buf<Vec3f> vel_;
+  Buf<float> rho_;
+  Buf<uint32_t> id_;
+  Buf<uint8_t> kind_, group_;
+  Buf<Vec3f> acc_;
+  Buf<float> drho_, vsig_;
+  Buf<uint32_t> key_, perm_, cbegin_;
+  Buf<uint32_t> tmp_;  // reorder scratch, 12 bytes per particle
+  Buf<Vec3f> vel_m1_;  // verlet
+  Buf<float> rho_m1_;
+  Buf<double> x0_, y0_, z0_;  // symplectic
+  Buf<Vec3f> vel0_;
+  Buf<float> rho0_;
+  Buf<sph::Sym3> tau_;  // sps
+};
+
+}  // namespace sekiryu::detail

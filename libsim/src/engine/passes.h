@@ -1,0 +1,300 @@
+#pragma once
+// The particle loops, written once as functors with SK_HD call operators: the OpenMP backend
+// runs them in a parallel for, the CUDA backend in a kernel. Physics formulas come from
+// physics/sph/*.h; this file only arranges them over neighbours.
+#include "sekiryu/sim/scene.h"
+#include "views.h"
+#include "../../physics/sph/density_diffusion.h"
+#include "../../physics/sph/kernels.h"
+#include "../../physics/sph/viscosity.h"
+
+namespace sekiryu::detail {
+
+// Cell key per particle; particles outside the domain or with non-finite state get key
+// ncells, which sorts last, so one read after the sort tells whether the run must stop.
+struct KeyPass {
+  ParticlesView p;
+  GridView g;
+  uint32_t* key;
+  SK_HD void operator()(uint32_t i) const {
+    const double x = p.x[i], y = p.y[i], z = p.z[i];
+    const Vec3f v = p.vel[i];
+    const float r = p.rho[i];
+    const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(v.x) &&
+                        std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(r);
+    const int ix = finite ? GridView::axis_cell(x, g.ox, g.cx, g.nx) : -1;
+    const int iy = finite ? GridView::axis_cell(y, g.oy, g.cy, g.ny) : -1;
+    const int iz = finite ? GridView::axis_cell(z, g.oz, g.cz, g.nz) : -1;
+    const bool inside = ix >= 0 && ix < g.nx && iy >= 0 && iy < g.ny && iz >= 0 && iz < g.nz;
+    key[i] = inside ? g.key(ix, iy, iz) : g.ncells();
+  }
+};
+
+// cbegin[k] = first i with key[i] >= k, for k in [0, ncells]; i runs over [0, n].
+struct CellBeginPass {
+  const uint32_t* key;
+  uint32_t* cbegin;
+  uint32_t n, ncells;
+  SK_HD void operator()(uint32_t i) const {
+    const uint32_t lo = i == 0 ? 0 : (key[i - 1] >= ncells ? ncells : key[i - 1] + 1);
+    const uint32_t hi = i == n ? ncells : (key[i] >= ncells ? ncells : key[i]);
+    for (uint32_t k = lo; k <= hi && k <= ncells; ++k) cbegin[k] = i;
+  }
+};
+
+template <class T>
+struct GatherPass {
+  T* dst;
+  const T* src;
+  const uint32_t* perm;
+  SK_HD void operator()(uint32_t i) const { dst[i] = src[perm[i]]; }
+};
+
+SK_HD void cell_of(const GridView& g, double x, double y, double z, int& ix, int& iy, int& iz) {
+  ix = GridView::axis_cell(x, g.ox, g.cx, g.nx);
+  iy = GridView::axis_cell(y, g.oy, g.cy, g.ny);
+  iz = GridView::axis_cell(z, g.oz, g.cz, g.nz);
+  ix = ix >= g.nx ? g.nx - 1 : ix;
+  iy = iy >= g.ny ? g.ny - 1 : iy;
+  iz = iz >= g.nz ? g.nz - 1 : iz;
+}
+
+// SPS pre-pass: strain rate from the velocity gradient, then tau/rho (2.44-2.45).
+template <class K>
+struct SpsPass {
+  ParticlesView p;
+  GridView g;
+  ForceParams f;
+  K k;
+  sph::Sym3* tau;
+  float delta;  // filter width (dp)
+  float cs, ci;
+  SK_HD void operator()(uint32_t i) const {
+    if (p.kind[i] != uint8_t(Kind::fluid)) {
+      tau[i] = sph::Sym3{0, 0, 0, 0, 0, 0};
+      return;
+    }
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const Vec3f vi = p.vel[i];
+    float gxx = 0, gxy = 0, gxz = 0, gyx = 0, gyy = 0, gyz = 0, gzx = 0, gzy = 0, gzz = 0;
+    auto body = [&](uint32_t j) {
+      if (j == i) return;
+      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+      const float r2 = norm2(rij);
+      if (r2 >= f.r2max || r2 < 1e-24f) return;
+      const Vec3f gw = rij * k.fac(sqrtf(r2));
+      const Vec3f dv = (p.vel[j] - vi) * (f.mass / p.rho[j]);
+      gxx += dv.x * gw.x; gxy += dv.x * gw.y; gxz += dv.x * gw.z;
+      gyx += dv.y * gw.x; gyy += dv.y * gw.y; gyz += dv.y * gw.z;
+      gzx += dv.z * gw.x; gzy += dv.z * gw.y; gzz += dv.z * gw.z;
+    };
+    int ix, iy, iz;
+    cell_of(g, xi, yi, zi, ix, iy, iz);
+    for_each_candidate(g, ix, iy, iz, body);
+    const sph::Sym3 s{gxx, 0.5f * (gxy + gyx), 0.5f * (gxz + gzx), gyy, 0.5f * (gyz + gzy), gzz};
+    tau[i] = sph::sps_stress_over_rho(s, cs, ci, delta);
+  }
+};
+
+// Continuity (2.34), momentum (2.36 with 2.41-2.45), density diffusion (2.46-2.49).
+// DBC: boundary particles only integrate density from fluid neighbours; boundary-boundary
+// pairs do nothing. Density diffusion acts between fluid particles only.
+template <class K, ViscosityKind V, DensityDiffusionKind D>
+struct ForcePass {
+  ParticlesView p;
+  GridView g;
+  ForceOut out;
+  ForceParams f;
+  K k;
+  const sph::Sym3* tau;  // SPS only
+  SK_HD void operator()(uint32_t i) const {
+    const bool fluid_i = p.kind[i] == uint8_t(Kind::fluid);
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const Vec3f vi = p.vel[i];
+    const float rhoi = p.rho[i];
+    const float pri = f.eos.pressure(rhoi);
+    sph::Sym3 ti{0, 0, 0, 0, 0, 0};
+    if constexpr (V == ViscosityKind::laminar_sps) {
+      if (fluid_i) ti = tau[i];
+    }
+    Vec3f acc{0, 0, 0};
+    float drho = 0, vsig = 0;
+    auto body = [&](uint32_t j) {
+      const bool fluid_j = p.kind[j] == uint8_t(Kind::fluid);
+      if ((!fluid_i && !fluid_j) || j == i) return;
+      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+      const float r2 = norm2(rij);
+      if (r2 >= f.r2max || r2 < 1e-24f) return;
+      const float fac = k.fac(sqrtf(r2));
+      const Vec3f gw = rij * fac;
+      const Vec3f vij = vi - p.vel[j];
+      const float rhoj = p.rho[j];
+      const float volj = f.mass / rhoj;
+      drho += rhoi * volj * dot(vij, gw);
+      if (!fluid_i) return;
+      vsig = fmaxf(vsig, fabsf(f.h * dot(vij, rij) / (r2 + f.eta2)));
+      const float prj = f.eos.pressure(rhoj);
+      acc -= gw * (f.mass * (pri + prj) / (rhoi * rhoj));
+      if (fluid_j || f.visc_boundary) {
+        if constexpr (V == ViscosityKind::artificial) {
+          acc += sph::artificial_viscosity(rij, vij, r2, fac, f.mass, 0.5f * (rhoi + rhoj),
+                                           f.alpha, f.c0, f.h, f.eta2);
+        } else {
+          acc += sph::laminar_viscosity(vij, r2, fac, f.mass, rhoi, rhoj, f.nu, f.eta2);
+          if constexpr (V == ViscosityKind::laminar_sps) {
+            const sph::Sym3 tj = fluid_j ? tau[j] : sph::Sym3{0, 0, 0, 0, 0, 0};
+            acc += sph::sps_acceleration(ti, tj, rhoi, rhoj, gw, f.mass);
+          }
+        }
+      }
+      if constexpr (D == DensityDiffusionKind::molteni) {
+        if (fluid_j) drho += sph::ddt_molteni(rhoi, rhoj, r2, fac, volj, f.dh_c0, f.eta2);
+      } else if constexpr (D == DensityDiffusionKind::fourtakas) {
+        if (fluid_j) {
+          const float gz = -dot(f.gravity, rij);
+          drho += sph::ddt_fourtakas(rhoi, rhoj, gz, r2, fac, volj, f.dh_c0, f.eta2, f.rho0,
+                                     f.inv_b, f.inv_gamma);
+        }
+      }
+    };
+    int ix, iy, iz;
+    cell_of(g, xi, yi, zi, ix, iy, iz);
+    for_each_candidate(g, ix, iy, iz, body);
+    out.acc[i] = fluid_i ? acc + f.gravity : Vec3f{0, 0, 0};
+    out.drho[i] = drho;
+    out.vsig[i] = vsig;
+  }
+};
+
+// Largest fluid acceleration and viscous signal: the inputs of the variable dt (2.55).
+struct DtSignal {
+  float amax, vmax;
+};
+struct DtSignalOf {
+  ForceOut out;
+  SK_HD DtSignal operator()(uint32_t i) const {
+    return {sqrtf(norm2(out.acc[i])), out.vsig[i]};
+  }
+};
+struct DtSignalMax {
+  SK_HD DtSignal operator()(const DtSignal& a, const DtSignal& b) const {
+    return {fmaxf(a.amax, b.amax), fmaxf(a.vmax, b.vmax)};
+  }
+};
+
+// Constants of one integration update.
+struct StepParams {
+  double dt;
+  float rho0;
+  GridView g;  // periodic wrap
+  Vec3f motion_vel[kMaxMotions];
+};
+
+SK_HD void wrap(const GridView& g, double& x, double& y, double& z) {
+  if (g.px) x -= g.lx * floor((x - g.ox) / g.lx);
+  if (g.py) y -= g.ly * floor((y - g.oy) / g.ly);
+  if (g.pz) z -= g.lz * floor((z - g.oz) / g.lz);
+}
+
+SK_HD Vec3f body_velocity(const StepParams& s, uint8_t kind, uint8_t group) {
+  return kind == uint8_t(Kind::boundary_moving) ? s.motion_vel[group] : Vec3f{0, 0, 0};
+}
+
+// Verlet (2.50-2.52): leapfrog over two levels, a plain Euler step every Ns steps.
+struct VerletPass {
+  ParticlesView p;
+  ForceOut out;
+  Vec3f* vel_m1;
+  float* rho_m1;
+  StepParams s;
+  bool euler;
+  SK_HD void operator()(uint32_t i) const {
+    const float dt = float(s.dt);
+    const float rho = p.rho[i];
+    const float rho_base = euler ? rho : rho_m1[i];
+    float rho_new = rho_base + (euler ? dt : 2.0f * dt) * out.drho[i];
+    rho_m1[i] = rho;
+    const Vec3f v = p.vel[i];
+    if (p.kind[i] == uint8_t(Kind::fluid)) {
+      const Vec3f a = out.acc[i];
+      const Vec3f v_new = (euler ? v : vel_m1[i]) + a * (euler ? dt : 2.0f * dt);
+      double x = p.x[i] + s.dt * double(v.x) + 0.5 * s.dt * s.dt * double(a.x);
+      double y = p.y[i] + s.dt * double(v.y) + 0.5 * s.dt * s.dt * double(a.y);
+      double z = p.z[i] + s.dt * double(v.z) + 0.5 * s.dt * s.dt * double(a.z);
+      wrap(s.g, x, y, z);
+      p.x[i] = x; p.y[i] = y; p.z[i] = z;
+      vel_m1[i] = v;
+      p.vel[i] = v_new;
+    } else {
+      rho_new = fmaxf(rho_new, s.rho0);  // DBC: boundary density never below rho0
+      const Vec3f vb = body_velocity(s, p.kind[i], p.group[i]);
+      p.x[i] += s.dt * double(vb.x); p.y[i] += s.dt * double(vb.y); p.z[i] += s.dt * double(vb.z);
+      vel_m1[i] = vb;
+      p.vel[i] = vb;
+    }
+    p.rho[i] = rho_new;
+  }
+};
+
+// Symplectic predictor: half step from level n, keeping level n for the corrector.
+struct SymplecticPredictPass {
+  ParticlesView p;
+  ForceOut out;
+  double *x0, *y0, *z0;
+  Vec3f* vel0;
+  float* rho0_;
+  StepParams s;
+  SK_HD void operator()(uint32_t i) const {
+    const double hdt = 0.5 * s.dt;
+    const Vec3f v = p.vel[i];
+    x0[i] = p.x[i]; y0[i] = p.y[i]; z0[i] = p.z[i];
+    vel0[i] = v;
+    rho0_[i] = p.rho[i];
+    float rho = p.rho[i] + float(hdt) * out.drho[i];
+    if (p.kind[i] == uint8_t(Kind::fluid)) {
+      double x = p.x[i] + hdt * double(v.x), y = p.y[i] + hdt * double(v.y), z = p.z[i] + hdt * double(v.z);
+      wrap(s.g, x, y, z);
+      p.x[i] = x; p.y[i] = y; p.z[i] = z;
+      p.vel[i] = v + out.acc[i] * float(hdt);
+    } else {
+      rho = fmaxf(rho, s.rho0);
+      const Vec3f vb = body_velocity(s, p.kind[i], p.group[i]);
+      p.x[i] += hdt * double(vb.x); p.y[i] += hdt * double(vb.y); p.z[i] += hdt * double(vb.z);
+      p.vel[i] = vb;
+    }
+    p.rho[i] = rho;
+  }
+};
+
+// Symplectic corrector (METHOD.md's consistent form of 2.53).
+struct SymplecticCorrectPass {
+  ParticlesView p;
+  ForceOut out;
+  const double *x0, *y0, *z0;
+  const Vec3f* vel0;
+  const float* rho0_;
+  StepParams s;
+  SK_HD void operator()(uint32_t i) const {
+    const float dt = float(s.dt);
+    const float eps = -(out.drho[i] / p.rho[i]) * dt;
+    float rho = rho0_[i] * (2.0f - eps) / (2.0f + eps);
+    if (p.kind[i] == uint8_t(Kind::fluid)) {
+      const Vec3f v0 = vel0[i];
+      const Vec3f v = v0 + out.acc[i] * dt;
+      double x = x0[i] + s.dt * 0.5 * (double(v.x) + double(v0.x));
+      double y = y0[i] + s.dt * 0.5 * (double(v.y) + double(v0.y));
+      double z = z0[i] + s.dt * 0.5 * (double(v.z) + double(v0.z));
+      wrap(s.g, x, y, z);
+      p.x[i] = x; p.y[i] = y; p.z[i] = z;
+      p.vel[i] = v;
+    } else {
+      rho = fmaxf(rho, s.rho0);
+      const Vec3f vb = body_velocity(s, p.kind[i], p.group[i]);
+      p.x[i] = x0[i] + s.dt * double(vb.x); p.y[i] = y0[i] + s.dt * double(vb.y); p.z[i] = z0[i] + s.dt * double(vb.z);
+      p.vel[i] = vb;
+    }
+    p.rho[i] = rho;
+  }
+};
+
+}  // namespace sekiryu::detail

@@ -1,0 +1,108 @@
+#pragma once
+// Trivially copyable views handed to the particle loops by value: raw pointers + constants.
+#include <cstdint>
+#include <type_traits>
+
+#include "sekiryu/sim/particles.h"
+#include "sekiryu/sim/vec.h"
+#include "../../physics/sph/eos.h"
+#include "../../physics/sph/viscosity.h"
+
+namespace sekiryu::detail {
+
+constexpr int kMaxMotions = 16;
+
+// Uniform cell grid over the domain, cells >= 2h; periodic axes wrap.
+struct GridView {
+  double ox, oy, oz;        // domain minimum
+  double cx, cy, cz;        // cell size per axis
+  double lx, ly, lz;        // domain extent (period on periodic axes)
+  int nx, ny, nz;
+  bool px, py, pz;          // periodic
+  // cbegin[k] = first sorted particle with key >= k, for k in [0, ncells]: cell k holds
+  // [cbegin[k], cbegin[k+1]), and a run of consecutive cells is one range.
+  const uint32_t* cbegin;
+
+  SK_HD uint32_t ncells() const { return uint32_t(nx) * uint32_t(ny) * uint32_t(nz); }
+  SK_HD uint32_t key(int ix, int iy, int iz) const {
+    return uint32_t(ix) + uint32_t(nx) * (uint32_t(iy) + uint32_t(ny) * uint32_t(iz));
+  }
+  SK_HD static int axis_cell(double x, double o, double c, int n) {
+    const int i = int(floor((x - o) / c));
+    return i < 0 ? -1 : (i >= n ? n : i);
+  }
+  // Minimum image on periodic axes, then float: pair differences are small.
+  SK_HD Vec3f diff(double xi, double yi, double zi, double xj, double yj, double zj) const {
+    double dx = xi - xj, dy = yi - yj, dz = zi - zj;
+    if (px) dx -= lx * floor(dx / lx + 0.5);
+    if (py) dy -= ly * floor(dy / ly + 0.5);
+    if (pz) dz -= lz * floor(dz / lz + 0.5);
+    return {float(dx), float(dy), float(dz)};
+  }
+};
+static_assert(std::is_trivially_copyable_v<GridView>);
+
+// Calls f(j) for every particle j in the 3^d cells around cell (ix, iy, iz).
+template <class F>
+SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
+  const int zlo = g.nz > 1 ? -1 : 0, zhi = g.nz > 1 ? 1 : 0;
+  const int ylo = g.ny > 1 ? -1 : 0, yhi = g.ny > 1 ? 1 : 0;
+  const int xlo = g.nx > 1 ? -1 : 0, xhi = g.nx > 1 ? 1 : 0;
+  for (int dz = zlo; dz <= zhi; ++dz) {
+    int kz = iz + dz;
+    if (kz < 0 || kz >= g.nz) {
+      if (!g.pz) continue;
+      kz = (kz + g.nz) % g.nz;
+    }
+    for (int dy = ylo; dy <= yhi; ++dy) {
+      int ky = iy + dy;
+      if (ky < 0 || ky >= g.ny) {
+        if (!g.py) continue;
+        ky = (ky + g.ny) % g.ny;
+      }
+      // The x-neighbours of a row are contiguous in key order: one range per row when
+      // x does not wrap.
+      const int x0 = ix + xlo, x1 = ix + xhi;
+      if (!g.px || (x0 >= 0 && x1 < g.nx)) {
+        const int a = x0 < 0 ? 0 : x0, b = x1 >= g.nx ? g.nx - 1 : x1;
+        const uint32_t ka = g.key(a, ky, kz), kb = g.key(b, ky, kz);
+        const uint32_t s = g.cbegin[ka], e = g.cbegin[kb + 1];
+        for (uint32_t j = s; j < e; ++j) f(j);
+      } else {
+        for (int dx = xlo; dx <= xhi; ++dx) {
+          const int kx = (ix + dx + g.nx) % g.nx;
+          const uint32_t k = g.key(kx, ky, kz);
+          for (uint32_t j = g.cbegin[k], e = g.cbegin[k + 1]; j < e; ++j) f(j);
+        }
+      }
+    }
+  }
+}
+
+struct ParticlesView {
+  double *x, *y, *z;
+  Vec3f* vel;
+  float* rho;
+  uint32_t* id;
+  uint8_t* kind;
+  uint8_t* group;
+};
+static_assert(std::is_trivially_copyable_v<ParticlesView>);
+
+// Outputs of one force evaluation.
+struct ForceOut {
+  Vec3f* acc;
+  float* drho;
+  float* vsig;  // max viscous signal h |v.r|/(r^2+eta^2) per particle (dt, 2.55)
+};
+
+// Constants of the force pass, by value.
+struct ForceParams {
+  float h, eta2, r2max, mass, c0, alpha, nu, dh_c0, rho0, inv_b, inv_gamma;
+  Vec3f gravity;
+  bool visc_boundary;
+  sph::Tait eos;
+};
+static_assert(std::is_trivially_copyable_v<ForceParams>);
+
+}  // namespace sekiryu::detail

@@ -1,0 +1,61 @@
+#include "sekiryu/sim/cases.h"
+
+#include <cmath>
+
+namespace sekiryu {
+
+SceneConfig dambreak3d_scene(double dp, bool ds) {
+  SceneConfig s;
+  s.file = "<built-in dambreak-3d>";
+  s.name = "dambreak-3d";
+  s.dimension = 3;
+  s.dp = dp;
+  s.t_end = 1.5;
+  s.gravity = {0, 0, -9.81};
+  s.kernel.kind = ds ? KernelKind::cubic : KernelKind::wendland;
+  s.kernel.h_over_dp = std::sqrt(3.0);
+  s.eos.rho0 = 1000;
+  s.eos.gamma = 7;
+  s.eos.c0 = 20.0 * std::sqrt(9.81 * 0.3);
+  s.viscosity.kind = ViscosityKind::artificial;
+  s.viscosity.alpha = 0.1;
+  s.density_diffusion.kind = DensityDiffusionKind::fourtakas;
+  s.density_diffusion.delta = 0.1;
+  s.integrator.kind = ds ? IntegratorKind::verlet : IntegratorKind::symplectic;
+  s.integrator.verlet_ns = 40;
+  s.integrator.cfl = 0.2;
+  s.output.every = 0.05;
+  FluidBox f;
+  f.min = {0, 0, 0};
+  f.max = {0.4, 0.67, 0.3};
+  s.fluid.push_back(f);
+  BoundaryBox tank;
+  tank.min = {0, 0, 0};
+  tank.max = {1.6, 0.67, 0.4};
+  tank.faces.zmax = false;
+  s.boundaries.push_back(tank);
+  BoundaryBox obstacle;
+  obstacle.min = {0.9, 0.24, 0};
+  obstacle.max = {1.02, 0.36, 0.45};
+  obstacle.faces.zmin = false;
+  s.boundaries.push_back(obstacle);
+  // Enough head room that splashes off the obstacle stay inside.
+  s.domain.min = Vec3d{-0.05, -0.05, -0.05};
+  s.domain.max = Vec3d{1.65, 0.72, 1.2};
+  return s;
+}
+
+double dambreak3d_dp_for(double n) {
+  auto count = [](double dp) {
+    const double r = 0.0085 / dp;
+    return 128310.0 * r * r * r + 43186.0 * r * r;
+  };
+  double lo = 1e-5, hi = 0.2;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (count(mid) > n ? lo : hi) = mid;
+  }
+  return std::sqrt(lo * hi);
+}
+
+}  // namespace sekiryu

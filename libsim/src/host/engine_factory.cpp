@@ -1,0 +1,135 @@
+// Backend selection and the constants derived once from a scene.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "../engine/factory.h"
+#include "sekiryu/sim/engine.h"
+
+namespace sekiryu {
+
+Device parse_device(const std::string& s) {
+  if (s == "cpu") return Device::cpu;
+  if (s == "cuda") return Device::cuda;
+  if (s == "auto") return Device::automatic;
+  throw InputError("--device: unknown value '" + s + "' (valid: cpu, cuda, auto)");
+}
+
+const char* device_name(Device d) {
+  return d == Device::cpu ? "cpu" : d == Device::cuda ? "cuda" : "auto";
+}
+
+bool cuda_available() {
+#ifdef SEKIRYU_HAVE_CUDA
+  return detail::cuda_device_count() > 0;
+#else
+  return false;
+#endif
+}
+
+std::string cuda_device_name() {
+#ifdef SEKIRYU_HAVE_CUDA
+  return cuda_available() ? detail::cuda_name() : std::string();
+#else
+  return {};
+#endif
+}
+
+double sound_speed(const SceneConfig& s, double fluid_zmin, double fluid_zmax) {
+  if (s.eos.c0 > 0) return s.eos.c0;
+  const double g = std::sqrt(norm2(s.gravity));
+  const double href =
+      s.eos.h_ref > 0 ? s.eos.h_ref : (fluid_zmax >= fluid_zmin ? fluid_zmax - fluid_zmin + s.dp : 0.0);
+  const double c0 = s.eos.zeta * std::sqrt(g * href);
+  if (!(c0 > 0))
+    throw InputError(s.file + ": eos.c0 cannot be derived (gravity " + std::to_string(g) +
+                     " m/s2, reference height " + std::to_string(href) +
+                     " m); set eos.c0 explicitly");
+  return c0;
+}
+
+Derived derive(const SceneConfig& s, const ParticleSet& p) {
+  Derived d;
+  const double hdp = s.kernel.h_over_dp > 0 ? s.kernel.h_over_dp : std::sqrt(double(s.dimension));
+  d.h = hdp * s.dp;
+  d.mass = s.eos.rho0 * std::pow(s.dp, s.dimension);
+  if (p.size() == 0) throw InputError(s.file + ": the scene makes no particles");
+  Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  double fz_lo = 1e300, fz_hi = -1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3d& x = p.pos[i];
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    if (p.kind[i] == uint8_t(Kind::fluid)) {
+      fz_lo = std::min(fz_lo, x.z);
+      fz_hi = std::max(fz_hi, x.z);
+    }
+  }
+  d.c0 = sound_speed(s, fz_lo, fz_hi);
+  d.b = s.eos.rho0 * d.c0 * d.c0 / s.eos.gamma;
+
+  if (s.domain.min && s.domain.max) {
+    d.domain_min = *s.domain.min;
+    d.domain_max = *s.domain.max;
+  } else {
+    for (int a = 0; a < 3; ++a)
+      if (s.domain.periodic[size_t(a)])
+        throw InputError(s.file + ": domain.periodic needs domain.min and domain.max (the period)");
+    // Room around the particles; above them as much again as the model is tall, for splashes.
+    const Vec3d ext = hi - lo;
+    auto margin = [&](double e) { return std::max(2.0 * d.h, 0.1 * e); };
+    d.domain_min = {lo.x - margin(ext.x), lo.y - margin(ext.y), lo.z - margin(ext.z)};
+    d.domain_max = {hi.x + margin(ext.x), hi.y + margin(ext.y), hi.z + margin(ext.z) + ext.z};
+  }
+  if (s.dimension == 2) {  // one cell across y
+    d.domain_min.y = std::min(lo.y, 0.0) - d.h;
+    d.domain_max.y = std::max(hi.y, 0.0) + d.h;
+  }
+  const double cell = 2.0 * d.h;
+  for (int a = 0; a < 3; ++a) {
+    const double e = component(d.domain_max, a) - component(d.domain_min, a);
+    if (!(e > 0)) throw InputError(s.file + ": domain.max must exceed domain.min on every axis");
+    const bool per = s.domain.periodic[size_t(a)];
+    int n = per ? int(std::floor(e / cell)) : int(std::ceil(e / cell));
+    if (s.dimension == 2 && a == 1) n = 1;
+    if (per && n < 3) {
+      std::ostringstream os;
+      os << s.file << ": periodic axis " << "xyz"[a] << " is " << e << " m long; it must be at least 3 cells of 2h = "
+         << cell << " m";
+      throw InputError(os.str());
+    }
+    n = std::max(n, 1);
+    d.ncell[a] = n;
+    // Non-periodic axes keep cells of exactly 2h: stretch the domain to whole cells.
+    if (!per && !(s.dimension == 2 && a == 1)) {
+      const double newmax = component(d.domain_min, a) + n * cell;
+      if (a == 0) d.domain_max.x = newmax; else if (a == 1) d.domain_max.y = newmax; else d.domain_max.z = newmax;
+    }
+  }
+  const double cells = double(d.ncell[0]) * d.ncell[1] * d.ncell[2];
+  if (cells > 2.0e9) {
+    std::ostringstream os;
+    os << s.file << ": the domain needs " << cells << " cells of 2h; reduce the domain or raise dp";
+    throw InputError(os.str());
+  }
+  return d;
+}
+
+std::unique_ptr<Engine> make_engine(const SceneConfig& scene, const ParticleSet& particles,
+                                    Device device) {
+  for (size_t i = 0; i < particles.size(); ++i)
+    if (particles.id[i] != i) throw InputError(scene.file + ": particles must be in id order");
+  if (scene.motions.size() > 16) throw InputError(scene.file + ": at most 16 motions");
+  if (device == Device::automatic) device = cuda_available() ? Device::cuda : Device::cpu;
+  if (device == Device::cuda) {
+#ifdef SEKIRYU_HAVE_CUDA
+    if (!cuda_available()) throw InputError("--device cuda: no CUDA device is visible");
+    return detail::make_engine_cuda(scene, particles);
+#else
+    throw InputError("--device cuda: this sekiryu was built without CUDA");
+#endif
+  }
+  return detail::make_engine_cpu(scene, particles);
+}
+
+}  // namespace sekiryu

@@ -1,0 +1,81 @@
+#include "sekiryu/sim/run.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "sekiryu/sim/snapshot_io.h"
+
+namespace sekiryu {
+
+RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks) {
+  namespace fs = std::filesystem;
+  auto log = [&](const std::string& s) { if (hooks.log) hooks.log(s); };
+  const double t_end = opt.t_end > 0 ? opt.t_end : scene.t_end;
+  const ParticleSet initial = build_particles(scene);
+  auto engine = make_engine(scene, initial, opt.device);
+  const fs::path snapdir = fs::path(opt.out_dir) / "snapshots";
+  fs::create_directories(snapdir);
+
+  RunResult res;
+  res.device = engine->device();
+  res.particles = engine->size();
+  const auto& d = engine->derived();
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%s: %zu particles (%zu fluid, %zu boundary) on %s; dp %g m, h %g m, c0 %.4g m/s, "
+                "mass %.4g kg; %d x %d x %d cells; %.1f MB of particle and grid buffers",
+                scene.name.c_str(), initial.size(), initial.count(Kind::fluid),
+                initial.size() - initial.count(Kind::fluid), device_name(engine->device()), scene.dp,
+                d.h, d.c0, d.mass, d.ncell[0], d.ncell[1], d.ncell[2], engine->device_bytes() / 1e6);
+  log(buf);
+
+  int index = 0;
+  auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
+    std::snprintf(buf, sizeof buf, "snap_%04d.h5", index);
+    const std::string path = (snapdir / buf).string();
+    write_snapshot(path, p, m);
+    if (hooks.on_snapshot) hooks.on_snapshot(p, m, path, index);
+    res.last_snapshot = path;
+    ++index;
+  };
+  {
+    SnapshotMeta m = engine->meta();
+    write(initial, m);
+  }
+  const auto w0 = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(); };
+  double next_out = scene.output.every > 0 ? scene.output.every : t_end;
+  double next_progress = 0;
+  try {
+    while (engine->time() < t_end * (1 - 1e-12) && (opt.max_steps == 0 || engine->steps() < opt.max_steps)) {
+      engine->step();
+      const bool last = engine->time() >= t_end * (1 - 1e-12) ||
+                        (opt.max_steps > 0 && engine->steps() >= opt.max_steps);
+      if (engine->time() >= next_out * (1 - 1e-12) || last) {
+        ParticleSet p;
+        engine->download(p);
+        write(p, engine->meta());
+        while (next_out <= engine->time() * (1 + 1e-12)) next_out += scene.output.every > 0 ? scene.output.every : t_end;
+      }
+      const double w = wall();
+      if (hooks.on_progress && (w >= next_progress || last)) {
+        const double rate = engine->time() / std::max(w, 1e-9);
+        hooks.on_progress({engine->time(), t_end, engine->dt(), w,
+                           rate > 0 ? (t_end - engine->time()) / rate : 0.0, engine->steps(),
+                           engine->size()});
+        next_progress = w + 1.0;
+      }
+    }
+  } catch (const SimulationError& e) {
+    res.ok = false;
+    res.error = e.what();
+  }
+  res.snapshots = index;
+  res.steps = engine->steps();
+  res.time = engine->time();
+  res.wall = wall();
+  return res;
+}
+
+}  // namespace sekiryu

@@ -1,0 +1,397 @@
+// YAML scene parser. Every reader reports "file:line: key: problem" so a user can fix
+// a scene without reading this code; defaults come from the initializers in scene.h.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cctype>
+#include <cmath>
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "sekiryu/sim/scene.h"
+
+namespace sekiryu {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string num(double v) {  // shortest text that round-trips
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+// A node as the user wrote it (flow style), to quote it back in messages.
+std::string text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsMap()) return "{...}";
+  if (!n.IsSequence()) return "";
+  std::string s;
+  for (const auto& e : n) s += (s.empty() ? "" : ", ") + text(e);
+  return "[" + s + "]";
+}
+std::string show(const YAML::Node& n) { return n.IsNull() ? "nothing" : "'" + text(n) + "'"; }
+
+int line_of(const YAML::Node& n, int fallback) {
+  return n.IsDefined() && !n.Mark().is_null() ? n.Mark().line + 1 : fallback;
+}
+
+// A value at a full dotted key; knows how to complain about itself.
+struct Field {
+  std::string_view file;
+  std::string key;   // e.g. "boundaries[2].layers"; empty for the document itself
+  YAML::Node node;   // undefined when the key is absent
+  int line;          // of the key or list entry, or of the enclosing mapping when absent
+  bool present() const { return node.IsDefined(); }
+  std::string where() const { return std::string(file) + ":" + std::to_string(line); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(where() + ": " + (key.empty() ? "top level" : key) + ": " + what);
+  }
+};
+
+// A mapping whose keys are checked against the valid set first, so that a typo is an
+// error instead of a silently applied default.
+class Map {
+ public:
+  Map(const Field& f, std::initializer_list<std::string_view> keys) : f_(f) {
+    if (!f.present() || f.node.IsNull()) return;  // section omitted: all defaults
+    if (!f.node.IsMap()) f.fail("expected a mapping of keys, got " + show(f.node));
+    std::vector<std::string> seen;
+    for (const auto& kv : f.node) {
+      const std::string k = text(kv.first);
+      const Field kf = at(k, kv.first, line_of(kv.first, f.line));
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
+        std::string valid;
+        for (auto v : keys) valid += (valid.empty() ? "" : ", ") + std::string(v);
+        kf.fail("unknown key '" + k + "'; valid keys" + (f.key.empty() ? "" : " of " + f.key) +
+                ": " + valid);
+      }
+      // yaml-cpp keeps duplicates and lookups see only the first one.
+      if (std::find(seen.begin(), seen.end(), k) != seen.end()) kf.fail("duplicate key '" + k + "'");
+      seen.push_back(k);
+    }
+  }
+  // Lines come from the key: yaml-cpp marks an empty value at the token after it.
+  Field operator[](std::string_view k) const {
+    if (f_.present() && f_.node.IsMap())
+      for (const auto& kv : f_.node)
+        if (text(kv.first) == k) return at(k, kv.second, line_of(kv.first, f_.line));
+    return at(k, YAML::Node(YAML::NodeType::Undefined), f_.line);
+  }
+  Field need(std::string_view k) const {
+    Field r = (*this)[k];
+    if (!r.present()) r.fail("required key is missing");
+    return r;
+  }
+
+ private:
+  Field at(std::string_view k, const YAML::Node& n, int line) const {
+    return {f_.file, f_.key.empty() ? std::string(k) : f_.key + "." + std::string(k), n, line};
+  }
+  Field f_;
+};
+
+std::vector<Field> items(const Field& f) {
+  std::vector<Field> out;
+  if (!f.present() || f.node.IsNull()) return out;
+  if (!f.node.IsSequence()) f.fail("expected a list, got " + show(f.node));
+  for (const auto& e : f.node) {
+    const std::string key = f.key + "[" + std::to_string(out.size()) + "]";
+    // An empty entry has no useful mark (yaml-cpp puts it at the next token).
+    if (e.IsNull()) f.fail(key + " is empty; expected a mapping of keys");
+    out.push_back({f.file, key, e, line_of(e, f.line)});
+  }
+  return out;
+}
+
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  bool has(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+  std::string str() const {
+    if (hi == kInf) return (lo_open ? "> " : ">= ") + num(lo);
+    return (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  }
+};
+constexpr Range kPositive{.lo = 0, .lo_open = true};
+constexpr Range kNonNegative{.lo = 0};
+constexpr Range kFraction{.lo = 0, .hi = 1, .lo_open = true};  // (0, 1]
+
+// Own number parsing: yaml-cpp's as<int>() reads "010" as octal and accepts ".inf".
+template <class T>
+bool parse(const YAML::Node& n, T& v) {
+  if (!n.IsScalar()) return false;
+  std::string_view s = n.Scalar();
+  if (s.size() > 1 && s[0] == '+' && (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.'))
+    s.remove_prefix(1);  // from_chars rejects a leading '+'
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size()) return false;
+  if constexpr (std::is_floating_point_v<T>) return std::isfinite(v);
+  return true;
+}
+
+template <class T>
+void read_number(const Field& f, T& out, Range r, const char* kind) {
+  if (!f.present()) return;
+  T v{};
+  if (!parse(f.node, v)) f.fail(std::string("expected ") + kind + ", got " + show(f.node));
+  if (!r.has(static_cast<double>(v))) f.fail(text(f.node) + " is out of range; allowed: " + r.str());
+  out = v;
+}
+void read(const Field& f, double& out, Range r = {}) { read_number(f, out, r, "a number"); }
+void read(const Field& f, int& out, Range r) { read_number(f, out, r, "an integer"); }
+
+void read(const Field& f, bool& out) {
+  if (!f.present()) return;
+  const std::string s = f.node.IsScalar() ? f.node.Scalar() : "";
+  if (s == "true" || s == "True" || s == "TRUE") out = true;
+  else if (s == "false" || s == "False" || s == "FALSE") out = false;
+  else f.fail("expected true or false, got " + show(f.node));
+}
+
+void read(const Field& f, std::string& out) {
+  if (!f.present()) return;
+  if (!f.node.IsScalar() || f.node.Scalar().empty())
+    f.fail("expected a non-empty string, got " + show(f.node));
+  out = f.node.Scalar();
+}
+
+// In 2-D (x-z plane) [x, z] is accepted and y is stored as 0. A position's y is ignored so
+// that a 3-D scene can be reused; a vector's y must be 0, because dropping e.g. a gravity
+// written along -y would silently change the physics.
+enum class Y { ignored, must_be_zero };
+void read(const Field& f, Vec3d& out, int dim, Y y) {
+  if (!f.present()) return;
+  std::vector<double> v;
+  bool ok = f.node.IsSequence();
+  if (ok)
+    for (const auto& e : f.node) ok = parse(e, v.emplace_back()) && ok;
+  if (!ok || !(v.size() == 3 || (dim == 2 && v.size() == 2)))
+    f.fail(std::string(dim == 2 ? "expected a list of 2 numbers [x, z] or 3 numbers [x, y, z]"
+                                : "expected a list of 3 numbers [x, y, z]") +
+           ", got " + show(f.node));
+  if (v.size() == 2) v.insert(v.begin() + 1, 0.0);
+  if (dim == 2 && y == Y::must_be_zero && v[1] != 0.0)
+    f.fail("in 2-D the model is the x-z plane, so y must be 0, got " + show(f.node));
+  out = {v[0], dim == 2 ? 0.0 : v[1], v[2]};
+}
+
+template <class T>
+struct Name {
+  std::string_view name;
+  T value;
+};
+constexpr Name<KernelKind> kKernels[] = {{"wendland", KernelKind::wendland}, {"cubic", KernelKind::cubic}};
+constexpr Name<ViscosityKind> kViscosities[] = {{"artificial", ViscosityKind::artificial},
+                                                {"laminar", ViscosityKind::laminar},
+                                                {"laminar_sps", ViscosityKind::laminar_sps}};
+constexpr Name<DensityDiffusionKind> kDiffusions[] = {{"none", DensityDiffusionKind::none},
+                                                      {"molteni", DensityDiffusionKind::molteni},
+                                                      {"fourtakas", DensityDiffusionKind::fourtakas}};
+constexpr Name<IntegratorKind> kIntegrators[] = {{"symplectic", IntegratorKind::symplectic},
+                                                 {"verlet", IntegratorKind::verlet}};
+constexpr Name<BoxFill> kFills[] = {{"surface", BoxFill::surface}, {"solid", BoxFill::solid}};
+constexpr Name<bool BoxFaces::*> kFaces[] = {{"xmin", &BoxFaces::xmin}, {"xmax", &BoxFaces::xmax},
+                                             {"ymin", &BoxFaces::ymin}, {"ymax", &BoxFaces::ymax},
+                                             {"zmin", &BoxFaces::zmin}, {"zmax", &BoxFaces::zmax}};
+constexpr Name<int> kAxes[] = {{"x", 0}, {"y", 1}, {"z", 2}};
+
+template <class T, std::size_t N>
+T pick(const Field& f, const YAML::Node& n, const Name<T> (&names)[N]) {
+  if (n.IsScalar())
+    for (const auto& e : names)
+      if (n.Scalar() == e.name) return e.value;
+  std::string valid;
+  for (const auto& e : names) valid += (valid.empty() ? "" : ", ") + std::string(e.name);
+  f.fail("unknown name " + show(n) + "; valid names: " + valid);
+}
+template <class T, std::size_t N>
+void read(const Field& f, T& out, const Name<T> (&names)[N]) {
+  if (f.present()) out = pick(f, f.node, names);
+}
+template <class T, std::size_t N>
+std::vector<T> read_names(const Field& f, const Name<T> (&names)[N]) {
+  if (!f.node.IsSequence()) f.fail("expected a list of names, got " + show(f.node));
+  std::vector<T> out;
+  for (const auto& e : f.node) out.push_back(pick(f, e, names));
+  return out;
+}
+
+// min < max on the axes in use (x and z in 2-D).
+void read_box(const Map& m, Vec3d& min, Vec3d& max, int dim) {
+  const Field fmin = m.need("min");  // separate statements: argument order is unspecified
+  const Field fmax = m.need("max");
+  read(fmin, min, dim, Y::ignored);
+  read(fmax, max, dim, Y::ignored);
+  for (int k = 0; k < 3; ++k)
+    if (!(dim == 2 && k == 1) && !(component(min, k) < component(max, k)))
+      fmax.fail(std::string(1, "xyz"[k]) + " = " + num(component(max, k)) + " must be greater than min " +
+                "xyz"[k] + " = " + num(component(min, k)) + " (got " + show(fmax.node) + ")");
+}
+
+SceneConfig build(const Field& top) {
+  SceneConfig s;
+  s.file = top.file;
+  const Map root(top, {"name", "dimension", "dp", "gravity", "time", "kernel", "eos", "viscosity",
+                       "density_diffusion", "integrator", "domain", "output", "fluid", "boundaries",
+                       "motions"});
+  read(root["name"], s.name);
+  read(root["dimension"], s.dimension, {.lo = 2, .hi = 3});
+  const int dim = s.dimension;
+  read(root.need("dp"), s.dp, kPositive);
+  read(root["gravity"], s.gravity, dim, Y::must_be_zero);
+  read(Map(root["time"], {"end"}).need("end"), s.t_end, kPositive);
+
+  const Map kernel(root["kernel"], {"type", "h_over_dp"});
+  read(kernel["type"], s.kernel.kind, kKernels);
+  const Field hod = kernel["h_over_dp"];
+  read(hod, s.kernel.h_over_dp);
+  if (const double h = s.kernel.h_over_dp; h != 0.0 && !(h >= 0.5 && h <= 4.0))
+    hod.fail(text(hod.node) + " is out of range; allowed: 0 (default) or [0.5, 4]");
+
+  const Map eos(root["eos"], {"rho0", "gamma", "c0", "zeta", "h_ref"});
+  read(eos["rho0"], s.eos.rho0, kPositive);
+  read(eos["gamma"], s.eos.gamma, {.lo = 1});
+  read(eos["c0"], s.eos.c0, kNonNegative);
+  read(eos["zeta"], s.eos.zeta, kPositive);
+  read(eos["h_ref"], s.eos.h_ref, kNonNegative);
+
+  const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary"});
+  read(visc["model"], s.viscosity.kind, kViscosities);
+  read(visc["alpha"], s.viscosity.alpha, kNonNegative);
+  const Field nu = visc["nu"];
+  read(nu, s.viscosity.nu, kNonNegative);
+  read(visc["cs"], s.viscosity.cs, kNonNegative);
+  read(visc["ci"], s.viscosity.ci, kNonNegative);
+  read(visc["boundary"], s.viscosity.boundary);
+  if (s.viscosity.kind != ViscosityKind::artificial && !(s.viscosity.nu > 0.0))
+    nu.fail(text(nu.node) + " is out of range for model " + show(visc["model"].node) +
+            "; allowed: > 0");
+
+  const Map dd(root["density_diffusion"], {"model", "delta"});
+  read(dd["model"], s.density_diffusion.kind, kDiffusions);
+  read(dd["delta"], s.density_diffusion.delta, {.lo = 0, .hi = 1});
+
+  const Map integ(root["integrator"], {"scheme", "verlet_ns", "cfl", "viscous_dt_coef", "dt_fixed", "dt_min"});
+  read(integ["scheme"], s.integrator.kind, kIntegrators);
+  read(integ["verlet_ns"], s.integrator.verlet_ns, {.lo = 1});
+  read(integ["cfl"], s.integrator.cfl, kFraction);
+  read(integ["viscous_dt_coef"], s.integrator.viscous_dt_coef, kFraction);
+  read(integ["dt_fixed"], s.integrator.dt_fixed, kNonNegative);
+  read(integ["dt_min"], s.integrator.dt_min, kPositive);
+
+  const Map domain(root["domain"], {"min", "max", "periodic"});
+  if (const Field dmin = domain["min"], dmax = domain["max"]; dmin.present() != dmax.present())
+    (dmin.present() ? dmin : dmax).fail("domain.min and domain.max must be given together");
+  else if (dmin.present()) {
+    Vec3d lo{}, hi{};
+    read_box(domain, lo, hi, dim);
+    s.domain.min = lo;
+    s.domain.max = hi;
+  }
+  if (const Field per = domain["periodic"]; per.present())
+    for (const int k : read_names(per, kAxes)) {
+      if (dim == 2 && k == 1) per.fail("in 2-D the model is the x-z plane, so y cannot be periodic");
+      s.domain.periodic[k] = true;
+    }
+
+  const Map output(root["output"], {"every", "vtk"});
+  read(output["every"], s.output.every, kNonNegative);
+  read(output["vtk"], s.output.vtk);
+
+  const Field fluid = root.need("fluid");
+  for (const Field& item : items(fluid)) {
+    const Map m(item, {"min", "max", "velocity", "hydrostatic"});
+    FluidBox& b = s.fluid.emplace_back();
+    b.line = item.where();
+    read_box(m, b.min, b.max, dim);
+    read(m["velocity"], b.velocity, dim, Y::must_be_zero);
+    read(m["hydrostatic"], b.hydrostatic);
+  }
+  if (s.fluid.empty()) fluid.fail("at least one fluid box is required, got " + show(fluid.node));
+
+  // Motions first, so that boundaries can refer to them.
+  for (const Field& item : items(root["motions"])) {
+    const Map m(item, {"name", "velocity", "start", "end"});
+    Motion& mo = s.motions.emplace_back();
+    const Field name = m.need("name");
+    read(name, mo.name);
+    for (std::size_t j = 0; j + 1 < s.motions.size(); ++j)
+      if (s.motions[j].name == mo.name)
+        name.fail("duplicate motion name " + show(name.node) + ", already used by motions[" +
+                  std::to_string(j) + "]");
+    read(m["velocity"], mo.velocity, dim, Y::must_be_zero);
+    const Field start = m["start"], end = m["end"];
+    read(start, mo.t_start);
+    read(end, mo.t_end);
+    if (!(mo.t_end > mo.t_start))
+      (end.present() ? end : start).fail("end = " + num(mo.t_end) + " must be greater than start = " +
+                                         num(mo.t_start));
+  }
+
+  for (const Field& item : items(root["boundaries"])) {
+    const Map m(item, {"min", "max", "fill", "faces", "layers", "motion"});
+    BoundaryBox& b = s.boundaries.emplace_back();
+    b.line = item.where();
+    read_box(m, b.min, b.max, dim);
+    read(m["fill"], b.fill, kFills);
+    if (const Field faces = m["faces"]; faces.present()) {
+      b.faces = {false, false, false, false, false, false};
+      for (const auto face : read_names(faces, kFaces)) b.faces.*face = true;
+    }
+    read(m["layers"], b.layers, {.lo = 1, .hi = 10});
+    const Field motion = m["motion"];
+    read(motion, b.motion);
+    if (motion.present() && std::none_of(s.motions.begin(), s.motions.end(),
+                                         [&](const Motion& mo) { return mo.name == b.motion; })) {
+      std::string known;
+      for (const Motion& mo : s.motions) known += (known.empty() ? "" : ", ") + mo.name;
+      motion.fail("no motion named " + show(motion.node) + " in motions; defined: " +
+                  (known.empty() ? "(none)" : known));
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_for_messages) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
+    std::string msg = name_for_messages + ":" + std::to_string(line) + ": YAML syntax error: " + e.msg;
+    if (!e.mark.is_null()) msg += " (column " + std::to_string(e.mark.column + 1) + ")";
+    // Quote the offending line: the mark alone is hard to find in a long scene.
+    std::istringstream in(yaml_text);
+    std::string src;
+    for (int i = 0; i < line && std::getline(in, src);) ++i;
+    if (in) msg += ", at: " + src;
+    throw InputError(msg);
+  }
+  return build(Field{name_for_messages, "", root, line_of(root, 1)});
+}
+
+SceneConfig load_scene(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": scene file not found");
+  // ifstream opens a directory without complaint and then reads nothing.
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": scene path is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open scene file (permissions?)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": error while reading scene file");
+  return parse_scene(text.str(), path);
+}
+
+}  // namespace sekiryu

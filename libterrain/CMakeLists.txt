@@ -1,0 +1,1 @@
+# libterrain (DTM -> particle models) lands with the terrain issue; see README.md.

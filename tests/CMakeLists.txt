@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per tier; ctest sees every test case.
+function(sekiryu_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sekiryu_sim sekiryu_post sekiryu_warnings GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/libsim/physics
+                                             ${PROJECT_SOURCE_DIR}/libsim/src ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE SEKIRYU_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
+                                             SEKIRYU_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
+endfunction()
+
+sekiryu_test(unit_tests unit/test_scene.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp)
+target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES})
+sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp)
+sekiryu_test(validation_tests validation/test_hydrostatic.cpp validation/test_dambreak2d.cpp
+                              validation/test_poiseuille.cpp validation/test_precision.cpp)
+sekiryu_test(gpu_tests gpu/test_cpu_vs_cuda.cpp)

@@ -1,0 +1,68 @@
+// CPU and CUDA run the same passes: on the 3-D dam break (dp = 0.02 m) they must give the same
+// particle count and a front position within 1% at t = 0.5 s. The largest per-particle
+// difference is reported (the flow is chaotic, so it is a figure, not an assertion).
+// Skips, saying so, where no CUDA device is visible (CI).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "sekiryu/sim/cases.h"
+#include "support/sim_helpers.h"
+
+namespace sekiryu {
+namespace {
+
+struct Front {
+  double front, mean_x;
+};
+Front measure(const ParticleSet& p) {
+  Front f{0, 0};
+  size_t n = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == 0) { f.front = std::max(f.front, p.pos[i].x); f.mean_x += p.pos[i].x; ++n; }
+  f.mean_x /= double(n);
+  return f;
+}
+
+void compare(bool dualsphysics) {
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
+  const SceneConfig s = dambreak3d_scene(0.02, dualsphysics);
+  const ParticleSet p0 = build_particles(s);
+  auto cpu = make_engine(s, p0, Device::cpu);
+  auto gpu = make_engine(s, p0, Device::cuda);
+  // A short stretch first: here the two must still agree closely, particle by particle.
+  test::run_until(*cpu, 0.05);
+  test::run_until(*gpu, 0.05);
+  double early = 0;
+  {
+    const ParticleSet a = test::snapshot(*cpu), b = test::snapshot(*gpu);
+    for (size_t i = 0; i < a.size(); ++i) early = std::max(early, std::sqrt(norm2(a.pos[i] - b.pos[i])));
+  }
+  test::run_until(*cpu, 0.5);
+  test::run_until(*gpu, 0.5);
+  const ParticleSet a = test::snapshot(*cpu), b = test::snapshot(*gpu);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0;
+  size_t at = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const double d = std::sqrt(norm2(a.pos[i] - b.pos[i]));
+    if (d > worst) { worst = d; at = i; }
+  }
+  const Front fa = measure(a), fb = measure(b);
+  std::printf("  %s: %zu particles; CPU t %.4f s (%ld steps), CUDA t %.4f s (%ld steps)\n",
+              dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
+              gpu->time(), gpu->steps());
+  std::printf("  front CPU %.4f m, CUDA %.4f m (%.3f%%); mean x CPU %.4f, CUDA %.4f m\n", fa.front, fb.front,
+              100 * (fb.front - fa.front) / fa.front, fa.mean_x, fb.mean_x);
+  std::printf("  largest per-particle distance: %.3e m at t = 0.05 s; %.3e m at t = 0.5 s (particle %zu, %s)\n",
+              early, worst, at, a.kind[at] == 0 ? "fluid" : "boundary");
+  EXPECT_NEAR(fb.front, fa.front, 0.01 * fa.front);
+  EXPECT_NEAR(fb.mean_x, fa.mean_x, 0.01 * fa.mean_x);
+  EXPECT_LT(early, 0.1 * s.dp);
+}
+
+TEST(CpuVsCuda, DamBreak3DDualSPHysicsSettings) { compare(true); }
+TEST(CpuVsCuda, DamBreak3DDefaults) { compare(false); }
+
+}  // namespace
+}  // namespace sekiryu

@@ -1,0 +1,87 @@
+#pragma once
+// Shared measuring helpers for the validation tests: run to a time, interpolate a field,
+// locate a front. They read particles through the public API only.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sekiryu/sim/engine.h"
+#include "sph/eos.h"
+#include "sph/kernels.h"
+
+namespace sekiryu::test {
+
+inline void run_until(Engine& e, double t) {
+  while (e.time() < t - 1e-12) e.step();
+}
+
+inline ParticleSet snapshot(const Engine& e) {
+  ParticleSet p;
+  e.download(p);
+  return p;
+}
+
+// Shepard-normalised SPH interpolation of the Tait pressure of fluid particles at x.
+inline double probe_pressure(const ParticleSet& p, const Engine& e, const SceneConfig& s, Vec3d x) {
+  const Derived& d = e.derived();
+  const auto k = sph::WendlandC2::make(float(d.h), s.dimension);
+  const auto eos = sph::Tait::make(float(s.eos.rho0), float(d.c0), float(s.eos.gamma));
+  double num = 0, den = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != uint8_t(Kind::fluid)) continue;
+    const Vec3d r = p.pos[i] - x;
+    const double dist = std::sqrt(norm2(r));
+    if (dist >= 2 * d.h) continue;
+    const double w = k.w(float(dist)) * d.mass / p.rho[i];
+    num += w * eos.pressure(p.rho[i]);
+    den += w;
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
+inline double kinetic_energy(const ParticleSet& p, double mass) {
+  double ke = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == uint8_t(Kind::fluid)) ke += 0.5 * mass * norm2(to_double(p.vel[i]));
+  return ke;
+}
+
+// Reads "x,y" rows of a reference CSV (comment lines start with '#', one header row).
+inline std::vector<std::pair<double, double>> read_csv2(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::pair<double, double>> rows;
+  std::string line;
+  bool header = true;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) { header = false; continue; }
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream is(line);
+    double a, b;
+    if (is >> a >> b) rows.emplace_back(a, b);
+  }
+  return rows;
+}
+
+// Linear interpolation in a table sorted by the first column.
+inline double interp(const std::vector<std::pair<double, double>>& t, double x) {
+  for (size_t i = 1; i < t.size(); ++i)
+    if (x <= t[i].first) {
+      const double u = (x - t[i - 1].first) / (t[i].first - t[i - 1].first);
+      return t[i - 1].second + u * (t[i].second - t[i - 1].second);
+    }
+  return t.back().second;
+}
+
+// "quick" under sanitizers: fewer steps where a test says so.
+inline bool quick() {
+  const char* s = std::getenv("SEKIRYU_TEST_SCALE");
+  return s && std::string(s) == "quick";
+}
+
+}  // namespace sekiryu::test

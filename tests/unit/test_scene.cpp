@@ -1,0 +1,320 @@
+#include <gtest/gtest.h>
+
+#include <initializer_list>
+#include <string>
+
+#include "sekiryu/sim/scene.h"
+
+namespace sekiryu {
+namespace {
+
+// Lines 1-4: the smallest valid scene; error tests append from line 5 on.
+const std::string kMinimal =
+    "dp: 0.01\n"
+    "time: {end: 1}\n"
+    "fluid:\n"
+    "  - {min: [0, 0, 0], max: [1, 1, 1]}\n";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_scene(yaml, "mem.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError for:\n" << yaml;
+  return {};
+}
+
+// Every error must let the user find the spot: file:line, key and what they wrote.
+void expect_error(const std::string& yaml, std::initializer_list<std::string> parts) {
+  const std::string msg = error_of(yaml);
+  for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+}
+
+TEST(Scene, FullSceneParses) {
+  const SceneConfig s = parse_scene(R"(name: dambreak-3d
+dimension: 3
+dp: 0.0085
+gravity: [0, 0.5, -9.81]
+time:
+  end: 1.5
+kernel:
+  type: cubic
+  h_over_dp: 1.3
+eos:
+  rho0: 1025
+  gamma: 7.5
+  c0: 40
+  zeta: 10
+  h_ref: 0.3
+viscosity:
+  model: laminar_sps
+  alpha: 0.02
+  nu: 1e-6
+  cs: 0.1
+  ci: 0.005
+  boundary: false
+density_diffusion:
+  model: molteni
+  delta: 0.2
+integrator:
+  scheme: verlet
+  verlet_ns: 50
+  cfl: 0.25
+  viscous_dt_coef: 0.1
+  dt_fixed: 1.0e-5
+  dt_min: 1e-10
+domain:
+  min: [-0.1, -0.1, -0.1]
+  max: [1.7, 0.77, 1]
+  periodic: [x, y]
+output:
+  every: 0.05
+  vtk: false
+fluid:
+  - min: [0, 0, 0]
+    max: [0.4, 0.67, 0.3]
+    velocity: [1, 0, 0]
+    hydrostatic: false
+boundaries:
+  - min: [0, 0, 0]
+    max: [1.6, 0.67, 0.4]
+    fill: surface
+    faces: [xmin, xmax, ymin, ymax, zmin]
+    layers: 2
+  - min: [0.5, 0, 0]
+    max: [0.52, 0.67, 0.4]
+    fill: solid
+    motion: gate
+motions:
+  - name: gate
+    velocity: [0, 0, 1.5]
+    start: 0.1
+    end: 2
+)",
+                                    "full.yaml");
+  EXPECT_EQ(s.file, "full.yaml");
+  EXPECT_EQ(s.name, "dambreak-3d");
+  EXPECT_EQ(s.dimension, 3);
+  EXPECT_DOUBLE_EQ(s.dp, 0.0085);
+  EXPECT_DOUBLE_EQ(s.gravity.y, 0.5);
+  EXPECT_DOUBLE_EQ(s.gravity.z, -9.81);
+  EXPECT_DOUBLE_EQ(s.t_end, 1.5);
+  EXPECT_EQ(s.kernel.kind, KernelKind::cubic);
+  EXPECT_DOUBLE_EQ(s.kernel.h_over_dp, 1.3);
+  EXPECT_DOUBLE_EQ(s.eos.rho0, 1025);
+  EXPECT_DOUBLE_EQ(s.eos.gamma, 7.5);
+  EXPECT_DOUBLE_EQ(s.eos.c0, 40);
+  EXPECT_DOUBLE_EQ(s.eos.zeta, 10);
+  EXPECT_DOUBLE_EQ(s.eos.h_ref, 0.3);
+  EXPECT_EQ(s.viscosity.kind, ViscosityKind::laminar_sps);
+  EXPECT_DOUBLE_EQ(s.viscosity.alpha, 0.02);
+  EXPECT_DOUBLE_EQ(s.viscosity.nu, 1e-6);
+  EXPECT_DOUBLE_EQ(s.viscosity.cs, 0.1);
+  EXPECT_DOUBLE_EQ(s.viscosity.ci, 0.005);
+  EXPECT_FALSE(s.viscosity.boundary);
+  EXPECT_EQ(s.density_diffusion.kind, DensityDiffusionKind::molteni);
+  EXPECT_DOUBLE_EQ(s.density_diffusion.delta, 0.2);
+  EXPECT_EQ(s.integrator.kind, IntegratorKind::verlet);
+  EXPECT_EQ(s.integrator.verlet_ns, 50);
+  EXPECT_DOUBLE_EQ(s.integrator.cfl, 0.25);
+  EXPECT_DOUBLE_EQ(s.integrator.viscous_dt_coef, 0.1);
+  EXPECT_DOUBLE_EQ(s.integrator.dt_fixed, 1e-5);
+  EXPECT_DOUBLE_EQ(s.integrator.dt_min, 1e-10);
+  ASSERT_TRUE(s.domain.min && s.domain.max);
+  EXPECT_DOUBLE_EQ(s.domain.min->x, -0.1);
+  EXPECT_DOUBLE_EQ(s.domain.max->y, 0.77);
+  EXPECT_TRUE(s.domain.periodic[0] && s.domain.periodic[1] && !s.domain.periodic[2]);
+  EXPECT_DOUBLE_EQ(s.output.every, 0.05);
+  EXPECT_FALSE(s.output.vtk);
+
+  ASSERT_EQ(s.fluid.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.fluid[0].max.y, 0.67);
+  EXPECT_DOUBLE_EQ(s.fluid[0].velocity.x, 1);
+  EXPECT_FALSE(s.fluid[0].hydrostatic);
+  EXPECT_EQ(s.fluid[0].line, "full.yaml:41");
+
+  ASSERT_EQ(s.boundaries.size(), 2u);
+  const BoundaryBox& tank = s.boundaries[0];
+  EXPECT_EQ(tank.fill, BoxFill::surface);
+  EXPECT_TRUE(tank.faces.xmin && tank.faces.xmax && tank.faces.ymin && tank.faces.ymax && tank.faces.zmin);
+  EXPECT_FALSE(tank.faces.zmax);
+  EXPECT_EQ(tank.layers, 2);
+  EXPECT_TRUE(tank.motion.empty());
+  EXPECT_EQ(tank.line, "full.yaml:46");
+  const BoundaryBox& gate = s.boundaries[1];
+  EXPECT_EQ(gate.fill, BoxFill::solid);
+  EXPECT_TRUE(gate.faces.zmax);  // default: all six
+  EXPECT_EQ(gate.layers, 1);
+  EXPECT_EQ(gate.motion, "gate");
+  EXPECT_EQ(gate.line, "full.yaml:51");
+
+  ASSERT_EQ(s.motions.size(), 1u);
+  EXPECT_EQ(s.motions[0].name, "gate");
+  EXPECT_DOUBLE_EQ(s.motions[0].velocity.z, 1.5);
+  EXPECT_DOUBLE_EQ(s.motions[0].t_start, 0.1);
+  EXPECT_DOUBLE_EQ(s.motions[0].t_end, 2);
+}
+
+TEST(Scene, DefaultsApplyWhenSectionsOmitted) {
+  const SceneConfig s = parse_scene(kMinimal, "min.yaml");
+  const SceneConfig d;
+  EXPECT_EQ(s.name, d.name);
+  EXPECT_EQ(s.dimension, 3);
+  EXPECT_DOUBLE_EQ(s.dp, 0.01);
+  EXPECT_DOUBLE_EQ(s.t_end, 1);
+  EXPECT_DOUBLE_EQ(s.gravity.z, -9.81);
+  EXPECT_EQ(s.kernel.kind, d.kernel.kind);
+  EXPECT_EQ(s.kernel.h_over_dp, d.kernel.h_over_dp);
+  EXPECT_EQ(s.eos.rho0, d.eos.rho0);
+  EXPECT_EQ(s.eos.gamma, d.eos.gamma);
+  EXPECT_EQ(s.eos.c0, d.eos.c0);
+  EXPECT_EQ(s.eos.zeta, d.eos.zeta);
+  EXPECT_EQ(s.eos.h_ref, d.eos.h_ref);
+  EXPECT_EQ(s.viscosity.kind, d.viscosity.kind);
+  EXPECT_EQ(s.viscosity.alpha, d.viscosity.alpha);
+  EXPECT_EQ(s.viscosity.nu, d.viscosity.nu);
+  EXPECT_EQ(s.viscosity.boundary, d.viscosity.boundary);
+  EXPECT_EQ(s.density_diffusion.kind, d.density_diffusion.kind);
+  EXPECT_EQ(s.density_diffusion.delta, d.density_diffusion.delta);
+  EXPECT_EQ(s.integrator.kind, d.integrator.kind);
+  EXPECT_EQ(s.integrator.verlet_ns, d.integrator.verlet_ns);
+  EXPECT_EQ(s.integrator.cfl, d.integrator.cfl);
+  EXPECT_EQ(s.integrator.viscous_dt_coef, d.integrator.viscous_dt_coef);
+  EXPECT_EQ(s.integrator.dt_fixed, d.integrator.dt_fixed);
+  EXPECT_EQ(s.integrator.dt_min, d.integrator.dt_min);
+  EXPECT_FALSE(s.domain.min || s.domain.max);
+  EXPECT_FALSE(s.domain.periodic[0] || s.domain.periodic[1] || s.domain.periodic[2]);
+  EXPECT_EQ(s.output.every, d.output.every);
+  EXPECT_EQ(s.output.vtk, d.output.vtk);
+  ASSERT_EQ(s.fluid.size(), 1u);
+  EXPECT_EQ(s.fluid[0].velocity.x, 0);
+  EXPECT_TRUE(s.fluid[0].hydrostatic);
+  EXPECT_EQ(s.fluid[0].line, "min.yaml:4");
+  EXPECT_TRUE(s.boundaries.empty());
+  EXPECT_TRUE(s.motions.empty());
+
+  // An empty section is the same as an omitted one.
+  EXPECT_EQ(parse_scene(kMinimal + "kernel:\n", "m").kernel.kind, d.kernel.kind);
+}
+
+TEST(Scene, TwoDimensionalUsesXZPlane) {
+  const SceneConfig s = parse_scene(
+      "dimension: 2\ndp: 0.01\ntime: {end: 1}\ngravity: [0, -9.81]\n"
+      "fluid:\n  - {min: [0, 0], max: [1, 0.5], velocity: [2, 0, 0]}\n"
+      "boundaries:\n  - {min: [0, 5, 0], max: [2, 5, 1]}\n",  // y ignored, even min.y == max.y
+      "m");
+  EXPECT_DOUBLE_EQ(s.gravity.x, 0);
+  EXPECT_DOUBLE_EQ(s.gravity.z, -9.81);
+  EXPECT_DOUBLE_EQ(s.fluid[0].max.z, 0.5);
+  EXPECT_DOUBLE_EQ(s.fluid[0].velocity.x, 2);
+  EXPECT_DOUBLE_EQ(s.boundaries[0].min.y, 0);
+  expect_error("dimension: 2\n" + kMinimal + "gravity: [0, -9.81, 0]\n",
+               {"mem.yaml:6:", "gravity", "y must be 0", "'[0, -9.81, 0]'"});
+  expect_error("dimension: 2\n" + kMinimal + "domain:\n  periodic: [x, y]\n",
+               {"mem.yaml:7:", "domain.periodic", "y cannot be periodic"});
+}
+
+TEST(SceneErrors, MissingFile) {
+  try {
+    load_scene("/nonexistent/dir/scene.yaml");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/scene.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneErrors, YamlSyntax) {
+  expect_error(kMinimal + "output:\n  every: : 1\n", {"mem.yaml:6:", "YAML syntax error", "every: : 1"});
+  expect_error(kMinimal + "gravity: [0, 0, -9.81\n", {"mem.yaml:", "YAML syntax error", "sequence"});
+}
+
+TEST(SceneErrors, UnknownKeyListsValidKeys) {
+  expect_error(kMinimal + "integrator:\n  cfll: 0.2\n",
+               {"mem.yaml:6:", "integrator.cfll", "unknown key 'cfll'", "scheme, verlet_ns, cfl,"});
+  expect_error(kMinimal + "dt: 1\n", {"mem.yaml:5:", "unknown key 'dt'", "dp, gravity, time"});
+  expect_error(kMinimal + "boundaries:\n  - {min: [0, 0, 0], max: [1, 1, 1], layer: 2}\n",
+               {"mem.yaml:6:", "boundaries[0].layer", "layers, motion"});
+  expect_error(kMinimal + "dp: 0.02\n", {"mem.yaml:5:", "dp", "duplicate key 'dp'"});
+}
+
+TEST(SceneErrors, WrongType) {
+  expect_error(kMinimal + "integrator:\n  cfl: abc\n",
+               {"mem.yaml:6:", "integrator.cfl", "expected a number, got 'abc'"});
+  expect_error(kMinimal + "gravity: [0, -9.81]\n",
+               {"mem.yaml:5:", "gravity", "expected a list of 3 numbers", "'[0, -9.81]'"});
+  expect_error(kMinimal + "gravity: [0, x, 1]\n", {"mem.yaml:5:", "gravity", "'[0, x, 1]'"});
+  expect_error(kMinimal + "output:\n  vtk: yes\n",
+               {"mem.yaml:6:", "output.vtk", "expected true or false, got 'yes'"});
+  expect_error(kMinimal + "integrator:\n  verlet_ns: 2.5\n",
+               {"mem.yaml:6:", "integrator.verlet_ns", "expected an integer, got '2.5'"});
+  expect_error(kMinimal + "kernel: wendland\n", {"mem.yaml:5:", "kernel", "expected a mapping", "'wendland'"});
+  expect_error("dp: 0.01\ntime:\n  end:\n", {"mem.yaml:3:", "time.end", "expected a number, got nothing"});
+}
+
+TEST(SceneErrors, OutOfRangeStatesAllowedRange) {
+  expect_error(kMinimal + "integrator:\n  cfl: 1.5\n",
+               {"mem.yaml:6:", "integrator.cfl", "1.5 is out of range", "(0, 1]"});
+  expect_error(kMinimal + "boundaries:\n"
+                   "  - {min: [0, 0, 0], max: [1, 1, 1]}\n"
+                   "  - {min: [0, 0, 0], max: [1, 1, 1]}\n"
+                   "  - {min: [0, 0, 0], max: [1, 1, 1], layers: 11}\n",
+               {"mem.yaml:8:", "boundaries[2].layers", "11 is out of range", "[1, 10]"});
+  expect_error("dp: -1\ntime: {end: 1}\n", {"mem.yaml:1:", "dp", "-1", "> 0"});
+  expect_error(kMinimal + "kernel: {h_over_dp: 0.3}\n",
+               {"mem.yaml:5:", "kernel.h_over_dp", "0.3", "0 (default) or [0.5, 4]"});
+  expect_error(kMinimal + "eos: {gamma: 0.5}\n", {"mem.yaml:5:", "eos.gamma", "0.5", ">= 1"});
+  expect_error(kMinimal + "viscosity:\n  model: laminar\n  nu: 0\n",
+               {"mem.yaml:7:", "viscosity.nu", "'laminar'", "> 0"});
+  expect_error(kMinimal + "motions:\n  - {name: m, start: 2, end: 1}\n",
+               {"mem.yaml:6:", "motions[0].end", "must be greater than start = 2"});
+}
+
+TEST(SceneErrors, UnknownEnumListsValidNames) {
+  expect_error(kMinimal + "kernel:\n  type: gauss\n",
+               {"mem.yaml:6:", "kernel.type", "'gauss'", "wendland, cubic"});
+  expect_error(kMinimal + "boundaries:\n  - {min: [0, 0, 0], max: [1, 1, 1], faces: [xmin, top]}\n",
+               {"mem.yaml:6:", "boundaries[0].faces", "'top'", "xmin, xmax, ymin, ymax, zmin, zmax"});
+}
+
+TEST(SceneErrors, MissingRequiredKey) {
+  expect_error("time: {end: 1}\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"mem.yaml:1:", "dp", "required key is missing"});
+  expect_error("dp: 0.01\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"mem.yaml:1:", "time.end", "required key is missing"});
+  expect_error("dp: 0.01\ntime: {end: 1}\n", {"mem.yaml:1:", "fluid", "required key is missing"});
+  expect_error("dp: 0.01\ntime: {end: 1}\nfluid: []\n", {"mem.yaml:3:", "fluid", "at least one", "'[]'"});
+  expect_error("dp: 0.01\ntime: {end: 1}\nfluid:\n  - {min: [0, 0, 0]}\n",
+               {"mem.yaml:4:", "fluid[0].max", "required key is missing"});
+  expect_error("", {"mem.yaml:1:", "dp", "required key is missing"});
+  expect_error("dp: 0.01\ntime: {end: 1}\nfluid:\n  - {velocity: [0, 0, 0]}\n",
+               {"mem.yaml:4:", "fluid[0].min", "required key is missing"});
+  expect_error("dp: 0.01\ntime: {end: 1}\nfluid:\n  -\n", {"mem.yaml:3:", "fluid[0] is empty"});
+}
+
+TEST(SceneErrors, BoxMinNotBelowMax) {
+  expect_error("dp: 0.01\ntime: {end: 1}\nfluid:\n  - min: [0.4, 0, 0]\n    max: [0.1, 1, 1]\n",
+               {"mem.yaml:5:", "fluid[0].max", "'[0.1, 1, 1]'", "x = 0.1 must be greater than min x = 0.4 (got"});
+  expect_error(kMinimal + "domain:\n  min: [0, 0, 1]\n  max: [1, 1, 1]\n",
+               {"mem.yaml:7:", "domain.max", "z = 1 must be greater than min z = 1"});
+  expect_error(kMinimal + "domain:\n  min: [0, 0, 0]\n", {"mem.yaml:6:", "domain.min", "given together"});
+}
+
+TEST(SceneErrors, BoundaryMotionNotDefined) {
+  expect_error(kMinimal + "motions:\n  - {name: gate}\n"
+                          "boundaries:\n  - {min: [0, 0, 0], max: [1, 1, 1], motion: gat}\n",
+               {"mem.yaml:8:", "boundaries[0].motion", "'gat'", "defined: gate"});
+}
+
+TEST(SceneErrors, DuplicateMotionName) {
+  expect_error(kMinimal + "motions:\n  - name: gate\n  - name: gate\n",
+               {"mem.yaml:7:", "motions[1].name", "duplicate motion name 'gate'", "motions[0]"});
+}
+
+TEST(SceneErrors, DimensionNotTwoOrThree) {
+  expect_error(kMinimal + "dimension: 4\n", {"mem.yaml:5:", "dimension", "4 is out of range", "[2, 3]"});
+  expect_error(kMinimal + "dimension: 2.5\n", {"mem.yaml:5:", "dimension", "expected an integer, got '2.5'"});
+}
+
+}  // namespace
+}  // namespace sekiryu

@@ -1,0 +1,78 @@
+// Still water in a 2-D tank (reference: p = rho0 g d, thesis 2.33 hydrostatics; reference
+// README "Hydrostatics"). After >= 20,000 steps the pressure at depths d = H/4, H/2, 3H/4
+// (tank centre) is within 2% of rho0 g d, kinetic energy has decayed from its start-up peak,
+// and nothing blew up. Both integrators.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "support/sim_helpers.h"
+
+namespace sekiryu {
+namespace {
+
+SceneConfig tank(IntegratorKind integ) {
+  SceneConfig s;
+  s.file = "<hydrostatic tank>";
+  s.name = "hydrostatic";
+  s.dimension = 2;
+  s.dp = 0.015;
+  s.t_end = 1e9;
+  s.integrator.kind = integ;
+  s.eos.zeta = 20;
+  s.viscosity.alpha = 0.02;
+  FluidBox f;
+  f.min = {0, 0, 0};
+  f.max = {0.6, 0, 0.3};
+  s.fluid.push_back(f);
+  BoundaryBox b;
+  b.min = {0, 0, 0};
+  b.max = {0.6, 0, 0.45};
+  b.faces.zmax = false;
+  b.layers = 3;
+  s.boundaries.push_back(b);
+  return s;
+}
+
+void check(IntegratorKind integ) {
+  const SceneConfig s = tank(integ);
+  const ParticleSet p0 = build_particles(s);
+  auto e = make_engine(s, p0, Device::cpu);
+  const long steps = 20000;
+  double ke_peak = 0, ke_late = 0;
+  for (long n = 1; n <= steps; ++n) {
+    e->step();
+    if (n % 250 == 0) {
+      const double ke = test::kinetic_energy(test::snapshot(*e), e->derived().mass);
+      ke_peak = std::max(ke_peak, ke);
+      if (n > steps * 3 / 4) ke_late = std::max(ke_late, ke);
+    }
+  }
+  const ParticleSet p = test::snapshot(*e);
+  // Free surface: half a spacing above the mean height of the top particles near the centre.
+  double top = -1e9;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == 0 && std::abs(p.pos[i].x - 0.3) < 0.1) top = std::max(top, p.pos[i].z);
+  top += 0.5 * s.dp;
+  const double g = 9.81, rho0 = s.eos.rho0, H = 0.3;
+  for (double frac : {0.25, 0.5, 0.75}) {
+    const double d = frac * H;
+    const double pr = test::probe_pressure(p, *e, s, {0.3, 0.0, top - d});
+    const double exact = rho0 * g * d;
+    std::printf("  t %.3f s, d = %.3f m: p = %.1f Pa, rho g d = %.1f Pa, error %.2f%%\n", e->time(), d, pr,
+                exact, 100 * (pr - exact) / exact);
+    EXPECT_NEAR(pr, exact, 0.02 * exact) << "depth " << d;
+  }
+  std::printf("  kinetic energy: start-up peak %.3e J/m, last quarter max %.3e J/m\n", ke_peak, ke_late);
+  EXPECT_LT(ke_late, 0.5 * ke_peak);
+  // Settled: particle speeds far below the wave speed sqrt(gH).
+  double vmax = 0;
+  for (size_t i = 0; i < p.size(); ++i) vmax = std::max(vmax, std::sqrt(norm2(to_double(p.vel[i]))));
+  EXPECT_LT(vmax, 0.02 * std::sqrt(g * H));
+}
+
+TEST(Hydrostatic, SymplecticTankPressureWithin2Percent) { check(IntegratorKind::symplectic); }
+TEST(Hydrostatic, VerletTankPressureWithin2Percent) { check(IntegratorKind::verlet); }
+
+}  // namespace
+}  // namespace sekiryu
