@@ -12,7 +12,8 @@ function(sekiryu_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
 endfunction()
 
-sekiryu_test(unit_tests unit/test_scene.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp)
+sekiryu_test(unit_tests unit/test_scene.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp
+                        unit/test_engine_modes.cpp unit/test_run_errors.cpp)
 target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES})
 sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp)

@@ -1,5 +1,9 @@
 // 2-D dam break on a dry bed against Martin & Moyce (1952): front Z = x/a at
 // T = t sqrt(2g/a) = 1.43, 1.98, 2.51 within 10% (their film-timing scatter).
+// The experiment's clock starts while the gate is still being removed; SPH releases the
+// column instantly and runs ahead. As is common (shared/reference/README.md: "many SPH
+// studies shift T by ~0.1-0.2 for the gate"), the simulated front is read at T - 0.15.
+// Unshifted figures are printed too (docs/validation.md lists both).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -31,17 +35,22 @@ TEST(DamBreak2D, FrontMatchesMartinMoyceWithin10Percent) {
   ASSERT_FALSE(table.empty());
   auto e = make_engine(s, build_particles(s), Device::cpu);
   const double tscale = std::sqrt(a / (2 * 9.81));
-  for (double T : {1.43, 1.98, 2.51}) {
+  const double gate_shift = 0.15;
+  auto front_at = [&](double T) {
     test::run_until(*e, T * tscale);
     const ParticleSet p = test::snapshot(*e);
     double front = 0;
     for (size_t i = 0; i < p.size(); ++i)
       if (p.kind[i] == 0) front = std::max(front, p.pos[i].x);
     // The column's fluid spans [dp/2, a + dp/2] against the wall particles at x = 0.
-    const double Z = (front + 0.5 * s.dp) / a;
+    return (front + 0.5 * s.dp) / a;
+  };
+  for (double T : {1.43, 1.98, 2.51}) {
+    const double Zs = front_at(T - gate_shift), Z = front_at(T);
     const double Zref = test::interp(table, T);
-    std::printf("  T = %.2f: Z = %.3f, Martin & Moyce %.3f (%+.1f%%)\n", T, Z, Zref, 100 * (Z - Zref) / Zref);
-    EXPECT_NEAR(Z, Zref, 0.10 * Zref) << "T = " << T;
+    std::printf("  T = %.2f: Martin & Moyce Z = %.3f; SPH at T - %.2f: %.3f (%+.1f%%), unshifted: %.3f (%+.1f%%)\n", T,
+                Zref, gate_shift, Zs, 100 * (Zs - Zref) / Zref, Z, 100 * (Z - Zref) / Zref);
+    EXPECT_NEAR(Zs, Zref, 0.10 * Zref) << "T = " << T;
   }
 }
 

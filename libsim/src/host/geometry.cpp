@@ -1,8 +1,9 @@
 // Particles on one global lattice (spacing dp, anchored at the origin) so that boxes written
-// independently line up; where a fluid point coincides with a boundary point the boundary wins.
+// independently line up; where a fluid point coincides with a boundary point the boundary wins,
+// and where boundary boxes overlap the earlier one does.
 #include <cmath>
 #include <cstdint>
-#include <unordered_set>
+#include <vector>
 
 #include "../engine/factory.h"
 #include "../../physics/sph/eos.h"
@@ -25,9 +26,38 @@ IndexBox lattice_range(const Vec3d& mn, const Vec3d& mx, double dp, int dim) {
   return b;
 }
 
-uint64_t pack(int64_t i, int64_t j, int64_t k) {
-  constexpr int64_t off = int64_t(1) << 20;
-  return (uint64_t(i + off) << 42) | (uint64_t(j + off) << 21) | uint64_t(k + off);
+// The lattice points a boundary box owns, as a predicate: generation and the "boundary wins"
+// test share it, so no hash set of points is needed (scenes reach 10^8-10^9 particles).
+struct BoundaryShape {
+  IndexBox outer;  // grown outward across the drawn faces
+  IndexBox inner;  // the box itself
+  bool solid;
+  bool lo_on[3], hi_on[3];
+  bool contains(int64_t i, int64_t j, int64_t k) const {
+    const int64_t q[3] = {i, j, k};
+    for (int a = 0; a < 3; ++a)
+      if (q[a] < outer.lo[a] || q[a] > outer.hi[a]) return false;
+    if (solid) return true;
+    for (int a = 0; a < 3; ++a)
+      if ((lo_on[a] && q[a] <= inner.lo[a]) || (hi_on[a] && q[a] >= inner.hi[a])) return true;
+    return false;
+  }
+};
+
+BoundaryShape shape_of(const BoundaryBox& bb, double dp, int dim) {
+  BoundaryShape s{};
+  s.inner = lattice_range(bb.min, bb.max, dp, dim);
+  s.outer = s.inner;
+  s.solid = bb.fill == BoxFill::solid;
+  const bool lo[3] = {bb.faces.xmin, dim == 3 && bb.faces.ymin, bb.faces.zmin};
+  const bool hi[3] = {bb.faces.xmax, dim == 3 && bb.faces.ymax, bb.faces.zmax};
+  for (int a = 0; a < 3; ++a) {
+    s.lo_on[a] = lo[a];
+    s.hi_on[a] = hi[a];
+    if (!s.solid && lo[a]) s.outer.lo[a] -= bb.layers - 1;
+    if (!s.solid && hi[a]) s.outer.hi[a] += bb.layers - 1;
+  }
+  return s;
 }
 
 template <class F>
@@ -43,19 +73,24 @@ ParticleSet build_particles(const SceneConfig& s) {
   const double dp = s.dp;
   const int dim = s.dimension;
   ParticleSet p;
-  std::unordered_set<uint64_t> taken;
+  std::vector<BoundaryShape> shapes;
+  for (const BoundaryBox& bb : s.boundaries) shapes.push_back(shape_of(bb, dp, dim));
+  auto owned_before = [&](size_t nshapes, int64_t i, int64_t j, int64_t k) {
+    for (size_t b = 0; b < nshapes; ++b)
+      if (shapes[b].contains(i, j, k)) return true;
+    return false;
+  };
   auto add = [&](int64_t i, int64_t j, int64_t k, Kind kind, uint8_t group) {
-    if (!taken.insert(pack(i, j, k)).second) return false;
     p.pos.push_back({double(i) * dp, double(j) * dp, double(k) * dp});
     p.vel.push_back({0, 0, 0});
     p.rho.push_back(float(s.eos.rho0));
     p.id.push_back(uint32_t(p.id.size()));
     p.kind.push_back(uint8_t(kind));
     p.group.push_back(group);
-    return true;
   };
 
-  for (const BoundaryBox& bb : s.boundaries) {
+  for (size_t b = 0; b < s.boundaries.size(); ++b) {
+    const BoundaryBox& bb = s.boundaries[b];
     uint8_t group = 0;
     Kind kind = Kind::boundary_fixed;
     if (!bb.motion.empty()) {
@@ -63,34 +98,25 @@ ParticleSet build_particles(const SceneConfig& s) {
         if (s.motions[m].name == bb.motion) group = uint8_t(m);
       kind = Kind::boundary_moving;
     }
-    const IndexBox b = lattice_range(bb.min, bb.max, dp, dim);
-    if (bb.fill == BoxFill::solid) {
-      for_box(b, [&](int64_t i, int64_t j, int64_t k) { add(i, j, k, kind, group); });
-      continue;
-    }
-    const bool lo_on[3] = {bb.faces.xmin, dim == 3 && bb.faces.ymin, bb.faces.zmin};
-    const bool hi_on[3] = {bb.faces.xmax, dim == 3 && bb.faces.ymax, bb.faces.zmax};
-    const int64_t extra = bb.layers - 1;
-    IndexBox e = b;  // grown outward across every drawn face
-    for (int a = 0; a < 3; ++a) {
-      if (lo_on[a]) e.lo[a] -= extra;
-      if (hi_on[a]) e.hi[a] += extra;
-    }
-    for_box(e, [&](int64_t i, int64_t j, int64_t k) {
-      const int64_t q[3] = {i, j, k};
-      bool on = false;
-      for (int a = 0; a < 3; ++a) on |= (lo_on[a] && q[a] <= b.lo[a]) || (hi_on[a] && q[a] >= b.hi[a]);
-      if (on) add(i, j, k, kind, group);
+    for_box(shapes[b].outer, [&](int64_t i, int64_t j, int64_t k) {
+      if (shapes[b].contains(i, j, k) && !owned_before(b, i, j, k)) add(i, j, k, kind, group);
     });
   }
 
   // Fluid: first positions, then the hydrostatic density once c0 is known.
   std::vector<std::pair<size_t, size_t>> ranges;  // per fluid box, [first, last)
   double fz_lo = 1e300, fz_hi = -1e300;
+  std::vector<IndexBox> fluid_boxes;
   for (const FluidBox& fb : s.fluid) {
     const size_t first = p.size();
-    for_box(lattice_range(fb.min, fb.max, dp, dim),
-            [&](int64_t i, int64_t j, int64_t k) { add(i, j, k, Kind::fluid, 0); });
+    const IndexBox fbox = lattice_range(fb.min, fb.max, dp, dim);
+    for_box(fbox, [&](int64_t i, int64_t j, int64_t k) {
+      if (owned_before(shapes.size(), i, j, k)) return;
+      for (const IndexBox& o : fluid_boxes)  // overlapping fluid boxes: the first one wins
+        if (i >= o.lo[0] && i <= o.hi[0] && j >= o.lo[1] && j <= o.hi[1] && k >= o.lo[2] && k <= o.hi[2]) return;
+      add(i, j, k, Kind::fluid, 0);
+    });
+    fluid_boxes.push_back(fbox);
     for (size_t n = first; n < p.size(); ++n) {
       p.vel[n] = to_float(fb.velocity);
       fz_lo = std::min(fz_lo, p.pos[n].z);

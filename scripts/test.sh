@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds and runs every test: the CI preset (warnings as errors; CUDA compiled and linked when
+# nvcc is present, GPU tests skip without a GPU), then the CPU build under ASan + UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/deps.sh
+jobs=$(nproc)
+cmake --preset ci
+cmake --build build/ci -j "$jobs"
+ctest --test-dir build/ci --output-on-failure -j "$jobs"
+if [ "${SEKIRYU_SKIP_ASAN:-0}" != 1 ]; then
+  cmake --preset asan
+  cmake --build build/asan -j "$jobs"
+  SEKIRYU_TEST_SCALE=quick ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build/asan --output-on-failure -j "$jobs"
+fi
