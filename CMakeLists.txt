@@ -10,6 +10,9 @@ set(SEKIRYU_CUDA "AUTO" CACHE STRING "ON, OFF or AUTO")
 option(SEKIRYU_WERROR "Treat warnings as errors" OFF)
 option(SEKIRYU_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SEKIRYU_TESTS "Build the tests" ON)
+# CPU instruction set for the particle loops: "native" for the machine that builds, or e.g.
+# "x86-64-v3" (AVX2 + FMA) for binaries that travel; empty for the compiler default.
+set(SEKIRYU_CPU_ARCH "native" CACHE STRING "value for -march (empty: compiler default)")
 
 if(SEKIRYU_CUDA STREQUAL "AUTO")
   include(CheckLanguage)
@@ -48,6 +51,10 @@ target_compile_options(sekiryu_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas>
   $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${SEKIRYU_WERROR}>>:-Werror>
   $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<BOOL:${SEKIRYU_WERROR}>>:-Werror=all-warnings>)
+if(SEKIRYU_CPU_ARCH)
+  target_compile_options(sekiryu_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-march=${SEKIRYU_CPU_ARCH}>
+                                                    $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-march=${SEKIRYU_CPU_ARCH}>)
+endif()
 if(SEKIRYU_SANITIZE)
   target_compile_options(sekiryu_warnings INTERFACE
     $<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all>)

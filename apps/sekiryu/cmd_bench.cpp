@@ -27,6 +27,8 @@ struct BenchArgs {
   std::string settings = "both", device = "auto", json;
   long steps = 100, warmup = 10;
   double t_solution = 1.5;
+  bool no_output = false;
+  int cells_per_support = 0;
 };
 
 std::string cpu_model() {
@@ -39,7 +41,8 @@ std::string cpu_model() {
 
 nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   using clk = std::chrono::steady_clock;
-  const SceneConfig scene = dambreak3d_scene(dp, ds);
+  SceneConfig scene = dambreak3d_scene(dp, ds);
+  if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
   const auto tb = clk::now();
   const ParticleSet p = build_particles(scene);
   const double build_s = std::chrono::duration<double>(clk::now() - tb).count();
@@ -48,8 +51,7 @@ nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   const double t0_sim = e->time();
   const auto t0 = clk::now();
   for (long i = 0; i < a.steps; ++i) e->step();
-  ParticleSet sync;  // the last step's results reach the host: the loop is complete
-  e->download(sync);
+  e->synchronize();
   const double loop = std::chrono::duration<double>(clk::now() - t0).count();
   const double sim = e->time() - t0_sim;
   // Phase split from a second, synchronised pass (phase timers need a sync per phase).
@@ -58,14 +60,17 @@ nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   const long prof_steps = std::max(10L, a.steps / 2);
   for (long i = 0; i < prof_steps; ++i) e->step();
   const PhaseTimes ph = e->phase_times();
-  // Output phase: one snapshot to a scratch file.
-  const auto to = clk::now();
-  ParticleSet out;
-  e->download(out);
-  const std::string tmp = (std::filesystem::temp_directory_path() / "sekiryu_bench_snap.h5").string();
-  write_snapshot(tmp, out, e->meta());
-  const double out_s = std::chrono::duration<double>(clk::now() - to).count();
-  std::filesystem::remove(tmp);
+  // Output phase: one snapshot to a scratch file (skipped for huge sizes: minutes of disk).
+  double out_s = -1;
+  if (!a.no_output && e->size() <= 50'000'000) {
+    const auto to = clk::now();
+    ParticleSet out;
+    e->download(out);
+    const std::string tmp = (std::filesystem::temp_directory_path() / "sekiryu_bench_snap.h5").string();
+    write_snapshot(tmp, out, e->meta());
+    out_s = std::chrono::duration<double>(clk::now() - to).count();
+    std::filesystem::remove(tmp);
+  }
 
   const double n = double(e->size());
   const double per_step = loop / double(a.steps);
@@ -87,6 +92,7 @@ nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   j["time_to_solution_s"] = per_step * a.t_solution / mean_dt;
   j["t_solution_s"] = a.t_solution;
   j["build_particles_s"] = build_s;
+  j["cells_per_support"] = scene.neighbours.cells_per_support;
   const double tot = ph.total();
   j["phase_s_per_step"] = {{"sort", ph.sort / prof_steps},
                            {"neighbours", ph.neighbours / prof_steps},
@@ -155,6 +161,9 @@ std::function<int()> add_bench(CLI::App& app) {
   c->add_option("--warmup", a->warmup, "Untimed steps first")->check(CLI::NonNegativeNumber);
   c->add_option("--t-solution", a->t_solution, "Simulated time for time-to-solution (s)");
   c->add_option("--json", a->json, "Write the machine-readable results here");
+  c->add_flag("--no-output", a->no_output, "Skip timing a snapshot write");
+  c->add_option("--cells-per-support", a->cells_per_support, "Override neighbours.cells_per_support")
+      ->check(CLI::Range(1, 3));
   return [a] { return bench_main(*a); };
 }
 

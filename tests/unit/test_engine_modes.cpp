@@ -4,6 +4,7 @@
 // per model), and memory shows that a disabled module holds no field.
 #include <gtest/gtest.h>
 
+#include <string>
 #include <tuple>
 
 #include "sekiryu/sim/cases.h"
@@ -48,10 +49,18 @@ INSTANTIATE_TEST_SUITE_P(
                                          ViscosityKind::laminar_sps),
                        ::testing::Values(DensityDiffusionKind::none, DensityDiffusionKind::molteni,
                                          DensityDiffusionKind::fourtakas),
-                       ::testing::Values(IntegratorKind::symplectic, IntegratorKind::verlet)));
+                       ::testing::Values(IntegratorKind::symplectic, IntegratorKind::verlet)),
+    [](const ::testing::TestParamInfo<Mode>& info) {
+      const char* k[] = {"wendland", "cubic"};
+      const char* v[] = {"artificial", "laminar", "laminar_sps"};
+      const char* d[] = {"no_ddt", "molteni", "fourtakas"};
+      const char* i[] = {"symplectic", "verlet"};
+      return std::string(k[int(std::get<0>(info.param))]) + "_" + v[int(std::get<1>(info.param))] + "_" +
+             d[int(std::get<2>(info.param))] + "_" + i[int(std::get<3>(info.param))];
+    });
 
-// Module fields exist only when enabled: SPS adds its 6-float stress, Symplectic its level-n
-// copy (24 + 12 + 4 bytes), Verlet its previous level (12 + 4 bytes).
+// Module fields exist only when enabled: SPS adds its 6-float stress (24 bytes); Symplectic
+// keeps v^n and rho^n, Verlet v^{n-1} and rho^{n-1} (12 + 4 bytes each, never both).
 TEST(EngineMemory, DisabledModulesHoldNoField) {
   SceneConfig s = dambreak3d_scene(0.04, false);
   const ParticleSet p = build_particles(s);
@@ -66,7 +75,10 @@ TEST(EngineMemory, DisabledModulesHoldNoField) {
   const double sps_sym = bytes(ViscosityKind::laminar_sps, IntegratorKind::symplectic);
   const double art_ver = bytes(ViscosityKind::artificial, IntegratorKind::verlet);
   EXPECT_DOUBLE_EQ((sps_sym - art_sym) / n, 24.0);
-  EXPECT_DOUBLE_EQ((art_sym - art_ver) / n, 40.0 - 16.0);
+  EXPECT_DOUBLE_EQ(art_sym, art_ver);
+  SceneConfig t = s;
+  const double base = double(make_engine(t, p, Device::cpu)->device_bytes()) / n;
+  EXPECT_LT(base, 150.0);  // the memory goal, on this small case where the grid weighs most
 }
 
 }  // namespace

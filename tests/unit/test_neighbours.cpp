@@ -25,11 +25,12 @@ struct Cloud {
   }
 };
 
-void check(int dim, bool periodic_x, uint32_t seed) {
-  const double h = 0.05, cell = 2 * h;
+void check(int dim, bool periodic_x, uint32_t seed, int reach) {
+  const double h = 0.05, cell = 2 * h / reach;
   GridView g{};
   g.ox = -0.3; g.oy = dim == 3 ? -0.2 : -h; g.oz = 0.1;
-  g.nx = 7; g.ny = dim == 3 ? 5 : 1; g.nz = 6;
+  g.nx = 7 * reach; g.ny = dim == 3 ? 5 * reach : 1; g.nz = 6 * reach;
+  g.reach = reach;
   g.cx = cell; g.cy = dim == 3 ? cell : 2 * h; g.cz = cell;
   g.lx = g.nx * g.cx; g.ly = g.ny * g.cy; g.lz = g.nz * g.cz;
   g.px = periodic_x;
@@ -56,7 +57,7 @@ void check(int dim, bool periodic_x, uint32_t seed) {
     s.x[i] = c.x[perm[i]]; s.y[i] = c.y[perm[i]]; s.z[i] = c.z[perm[i]]; s.id[i] = c.id[perm[i]];
   }
   std::vector<uint32_t> cbegin(g.ncells() + 1);
-  CpuBackend::for_each(n + 1, CellBeginPass{key.data(), cbegin.data(), n, g.ncells()});
+  CpuBackend::for_each(g.ncells() + 1, CellBeginPass{key.data(), cbegin.data(), n});
   g.cbegin = cbegin.data();
 
   const float r2max = float(4 * h * h);
@@ -91,10 +92,12 @@ void check(int dim, bool periodic_x, uint32_t seed) {
   EXPECT_TRUE(extra.empty()) << extra.size() << " pairs found that are not neighbours";
 }
 
-TEST(Neighbours, MatchBruteForce3D) { check(3, false, 1); }
-TEST(Neighbours, MatchBruteForce2D) { check(2, false, 2); }
-TEST(Neighbours, MatchBruteForcePeriodicX3D) { check(3, true, 3); }
-TEST(Neighbours, MatchBruteForcePeriodicX2D) { check(2, true, 4); }
+class NeighbourReach : public ::testing::TestWithParam<int> {};
+TEST_P(NeighbourReach, MatchBruteForce3D) { check(3, false, 1, GetParam()); }
+TEST_P(NeighbourReach, MatchBruteForce2D) { check(2, false, 2, GetParam()); }
+TEST_P(NeighbourReach, MatchBruteForcePeriodicX3D) { check(3, true, 3, GetParam()); }
+TEST_P(NeighbourReach, MatchBruteForcePeriodicX2D) { check(2, true, 4, GetParam()); }
+INSTANTIATE_TEST_SUITE_P(CellsPerSupport, NeighbourReach, ::testing::Values(1, 2, 3));
 
 }  // namespace
 }  // namespace sekiryu::detail

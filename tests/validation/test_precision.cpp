@@ -20,10 +20,13 @@ void check(IntegratorKind integ) {
   s.eos.c0 = 10;
   s.integrator.kind = integ;
   s.integrator.dt_fixed = 1e-3;
+  // A lone particle needs no fine grid: coarse cells keep the 100 m path cheap to index.
+  s.kernel.h_over_dp = 4;
+  s.neighbours.cells_per_support = 1;
   const Vec3d x0{5000.0, 3000.0, 1000.0};
   const Vec3f v{0.8f, 0.6f, 0.0f};  // |v| dt = 1 mm
-  s.domain.min = Vec3d{x0.x - 5, x0.y - 5, x0.z - 5};
-  s.domain.max = Vec3d{x0.x + 120, x0.y + 100, x0.z + 5};
+  s.domain.min = Vec3d{x0.x - 3, x0.y - 3, x0.z - 3};
+  s.domain.max = Vec3d{x0.x + 83, x0.y + 63, x0.z + 3};
   ParticleSet p;
   p.resize(1);
   p.pos[0] = x0; p.vel[0] = v; p.rho[0] = 1000; p.id[0] = 0;

@@ -71,13 +71,11 @@ class EngineT final : public Engine {
       B::for_each(n_, VerletPass{pv, fout(), vel_m1_.data(), rho_m1_.data(), sp, euler});
       lap(t3, times_.integrate);
     } else {
-      B::for_each(n_, SymplecticPredictPass{pv, fout(), x0_.data(), y0_.data(), z0_.data(),
-                                            vel0_.data(), rho0_.data(), sp});
+      B::for_each(n_, SymplecticPredictPass{pv, fout(), vel0_.data(), rho0_.data(), sp});
       auto t4 = lap(t3, times_.integrate);
       compute_forces();
       auto t5 = lap(t4, times_.forces);
-      B::for_each(n_, SymplecticCorrectPass{pv, fout(), x0_.data(), y0_.data(), z0_.data(),
-                                            vel0_.data(), rho0_.data(), sp});
+      B::for_each(n_, SymplecticCorrectPass{pv, fout(), vel0_.data(), rho0_.data(), sp});
       lap(t5, times_.integrate);
     }
     time_ += dt;
@@ -92,6 +90,7 @@ class EngineT final : public Engine {
   const Derived& derived() const override { return d_; }
   Device device() const override { return dev_; }
   void set_profiling(bool on) override { profile_ = on; }
+  void synchronize() const override { B::sync(); }
   PhaseTimes phase_times() const override { return times_; }
   void reset_phase_times() override { times_ = PhaseTimes{}; }
 
@@ -107,7 +106,7 @@ class EngineT final : public Engine {
     size_t b = x_.bytes() + y_.bytes() + z_.bytes() + vel_.bytes() + rho_.bytes() + id_.bytes() +
                kind_.bytes() + group_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
                key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
-               rho_m1_.bytes() + x0_.bytes() + y0_.bytes() + z0_.bytes() + vel0_.bytes() +
+               rho_m1_.bytes() + vel0_.bytes() +
                rho0_.bytes() + tau_.bytes();
     return b + backend_.scratch_bytes();
   }
@@ -174,7 +173,7 @@ class EngineT final : public Engine {
     if (scene_.integrator.kind == IntegratorKind::verlet) {
       vel_m1_.resize(n_); rho_m1_.resize(n_);
     } else {
-      x0_.resize(n_); y0_.resize(n_); z0_.resize(n_); vel0_.resize(n_); rho0_.resize(n_);
+      vel0_.resize(n_); rho0_.resize(n_);
     }
     if (scene_.viscosity.kind == ViscosityKind::laminar_sps) tau_.resize(n_);
   }
@@ -224,6 +223,7 @@ class EngineT final : public Engine {
     g.ox = d_.domain_min.x; g.oy = d_.domain_min.y; g.oz = d_.domain_min.z;
     g.lx = d_.domain_max.x - g.ox; g.ly = d_.domain_max.y - g.oy; g.lz = d_.domain_max.z - g.oz;
     g.nx = d_.ncell[0]; g.ny = d_.ncell[1]; g.nz = d_.ncell[2];
+    g.reach = scene_.neighbours.cells_per_support;
     g.cx = g.lx / g.nx; g.cy = g.ly / g.ny; g.cz = g.lz / g.nz;
     g.px = scene_.domain.periodic[0]; g.py = scene_.domain.periodic[1]; g.pz = scene_.domain.periodic[2];
     g.cbegin = cbegin_.data();
@@ -255,7 +255,7 @@ class EngineT final : public Engine {
 
   void build_cells() {
     const uint32_t nc = gview().ncells();
-    B::for_each(n_ + 1, CellBeginPass{key_.data(), cbegin_.data(), n_, nc});
+    B::for_each(nc + 1, CellBeginPass{key_.data(), cbegin_.data(), n_});
   }
 
   void compute_forces() {
@@ -347,8 +347,7 @@ class EngineT final : public Engine {
   Buf<uint32_t> tmp_;  // reorder scratch, 12 bytes per particle
   Buf<Vec3f> vel_m1_;  // verlet
   Buf<float> rho_m1_;
-  Buf<double> x0_, y0_, z0_;  // symplectic
-  Buf<Vec3f> vel0_;
+  Buf<Vec3f> vel0_;  // symplectic
   Buf<float> rho0_;
   Buf<sph::Sym3> tau_;  // sps
 };

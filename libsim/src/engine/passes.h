@@ -30,15 +30,19 @@ struct KeyPass {
   }
 };
 
-// cbegin[k] = first i with key[i] >= k, for k in [0, ncells]; i runs over [0, n].
+// cbegin[k] = first i with key[i] >= k, for k in [0, ncells]: a binary search per cell, so the
+// work is even across threads however sparse the grid is.
 struct CellBeginPass {
   const uint32_t* key;
   uint32_t* cbegin;
-  uint32_t n, ncells;
-  SK_HD void operator()(uint32_t i) const {
-    const uint32_t lo = i == 0 ? 0 : (key[i - 1] >= ncells ? ncells : key[i - 1] + 1);
-    const uint32_t hi = i == n ? ncells : (key[i] >= ncells ? ncells : key[i]);
-    for (uint32_t k = lo; k <= hi && k <= ncells; ++k) cbegin[k] = i;
+  uint32_t n;
+  SK_HD void operator()(uint32_t k) const {
+    uint32_t lo = 0, hi = n;
+    while (lo < hi) {
+      const uint32_t mid = lo + (hi - lo) / 2;
+      if (key[mid] < k) lo = mid + 1; else hi = mid;
+    }
+    cbegin[k] = lo;
   }
 };
 
@@ -236,18 +240,17 @@ struct VerletPass {
   }
 };
 
-// Symplectic predictor: half step from level n, keeping level n for the corrector.
+// Symplectic predictor: half step from level n, keeping v^n and rho^n for the corrector.
+// Positions need no copy: r^{n+1} = r^n + dt (v^{n+1} + v^n)/2 = r^{n+1/2} + dt v^{n+1}/2.
 struct SymplecticPredictPass {
   ParticlesView p;
   ForceOut out;
-  double *x0, *y0, *z0;
   Vec3f* vel0;
   float* rho0_;
   StepParams s;
   SK_HD void operator()(uint32_t i) const {
     const double hdt = 0.5 * s.dt;
     const Vec3f v = p.vel[i];
-    x0[i] = p.x[i]; y0[i] = p.y[i]; z0[i] = p.z[i];
     vel0[i] = v;
     rho0_[i] = p.rho[i];
     float rho = p.rho[i] + float(hdt) * out.drho[i];
@@ -270,29 +273,23 @@ struct SymplecticPredictPass {
 struct SymplecticCorrectPass {
   ParticlesView p;
   ForceOut out;
-  const double *x0, *y0, *z0;
   const Vec3f* vel0;
   const float* rho0_;
   StepParams s;
   SK_HD void operator()(uint32_t i) const {
     const float dt = float(s.dt);
+    const double hdt = 0.5 * s.dt;
     const float eps = -(out.drho[i] / p.rho[i]) * dt;
     float rho = rho0_[i] * (2.0f - eps) / (2.0f + eps);
-    if (p.kind[i] == uint8_t(Kind::fluid)) {
-      const Vec3f v0 = vel0[i];
-      const Vec3f v = v0 + out.acc[i] * dt;
-      double x = x0[i] + s.dt * 0.5 * (double(v.x) + double(v0.x));
-      double y = y0[i] + s.dt * 0.5 * (double(v.y) + double(v0.y));
-      double z = z0[i] + s.dt * 0.5 * (double(v.z) + double(v0.z));
-      wrap(s.g, x, y, z);
+    const bool fluid = p.kind[i] == uint8_t(Kind::fluid);
+    const Vec3f v = fluid ? vel0[i] + out.acc[i] * dt : body_velocity(s, p.kind[i], p.group[i]);
+    if (!fluid) rho = fmaxf(rho, s.rho0);
+    if (fluid || p.kind[i] == uint8_t(Kind::boundary_moving)) {
+      double x = p.x[i] + hdt * double(v.x), y = p.y[i] + hdt * double(v.y), z = p.z[i] + hdt * double(v.z);
+      if (fluid) wrap(s.g, x, y, z);
       p.x[i] = x; p.y[i] = y; p.z[i] = z;
-      p.vel[i] = v;
-    } else {
-      rho = fmaxf(rho, s.rho0);
-      const Vec3f vb = body_velocity(s, p.kind[i], p.group[i]);
-      p.x[i] = x0[i] + s.dt * double(vb.x); p.y[i] = y0[i] + s.dt * double(vb.y); p.z[i] = z0[i] + s.dt * double(vb.z);
-      p.vel[i] = vb;
     }
+    p.vel[i] = v;
     p.rho[i] = rho;
   }
 };

@@ -18,6 +18,7 @@ struct GridView {
   double cx, cy, cz;        // cell size per axis
   double lx, ly, lz;        // domain extent (period on periodic axes)
   int nx, ny, nz;
+  int reach;                // cells scanned on each side (cells are 2h / reach)
   bool px, py, pz;          // periodic
   // cbegin[k] = first sorted particle with key >= k, for k in [0, ncells]: cell k holds
   // [cbegin[k], cbegin[k+1]), and a run of consecutive cells is one range.
@@ -42,19 +43,18 @@ struct GridView {
 };
 static_assert(std::is_trivially_copyable_v<GridView>);
 
-// Calls f(j) for every particle j in the 3^d cells around cell (ix, iy, iz).
+// Calls f(j) for every particle j in the (2 reach + 1)^d cells around cell (ix, iy, iz).
 template <class F>
 SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
-  const int zlo = g.nz > 1 ? -1 : 0, zhi = g.nz > 1 ? 1 : 0;
-  const int ylo = g.ny > 1 ? -1 : 0, yhi = g.ny > 1 ? 1 : 0;
-  const int xlo = g.nx > 1 ? -1 : 0, xhi = g.nx > 1 ? 1 : 0;
-  for (int dz = zlo; dz <= zhi; ++dz) {
+  const int r = g.reach;
+  const int zr = g.nz > 1 ? r : 0, yr = g.ny > 1 ? r : 0, xr = g.nx > 1 ? r : 0;
+  for (int dz = -zr; dz <= zr; ++dz) {
     int kz = iz + dz;
     if (kz < 0 || kz >= g.nz) {
       if (!g.pz) continue;
       kz = (kz + g.nz) % g.nz;
     }
-    for (int dy = ylo; dy <= yhi; ++dy) {
+    for (int dy = -yr; dy <= yr; ++dy) {
       int ky = iy + dy;
       if (ky < 0 || ky >= g.ny) {
         if (!g.py) continue;
@@ -62,14 +62,13 @@ SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
       }
       // The x-neighbours of a row are contiguous in key order: one range per row when
       // x does not wrap.
-      const int x0 = ix + xlo, x1 = ix + xhi;
+      const int x0 = ix - xr, x1 = ix + xr;
       if (!g.px || (x0 >= 0 && x1 < g.nx)) {
         const int a = x0 < 0 ? 0 : x0, b = x1 >= g.nx ? g.nx - 1 : x1;
-        const uint32_t ka = g.key(a, ky, kz), kb = g.key(b, ky, kz);
-        const uint32_t s = g.cbegin[ka], e = g.cbegin[kb + 1];
+        const uint32_t s = g.cbegin[g.key(a, ky, kz)], e = g.cbegin[g.key(b, ky, kz) + 1];
         for (uint32_t j = s; j < e; ++j) f(j);
       } else {
-        for (int dx = xlo; dx <= xhi; ++dx) {
+        for (int dx = -xr; dx <= xr; ++dx) {
           const int kx = (ix + dx + g.nx) % g.nx;
           const uint32_t k = g.key(kx, ky, kz);
           for (uint32_t j = g.cbegin[k], e = g.cbegin[k + 1]; j < e; ++j) f(j);

@@ -85,22 +85,23 @@ Derived derive(const SceneConfig& s, const ParticleSet& p) {
     d.domain_min.y = std::min(lo.y, 0.0) - d.h;
     d.domain_max.y = std::max(hi.y, 0.0) + d.h;
   }
-  const double cell = 2.0 * d.h;
+  const int reach = s.neighbours.cells_per_support;
+  const double cell = 2.0 * d.h / reach;
   for (int a = 0; a < 3; ++a) {
     const double e = component(d.domain_max, a) - component(d.domain_min, a);
     if (!(e > 0)) throw InputError(s.file + ": domain.max must exceed domain.min on every axis");
     const bool per = s.domain.periodic[size_t(a)];
     int n = per ? int(std::floor(e / cell)) : int(std::ceil(e / cell));
     if (s.dimension == 2 && a == 1) n = 1;
-    if (per && n < 3) {
+    if (per && n < 2 * reach + 1) {
       std::ostringstream os;
-      os << s.file << ": periodic axis " << "xyz"[a] << " is " << e << " m long; it must be at least 3 cells of 2h = "
-         << cell << " m";
+      os << s.file << ": periodic axis " << "xyz"[a] << " is " << e << " m long; it must hold at least "
+         << 2 * reach + 1 << " cells of 2h / neighbours.cells_per_support = " << cell << " m";
       throw InputError(os.str());
     }
     n = std::max(n, 1);
     d.ncell[a] = n;
-    // Non-periodic axes keep cells of exactly 2h: stretch the domain to whole cells.
+    // Non-periodic axes keep cells of exactly 2h / reach: stretch the domain to whole cells.
     if (!per && !(s.dimension == 2 && a == 1)) {
       const double newmax = component(d.domain_min, a) + n * cell;
       if (a == 0) d.domain_max.x = newmax; else if (a == 1) d.domain_max.y = newmax; else d.domain_max.z = newmax;

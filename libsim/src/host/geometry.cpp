@@ -73,6 +73,8 @@ ParticleSet build_particles(const SceneConfig& s) {
   const double dp = s.dp;
   const int dim = s.dimension;
   ParticleSet p;
+  size_t count = 0;
+  bool counting = true;  // pass 1 counts, pass 2 fills: no vector growth at 10^8+ particles
   std::vector<BoundaryShape> shapes;
   for (const BoundaryBox& bb : s.boundaries) shapes.push_back(shape_of(bb, dp, dim));
   auto owned_before = [&](size_t nshapes, int64_t i, int64_t j, int64_t k) {
@@ -81,13 +83,25 @@ ParticleSet build_particles(const SceneConfig& s) {
     return false;
   };
   auto add = [&](int64_t i, int64_t j, int64_t k, Kind kind, uint8_t group) {
-    p.pos.push_back({double(i) * dp, double(j) * dp, double(k) * dp});
-    p.vel.push_back({0, 0, 0});
-    p.rho.push_back(float(s.eos.rho0));
-    p.id.push_back(uint32_t(p.id.size()));
-    p.kind.push_back(uint8_t(kind));
-    p.group.push_back(group);
+    if (!counting) {
+      p.pos[count] = {double(i) * dp, double(j) * dp, double(k) * dp};
+      p.vel[count] = {0, 0, 0};
+      p.rho[count] = float(s.eos.rho0);
+      p.id[count] = uint32_t(count);
+      p.kind[count] = uint8_t(kind);
+      p.group[count] = group;
+    }
+    ++count;
   };
+  std::vector<std::pair<size_t, size_t>> ranges;  // per fluid box, [first, last)
+  for (int pass = 0; pass < 2; ++pass) {
+  counting = pass == 0;
+  if (!counting) {
+    if (count > size_t(UINT32_MAX)) throw InputError(s.file + ": more than 2^32 particles at dp = " + std::to_string(dp) + " m");
+    p.resize(count);
+    count = 0;
+  }
+  ranges.clear();
 
   for (size_t b = 0; b < s.boundaries.size(); ++b) {
     const BoundaryBox& bb = s.boundaries[b];
@@ -104,11 +118,9 @@ ParticleSet build_particles(const SceneConfig& s) {
   }
 
   // Fluid: first positions, then the hydrostatic density once c0 is known.
-  std::vector<std::pair<size_t, size_t>> ranges;  // per fluid box, [first, last)
-  double fz_lo = 1e300, fz_hi = -1e300;
   std::vector<IndexBox> fluid_boxes;
   for (const FluidBox& fb : s.fluid) {
-    const size_t first = p.size();
+    const size_t first = count;
     const IndexBox fbox = lattice_range(fb.min, fb.max, dp, dim);
     for_box(fbox, [&](int64_t i, int64_t j, int64_t k) {
       if (owned_before(shapes.size(), i, j, k)) return;
@@ -117,13 +129,16 @@ ParticleSet build_particles(const SceneConfig& s) {
       add(i, j, k, Kind::fluid, 0);
     });
     fluid_boxes.push_back(fbox);
-    for (size_t n = first; n < p.size(); ++n) {
-      p.vel[n] = to_float(fb.velocity);
+    ranges.emplace_back(first, count);
+  }
+  }  // passes
+  double fz_lo = 1e300, fz_hi = -1e300;
+  for (size_t b = 0; b < s.fluid.size(); ++b)
+    for (size_t n = ranges[b].first; n < ranges[b].second; ++n) {
+      p.vel[n] = to_float(s.fluid[b].velocity);
       fz_lo = std::min(fz_lo, p.pos[n].z);
       fz_hi = std::max(fz_hi, p.pos[n].z);
     }
-    ranges.emplace_back(first, p.size());
-  }
   if (p.count(Kind::fluid) == 0)
     throw InputError(s.file + ": the fluid boxes hold no lattice point at dp = " + std::to_string(dp) +
                      " m (or all coincide with boundary points)");

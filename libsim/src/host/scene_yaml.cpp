@@ -241,8 +241,8 @@ SceneConfig build(const Field& top) {
   SceneConfig s;
   s.file = top.file;
   const Map root(top, {"name", "dimension", "dp", "gravity", "time", "kernel", "eos", "viscosity",
-                       "density_diffusion", "integrator", "domain", "output", "fluid", "boundaries",
-                       "motions"});
+                       "density_diffusion", "integrator", "neighbours", "domain", "output", "fluid",
+                       "boundaries", "motions"});
   read(root["name"], s.name);
   read(root["dimension"], s.dimension, {.lo = 2, .hi = 3});
   const int dim = s.dimension;
@@ -279,6 +279,9 @@ SceneConfig build(const Field& top) {
   const Map dd(root["density_diffusion"], {"model", "delta"});
   read(dd["model"], s.density_diffusion.kind, kDiffusions);
   read(dd["delta"], s.density_diffusion.delta, {.lo = 0, .hi = 1});
+
+  const Map nb(root["neighbours"], {"cells_per_support"});
+  read(nb["cells_per_support"], s.neighbours.cells_per_support, {.lo = 1, .hi = 3});
 
   const Map integ(root["integrator"], {"scheme", "verlet_ns", "cfl", "viscous_dt_coef", "dt_fixed", "dt_min"});
   read(integ["scheme"], s.integrator.kind, kIntegrators);

@@ -50,6 +50,7 @@ class Engine {
   virtual size_t device_bytes() const = 0;       // bytes held by particle/grid buffers
   virtual const Derived& derived() const = 0;
   virtual Device device() const = 0;
+  virtual void synchronize() const = 0;         // wait for queued device work
   virtual void set_profiling(bool on) = 0;       // per-phase timing (synchronises phases)
   virtual PhaseTimes phase_times() const = 0;
   virtual void reset_phase_times() = 0;

@@ -87,6 +87,12 @@ struct Motion {
   double t_end = 1.0e30;    // s
 };
 
+// Cell-linked list: cells of 2h / cells_per_support; each particle scans
+// (2 cells_per_support + 1)^d cells. Finer cells test fewer candidate pairs.
+struct NeighbourConfig {
+  int cells_per_support = 2;
+};
+
 struct DomainConfig {
   std::optional<Vec3d> min, max;   // m; default: particle bounding box plus margin
   std::array<bool, 3> periodic{false, false, false};
@@ -109,6 +115,7 @@ struct SceneConfig {
   ViscosityConfig viscosity;
   DensityDiffusionConfig density_diffusion;
   IntegratorConfig integrator;
+  NeighbourConfig neighbours;
   DomainConfig domain;
   OutputConfig output;
   std::vector<FluidBox> fluid;
