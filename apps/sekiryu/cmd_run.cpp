@@ -26,6 +26,7 @@ struct RunArgs {
   double t_end = 0;
   long max_steps = 0;
   bool no_vtk = false;
+  std::string restart;
 };
 
 int run_main(const RunArgs& a) {
@@ -37,6 +38,7 @@ int run_main(const RunArgs& a) {
   opt.device = parse_device(a.device);
   opt.t_end = a.t_end;
   opt.max_steps = a.max_steps;
+  opt.restart = a.restart;
   const bool tty = isatty(fileno(stderr));
   RunHooks hooks;
   hooks.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
@@ -94,6 +96,8 @@ std::function<int()> add_run(CLI::App& app) {
   c->add_option("--t-end", a->t_end, "Override time.end (s)")->check(CLI::PositiveNumber);
   c->add_option("--max-steps", a->max_steps, "Stop after this many steps")->check(CLI::PositiveNumber);
   c->add_flag("--no-vtk", a->no_vtk, "Write HDF5 snapshots only");
+  c->add_option("--restart", a->restart, "Continue from this snapshot (checkpoint) of the same scene")
+      ->check(CLI::ExistingFile);
   return [a] { return run_main(*a); };
 }
 

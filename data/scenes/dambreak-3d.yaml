@@ -33,7 +33,7 @@ fluid:
     max: [0.4, 0.67, 0.3]
 boundaries:
   - min: [0, 0, 0]            # tank, open top
-    max: [1.6, 0.67, 0.4]
+    max: [1.6, 0.6715, 0.4]   # far wall on the lattice plane past 0.67 m, as DualSPHysics draws it
     faces: [xmin, xmax, ymin, ymax, zmin]
   - min: [0.9, 0.24, 0]       # obstacle standing on the floor
     max: [1.02, 0.36, 0.45]

@@ -42,6 +42,15 @@ TEST_P(EngineModes, RunsStablyAndConservesParticles) {
   EXPECT_GT(e->dt(), 0.0);
 }
 
+std::string mode_name(const ::testing::TestParamInfo<Mode>& info) {
+  static const char* const k[] = {"wendland", "cubic"};
+  static const char* const v[] = {"artificial", "laminar", "laminar_sps"};
+  static const char* const d[] = {"no_ddt", "molteni", "fourtakas"};
+  static const char* const i[] = {"symplectic", "verlet"};
+  return std::string(k[int(std::get<0>(info.param))]) + "_" + v[int(std::get<1>(info.param))] + "_" +
+         d[int(std::get<2>(info.param))] + "_" + i[int(std::get<3>(info.param))];
+}
+
 INSTANTIATE_TEST_SUITE_P(
     AllCombinations, EngineModes,
     ::testing::Combine(::testing::Values(KernelKind::wendland, KernelKind::cubic),
@@ -50,14 +59,7 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(DensityDiffusionKind::none, DensityDiffusionKind::molteni,
                                          DensityDiffusionKind::fourtakas),
                        ::testing::Values(IntegratorKind::symplectic, IntegratorKind::verlet)),
-    [](const ::testing::TestParamInfo<Mode>& info) {
-      const char* k[] = {"wendland", "cubic"};
-      const char* v[] = {"artificial", "laminar", "laminar_sps"};
-      const char* d[] = {"no_ddt", "molteni", "fourtakas"};
-      const char* i[] = {"symplectic", "verlet"};
-      return std::string(k[int(std::get<0>(info.param))]) + "_" + v[int(std::get<1>(info.param))] + "_" +
-             d[int(std::get<2>(info.param))] + "_" + i[int(std::get<3>(info.param))];
-    });
+    mode_name);
 
 // Module fields exist only when enabled: SPS adds its 6-float stress (24 bytes); Symplectic
 // keeps v^n and rho^n, Verlet v^{n-1} and rho^{n-1} (12 + 4 bytes each, never both).

@@ -53,3 +53,37 @@ TEST(Kernels, CubicSplineNormalisedWithConsistentGradient3D) { check_kernel<Cubi
 
 }  // namespace
 }  // namespace sekiryu::sph
+
+#include "sph/density_diffusion.h"
+#include "sph/eos.h"
+
+namespace sekiryu::sph {
+namespace {
+
+// The hydrostatic density difference of Fourtakas (corrected 2.49) against the closed form in
+// double precision, across the series branch and the powf branch.
+TEST(DensityDiffusion, FourtakasHydrostaticPartMatchesClosedForm) {
+  const float rho0 = 1000, c0 = 30, gamma = 7;
+  const float b = rho0 * c0 * c0 / gamma;
+  for (double gz : {-50.0, -1.0, -0.05, -1e-3, 0.0, 1e-3, 0.05, 1.0, 50.0}) {
+    // With rho_j - rho_i equal to the exact hydrostatic difference the term must vanish.
+    const double exact = rho0 * (std::pow(1.0 + rho0 * gz / b, 1.0 / gamma) - 1.0);
+    const float rhoi = 1000.0f, rhoj = float(1000.0 + exact);
+    const float d = ddt_fourtakas(rhoi, rhoj, float(gz), 1e-4f, -1.0f, 1e-6f, 1.0f, 1e-8f, rho0,
+                                  1.0f / b, 1.0f / gamma);
+    const float scale = ddt_molteni(rhoi, rhoi + 1.0f, 1e-4f, -1.0f, 1e-6f, 1.0f, 1e-8f);
+    EXPECT_LT(std::abs(d), 2e-3f * std::abs(scale) * std::max(1.0, std::abs(exact))) << "g z_ij " << gz;
+  }
+}
+
+TEST(Eos, TaitPressureAndInverse) {
+  const Tait e = Tait::make(1000.0f, 20.0f, 7.0f);
+  EXPECT_FLOAT_EQ(e.b, 1000.0f * 400.0f / 7.0f);
+  EXPECT_FLOAT_EQ(e.pressure(1000.0f), 0.0f);
+  for (double p : {10.0, 1e3, 1e4}) EXPECT_NEAR(e.pressure(float(e.density(p))), p, 1e-3 * p + 0.5);
+  const Tait g5 = Tait::make(1000.0f, 20.0f, 5.0f);  // the powf branch
+  EXPECT_NEAR(g5.pressure(1010.0f), g5.b * (std::pow(1.01, 5.0) - 1.0), 1e-3 * g5.b * 0.05);
+}
+
+}  // namespace
+}  // namespace sekiryu::sph

@@ -83,3 +83,55 @@ TEST(RunErrors, NonFiniteStateIsReported) {
 
 }  // namespace
 }  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+// A run continued from a checkpoint reaches the same state as the uninterrupted run.
+TEST(RunRestart, ContinuesFromCheckpointToTheSameState) {
+  SceneConfig s = falling_block();
+  s.t_end = 0.1;
+  s.output.every = 0.05;
+  BoundaryBox floor;
+  floor.min = {-0.06, 0, 0.02};
+  floor.max = {0.16, 0, 0.1};
+  floor.faces.zmax = false;
+  floor.layers = 2;
+  s.boundaries.push_back(floor);
+  RunOptions a;
+  a.out_dir = fresh_dir("sekiryu_test_restart_a");
+  a.device = Device::cpu;
+  const RunResult ra = run_scene(s, a, {});
+  ASSERT_TRUE(ra.ok) << ra.error;
+  const std::string mid = a.out_dir + "/snapshots/snap_0001.h5";
+  RunOptions b = a;
+  b.out_dir = fresh_dir("sekiryu_test_restart_b");
+  std::filesystem::create_directories(b.out_dir + "/snapshots");
+  std::filesystem::copy_file(mid, b.out_dir + "/snapshots/snap_0001.h5");
+  b.restart = b.out_dir + "/snapshots/snap_0001.h5";
+  const RunResult rb = run_scene(s, b, {});
+  ASSERT_TRUE(rb.ok) << rb.error;
+  SnapshotMeta ma, mb;
+  const ParticleSet pa = read_snapshot(a.out_dir + "/snapshots/snap_0002.h5", &ma);
+  const ParticleSet pb = read_snapshot(b.out_dir + "/snapshots/snap_0002.h5", &mb);
+  EXPECT_EQ(ma.step, mb.step);
+  EXPECT_NEAR(ma.time, mb.time, 1e-12);
+  double worst = 0;
+  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, std::sqrt(norm2(pa.pos[i] - pb.pos[i])));
+  std::printf("  largest distance between the continued and uninterrupted runs: %.3e m\n", worst);
+  EXPECT_LT(worst, 1e-3 * s.dp);
+  // A snapshot of another scene is refused, naming the file.
+  SceneConfig other = s;
+  other.name = "other";
+  RunOptions c = b;
+  c.out_dir = fresh_dir("sekiryu_test_restart_c");
+  try {
+    run_scene(other, c, {});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("snap_0001.h5"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sekiryu

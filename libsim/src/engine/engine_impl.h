@@ -67,7 +67,8 @@ class EngineT final : public Engine {
     StepParams sp = step_params(dt);
     const ParticlesView pv = pview();
     if (scene_.integrator.kind == IntegratorKind::verlet) {
-      const bool euler = steps_ == 0 || (steps_ + 1) % scene_.integrator.verlet_ns == 0;
+      const bool euler = fresh_start_ || (steps_ + 1) % scene_.integrator.verlet_ns == 0;
+      fresh_start_ = false;
       B::for_each(n_, VerletPass{pv, fout(), vel_m1_.data(), rho_m1_.data(), sp, euler});
       lap(t3, times_.integrate);
     } else {
@@ -91,6 +92,11 @@ class EngineT final : public Engine {
   Device device() const override { return dev_; }
   void set_profiling(bool on) override { profile_ = on; }
   void synchronize() const override { B::sync(); }
+  void resume_at(double t, long steps) override {
+    time_ = t;
+    steps_ = steps;
+    fresh_start_ = true;
+  }
   PhaseTimes phase_times() const override { return times_; }
   void reset_phase_times() override { times_ = PhaseTimes{}; }
 
@@ -334,6 +340,7 @@ class EngineT final : public Engine {
   double time_ = 0, dt_ = 0;
   long steps_ = 0;
   bool profile_ = false;
+  bool fresh_start_ = true;
   PhaseTimes times_;
 
   Buf<double> x_, y_, z_;

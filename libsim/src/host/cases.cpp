@@ -31,7 +31,9 @@ SceneConfig dambreak3d_scene(double dp, bool ds) {
   s.fluid.push_back(f);
   BoundaryBox tank;
   tank.min = {0, 0, 0};
-  tank.max = {1.6, 0.67, 0.4};
+  // The far side wall sits on the first lattice plane at or beyond y = 0.67, as DualSPHysics
+  // draws it: the fluid then holds 47 x 78 x 35 = 128,310 particles at dp = 0.0085 m.
+  tank.max = {1.6, std::ceil(0.67 / dp - 1e-9) * dp, 0.4};
   tank.faces.zmax = false;
   s.boundaries.push_back(tank);
   BoundaryBox obstacle;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "sekiryu/sim/snapshot_io.h"
@@ -12,8 +13,26 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   namespace fs = std::filesystem;
   auto log = [&](const std::string& s) { if (hooks.log) hooks.log(s); };
   const double t_end = opt.t_end > 0 ? opt.t_end : scene.t_end;
-  const ParticleSet initial = build_particles(scene);
-  auto engine = make_engine(scene, initial, opt.device);
+  const ParticleSet built = build_particles(scene);
+  ParticleSet resumed;
+  SnapshotMeta resumed_meta;
+  SceneConfig sc = scene;
+  if (!opt.restart.empty()) {
+    resumed = read_snapshot(opt.restart, &resumed_meta);
+    if (resumed.size() != built.size() || resumed_meta.dp != scene.dp || resumed_meta.scene != scene.name)
+      throw InputError(opt.restart + ": snapshot of scene '" + resumed_meta.scene + "' with " +
+                       std::to_string(resumed.size()) + " particles at dp " + std::to_string(resumed_meta.dp) +
+                       " m does not belong to scene '" + scene.name + "' (" + std::to_string(built.size()) +
+                       " particles at dp " + std::to_string(scene.dp) + " m)");
+    // Constants and grid from the initial state, so the restarted run is the same run.
+    const Derived d0 = derive(scene, built);
+    sc.eos.c0 = d0.c0;
+    sc.domain.min = d0.domain_min;
+    sc.domain.max = d0.domain_max;
+  }
+  const ParticleSet& initial = opt.restart.empty() ? built : resumed;
+  auto engine = make_engine(sc, initial, opt.device);
+  if (!opt.restart.empty()) engine->resume_at(resumed_meta.time, resumed_meta.step);
   const fs::path snapdir = fs::path(opt.out_dir) / "snapshots";
   fs::create_directories(snapdir);
 
@@ -31,6 +50,10 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   log(buf);
 
   int index = 0;
+  if (!opt.restart.empty()) {  // continue the numbering of the series the snapshot belongs to
+    const std::string stem = fs::path(opt.restart).stem().string();
+    if (stem.rfind("snap_", 0) == 0) index = std::atoi(stem.c_str() + 5) + 1;
+  }
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
     std::snprintf(buf, sizeof buf, "snap_%04d.h5", index);
     const std::string path = (snapdir / buf).string();
@@ -39,13 +62,12 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     res.last_snapshot = path;
     ++index;
   };
-  {
-    SnapshotMeta m = engine->meta();
-    write(initial, m);
-  }
+  if (opt.restart.empty()) write(initial, engine->meta());
   const auto w0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(); };
-  double next_out = scene.output.every > 0 ? scene.output.every : t_end;
+  const double every = scene.output.every > 0 ? scene.output.every : t_end;
+  double next_out = every;
+  while (next_out <= engine->time() * (1 + 1e-12)) next_out += every;
   double next_progress = 0;
   try {
     while (engine->time() < t_end * (1 - 1e-12) && (opt.max_steps == 0 || engine->steps() < opt.max_steps)) {
@@ -56,7 +78,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
         ParticleSet p;
         engine->download(p);
         write(p, engine->meta());
-        while (next_out <= engine->time() * (1 + 1e-12)) next_out += scene.output.every > 0 ? scene.output.every : t_end;
+        while (next_out <= engine->time() * (1 + 1e-12)) next_out += every;
       }
       const double w = wall();
       if (hooks.on_progress && (w >= next_progress || last)) {

@@ -13,6 +13,7 @@ struct RunOptions {
   Device device = Device::automatic;
   double t_end = 0;          // s; 0: the scene's time.end
   long max_steps = 0;        // 0: unlimited
+  std::string restart;       // snapshot to continue from (its time, step and particles)
 };
 
 struct Progress {
