@@ -45,6 +45,16 @@ set(HDF5_PREFER_PARALLEL OFF)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json REQUIRED)
+# Geodata (GDAL: `prepare`, rasters, extents). OFF builds the solver's run path alone
+# (CUDA, HDF5 and header-only libraries), e.g. for a GPU machine without Debian packages.
+option(SEKIRYU_GEO "Build libterrain and the GDAL products" ON)
+if(SEKIRYU_GEO)
+  find_package(GDAL CONFIG QUIET)
+  if(NOT GDAL_FOUND)
+    find_package(GDAL REQUIRED)
+  endif()
+endif()
 
 add_library(sekiryu_warnings INTERFACE)
 target_compile_options(sekiryu_warnings INTERFACE
@@ -63,7 +73,9 @@ endif()
 
 add_subdirectory(libsim)
 add_subdirectory(libpost)
-add_subdirectory(libterrain)
+if(SEKIRYU_GEO)
+  add_subdirectory(libterrain)
+endif()
 add_subdirectory(apps/sekiryu)
 
 if(SEKIRYU_TESTS)

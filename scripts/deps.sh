@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages sekiryu builds with, only those missing (idempotent).
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config libhdf5-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-      libeigen3-dev libgtest-dev)
+      libeigen3-dev libgtest-dev libgdal-dev gdal-bin)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -13,10 +13,22 @@ function(sekiryu_test name)
 endfunction()
 
 sekiryu_test(unit_tests unit/test_scene.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp
-                        unit/test_engine_modes.cpp unit/test_run_errors.cpp)
+                        unit/test_engine_modes.cpp unit/test_run_errors.cpp unit/test_particles_file.cpp)
 target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES})
 sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp)
 sekiryu_test(validation_tests validation/test_hydrostatic.cpp validation/test_dambreak2d.cpp
                               validation/test_poiseuille.cpp validation/test_precision.cpp)
 sekiryu_test(gpu_tests gpu/test_cpu_vs_cuda.cpp)
+
+# Terrain and post-processing tests: every .cpp in their folder.
+file(GLOB SEKIRYU_TERRAIN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/terrain/*.cpp)
+if(SEKIRYU_GEO AND SEKIRYU_TERRAIN_TESTS)
+  sekiryu_test(terrain_tests ${SEKIRYU_TERRAIN_TESTS})
+  target_link_libraries(terrain_tests PRIVATE sekiryu_terrain GDAL::GDAL)
+endif()
+file(GLOB SEKIRYU_POST_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/post/*.cpp)
+if(SEKIRYU_GEO AND SEKIRYU_POST_TESTS)
+  sekiryu_test(post_tests ${SEKIRYU_POST_TESTS})
+  target_link_libraries(post_tests PRIVATE GDAL::GDAL)
+endif()

@@ -30,6 +30,12 @@ int main(int argc, char** argv) {
   auto bench = sekiryu::app::add_bench(app);
   app.get_subcommand("run")->callback([&] { action = run; });
   app.get_subcommand("bench")->callback([&] { action = bench; });
+#ifdef SEKIRYU_HAVE_GEO
+  auto prepare = sekiryu::app::add_prepare(app);
+  auto exporter = sekiryu::app::add_export(app);
+  app.get_subcommand("prepare")->callback([&] { action = prepare; });
+  app.get_subcommand("export")->callback([&] { action = exporter; });
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

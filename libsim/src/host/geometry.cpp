@@ -8,6 +8,7 @@
 #include "../engine/factory.h"
 #include "../../physics/sph/eos.h"
 #include "sekiryu/sim/engine.h"
+#include "sekiryu/sim/snapshot_io.h"
 
 namespace sekiryu {
 namespace {
@@ -70,6 +71,17 @@ void for_box(const IndexBox& b, F&& f) {
 }  // namespace
 
 ParticleSet build_particles(const SceneConfig& s) {
+  if (!s.particles_file.empty()) {  // prepared by `sekiryu prepare` (libterrain)
+    SnapshotMeta m;
+    ParticleSet p = read_snapshot(s.particles_file, &m);
+    if (std::abs(m.dp - s.dp) > 1e-9 * s.dp)
+      throw InputError(s.particles_file + ": particles were made at dp = " + std::to_string(m.dp) +
+                       " m but the scene " + s.file + " says dp = " + std::to_string(s.dp) + " m");
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.id[i] != i) throw InputError(s.particles_file + ": dataset id is not 0..N-1 in order");
+    if (p.count(Kind::fluid) == 0) throw InputError(s.particles_file + ": holds no fluid particle");
+    return p;
+  }
   const double dp = s.dp;
   const int dim = s.dimension;
   ParticleSet p;

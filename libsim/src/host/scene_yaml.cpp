@@ -242,7 +242,7 @@ SceneConfig build(const Field& top) {
   s.file = top.file;
   const Map root(top, {"name", "dimension", "dp", "gravity", "time", "kernel", "eos", "viscosity",
                        "density_diffusion", "integrator", "neighbours", "domain", "output", "fluid",
-                       "boundaries", "motions"});
+                       "boundaries", "motions", "particles", "georef"});
   read(root["name"], s.name);
   read(root["dimension"], s.dimension, {.lo = 2, .hi = 3});
   const int dim = s.dimension;
@@ -310,7 +310,26 @@ SceneConfig build(const Field& top) {
   read(output["every"], s.output.every, kNonNegative);
   read(output["vtk"], s.output.vtk);
 
-  const Field fluid = root.need("fluid");
+  if (const Field pf = root["particles"]; pf.present()) {
+    read(pf, s.particles_file);
+    const std::filesystem::path rel(s.particles_file);
+    if (rel.is_relative() && !top.file.empty())
+      s.particles_file = (std::filesystem::path(top.file).parent_path() / rel).lexically_normal().string();
+  }
+  if (const Field gr = root["georef"]; gr.present()) {
+    const Map g(gr, {"crs", "geotransform"});
+    read(g.need("crs"), s.georef.crs);
+    const Field gt = g.need("geotransform");
+    if (!gt.node.IsSequence() || gt.node.size() != 6) gt.fail("expected a list of 6 numbers, got " + show(gt.node));
+    for (std::size_t k = 0; k < 6; ++k)
+      read(Field{gt.file, gt.key + "[" + std::to_string(k) + "]", gt.node[k], gt.line}, s.georef.geotransform[k], Range{});
+    s.georef.present = true;
+  }
+
+  const bool from_file = !s.particles_file.empty();
+  const Field fluid = from_file ? root["fluid"] : root.need("fluid");
+  if (from_file && (fluid.present() || root["boundaries"].present()))
+    root["particles"].fail("a scene takes its particles either from a file or from fluid/boundaries boxes, not both");
   for (const Field& item : items(fluid)) {
     const Map m(item, {"min", "max", "velocity", "hydrostatic"});
     FluidBox& b = s.fluid.emplace_back();
@@ -319,7 +338,7 @@ SceneConfig build(const Field& top) {
     read(m["velocity"], b.velocity, dim, Y::must_be_zero);
     read(m["hydrostatic"], b.hydrostatic);
   }
-  if (s.fluid.empty()) fluid.fail("at least one fluid box is required, got " + show(fluid.node));
+  if (s.fluid.empty() && !from_file) fluid.fail("at least one fluid box is required, got " + show(fluid.node));
 
   // Motions first, so that boundaries can refer to them.
   for (const Field& item : items(root["motions"])) {

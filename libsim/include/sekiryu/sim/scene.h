@@ -103,6 +103,14 @@ struct OutputConfig {
   bool vtk = true;          // write .vtu + .pvd beside the HDF5 snapshots
 };
 
+// Where the scene's coordinates sit on the Earth: x, y are the projected coordinates of the
+// CRS (metres), z the elevation. The DTM's geotransform travels so products land on its grid.
+struct Georef {
+  bool present = false;
+  std::string crs;                       // WKT or any definition GDAL reads ("EPSG:32725")
+  std::array<double, 6> geotransform{};  // GDAL order: x0, dx, rx, y0, ry, dy
+};
+
 struct SceneConfig {
   std::string file;         // where it came from (for messages)
   std::string name = "scene";
@@ -121,6 +129,8 @@ struct SceneConfig {
   std::vector<FluidBox> fluid;
   std::vector<BoundaryBox> boundaries;
   std::vector<Motion> motions;
+  std::string particles_file;  // prepared particles (HDF5 snapshot format) instead of boxes
+  Georef georef;
 };
 
 // Parses and validates a YAML scene. Throws InputError naming file, line, key and value.
