@@ -1,0 +1,68 @@
+#pragma once
+// Map rasters from particles: a north-up grid with its GDAL geotransform and CRS (a value
+// type, never a bare float* with bounds), and flow depth binned from one particle state.
+// The method is written up in docs/products.md. No GDAL types here; writers live in
+// src/geo/ and are declared in export.h.
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "sekiryu/sim/particles.h"
+
+namespace sekiryu::post {
+
+inline constexpr float kNodata = -9999.0f;
+
+// A raster grid: GDAL geotransform (x0, dx, rx, y0, ry, dy; rx = ry = 0), size, and CRS
+// (WKT; empty = a local engineering CRS, written without a CRS). Pixel-is-area: cell (c, r)
+// covers x0 + [c, c+1) dx, y0 + [r, r+1) dy.
+struct Grid {
+  std::array<double, 6> geotransform{0, 1, 0, 0, 0, -1};
+  int nx = 0, ny = 0;
+  std::string crs;
+
+  double cell_area() const { return std::abs(geotransform[1] * geotransform[5]); }
+  // Cell index (r * nx + c) holding (x, y), or -1 outside the grid.
+  long index(double x, double y) const;
+  size_t size() const { return size_t(nx) * size_t(ny); }
+};
+
+struct Raster {
+  Grid grid;
+  std::vector<float> v;  // row-major, row 0 at y0; kNodata where undefined
+
+  Raster() = default;
+  explicit Raster(const Grid& g, float fill = kNodata) : grid(g), v(g.size(), fill) {}
+};
+
+// The grid products go on.
+// - With a geotransform (the scene's georef): that origin and cell (cell > 0 replaces dx and
+//   |dy|, keeping the origin), grown to cover `p`'s boundary particles (all particles if there
+//   are none). If particles lie before the origin, the origin moves back by whole cells.
+// - Without: cell (default dp) with particles of a dp lattice at cell centres, covering them.
+// Throws InputError on a rotated geotransform or a non-positive cell.
+Grid make_grid(const ParticleSet& p, double dp, double cell, const std::array<double, 6>* geotransform,
+               const std::string& crs);
+
+enum class DepthMethod {
+  column,   // depth = sum of fluid volumes m/rho in the cell's column / cell area (default)
+  surface,  // depth = (highest fluid z + dp/2) - (highest boundary z + dp/2)
+};
+// "column" / "surface"; throws InputError listing both on another name.
+DepthMethod depth_method_from_name(const std::string& name);
+
+// What one particle state gives on a grid, per cell. Cells without boundary particles
+// (outside the terrain) are kNodata in every field; terrain cells without fluid have depth 0.
+struct CellState {
+  Raster terrain;   // m, highest boundary particle z + dp/2
+  Raster depth;     // m, flow depth (method above)
+  Raster speed;     // m/s, |volume-weighted mean fluid velocity| in the column; 0 without fluid
+  Raster density;   // kg/m3, fluid mass / fluid volume in the column; 0 without fluid
+};
+
+// Bins one snapshot; rho0 gives each particle's volume m/rho when mass is 0 (volume dp^3).
+CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method);
+
+}  // namespace sekiryu::post

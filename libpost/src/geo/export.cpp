@@ -1,0 +1,369 @@
+// Hazard products over a run's snapshots and their GDAL writers (docs/products.md).
+#include "sekiryu/post/export.h"
+
+#include <gdal_alg.h>
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "sekiryu/sim/snapshot_io.h"
+
+namespace sekiryu::post {
+
+namespace fs = std::filesystem;
+
+const std::vector<ProductInfo>& products() {
+  static const std::vector<ProductInfo> list = {
+      {"deposit", "deposit.tif", "m", "flow depth in the last snapshot"},
+      {"max-depth", "max_depth.tif", "m", "maximum flow depth over all snapshots"},
+      {"max-speed", "max_speed.tif", "m/s", "maximum depth-averaged speed where depth > threshold"},
+      {"max-impact", "max_impact.tif", "Pa", "maximum rho v^2 where depth > threshold"},
+      {"arrival", "arrival.tif", "s", "first snapshot time with depth > threshold (nodata: never)"},
+      {"extent", "extent.gpkg, extent.geojson", "m2, m", "cells with maximum depth > threshold as polygons"},
+  };
+  return list;
+}
+
+std::vector<std::string> parse_products(const std::string& csv) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream is(csv);
+  auto valid = [] {
+    std::string s;
+    for (const auto& p : products()) s += (s.empty() ? "" : ", ") + std::string(p.name);
+    return s;
+  };
+  while (std::getline(is, item, ',')) {
+    item.erase(std::remove_if(item.begin(), item.end(), [](unsigned char ch) { return std::isspace(ch); }), item.end());
+    if (item.empty()) continue;
+    const bool known = std::any_of(products().begin(), products().end(), [&](const ProductInfo& p) { return item == p.name; });
+    if (!known) throw InputError("unknown product '" + item + "'; valid: " + valid());
+    if (std::find(out.begin(), out.end(), item) == out.end()) out.push_back(item);
+  }
+  if (out.empty())
+    for (const auto& p : products()) out.emplace_back(p.name);
+  return out;
+}
+
+std::vector<std::string> list_snapshots(const std::string& run_dir) {
+  if (!fs::is_directory(run_dir)) throw InputError("run folder '" + run_dir + "' does not exist");
+  fs::path dir = fs::path(run_dir) / "snapshots";
+  if (!fs::is_directory(dir)) dir = run_dir;
+  std::vector<std::string> snaps;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.rfind("snap_", 0) == 0 && e.path().extension() == ".h5")
+      snaps.push_back(e.path().string());
+  }
+  if (snaps.empty()) throw InputError("no snapshots (snap_NNNN.h5) in '" + dir.string() + "'");
+  std::sort(snaps.begin(), snaps.end());
+  return snaps;
+}
+
+namespace {
+
+void gdal_init() {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+}
+
+std::string gdal_error(const std::string& what) {
+  const char* msg = CPLGetLastErrorMsg();
+  return what + (msg && *msg ? std::string(": ") + msg : std::string());
+}
+
+// "<dir>/<stem>.tmp<ext>": drivers that check extensions (GPKG) still see theirs.
+std::string temp_name(const std::string& path) {
+  const fs::path p(path);
+  return (p.parent_path() / (p.stem().string() + ".tmp" + p.extension().string())).string();
+}
+
+struct SrsHolder {
+  OGRSpatialReference srs;
+  bool set = false;
+};
+
+SrsHolder make_srs(const std::string& crs) {
+  SrsHolder h;
+  if (crs.empty()) return h;
+  h.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  CPLPushErrorHandler(CPLQuietErrorHandler);
+  CPLErrorReset();
+  const OGRErr err = h.srs.SetFromUserInput(crs.c_str());
+  const std::string why = CPLGetLastErrorMsg();
+  CPLPopErrorHandler();
+  if (err != OGRERR_NONE)
+    throw InputError("CRS '" + crs + "' is not one GDAL reads" + (why.empty() ? std::string() : " (" + why + ")"));
+  h.set = true;
+  return h;
+}
+
+void write_cog_to(const std::string& file, const Raster& r) {
+  gdal_init();
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
+  if (!mem || !cog) throw std::runtime_error("GDAL lacks the MEM or COG driver");
+  std::unique_ptr<GDALDataset> src(mem->Create("", r.grid.nx, r.grid.ny, 1, GDT_Float32, nullptr));
+  if (!src) throw std::runtime_error(gdal_error("cannot create an in-memory raster"));
+  std::array<double, 6> gt = r.grid.geotransform;
+  src->SetGeoTransform(gt.data());
+  const SrsHolder h = make_srs(r.grid.crs);
+  if (h.set) src->SetSpatialRef(&h.srs);
+  GDALRasterBand* band = src->GetRasterBand(1);
+  band->SetNoDataValue(kNodata);
+  if (band->RasterIO(GF_Write, 0, 0, r.grid.nx, r.grid.ny, const_cast<float*>(r.v.data()), r.grid.nx, r.grid.ny,
+                     GDT_Float32, 0, 0) != CE_None)
+    throw std::runtime_error(gdal_error("cannot fill the in-memory raster"));
+  const char* opts[] = {"COMPRESS=DEFLATE", "PREDICTOR=YES", nullptr};
+  std::unique_ptr<GDALDataset> out(cog->CreateCopy(file.c_str(), src.get(), FALSE, const_cast<char**>(opts), nullptr, nullptr));
+  if (!out) throw std::runtime_error(gdal_error("cannot write " + file));
+  out.reset();  // closes and flushes
+}
+
+// Polygons of r > threshold in an in-memory layer (field "value").
+struct Polygons {
+  std::unique_ptr<GDALDataset> ds;
+  OGRLayer* layer = nullptr;
+};
+
+Polygons polygonize(const Raster& r, double threshold, const SrsHolder& srs) {
+  gdal_init();
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  GDALDriver* vmem = GetGDALDriverManager()->GetDriverByName("Memory");
+  if (!mem || !vmem) throw std::runtime_error("GDAL lacks the MEM or Memory driver");
+  std::unique_ptr<GDALDataset> mask(mem->Create("", r.grid.nx, r.grid.ny, 1, GDT_Byte, nullptr));
+  std::vector<GByte> m(r.v.size());
+  for (size_t i = 0; i < m.size(); ++i) m[i] = (r.v[i] != kNodata && r.v[i] > threshold) ? 1 : 0;
+  std::array<double, 6> gt = r.grid.geotransform;
+  mask->SetGeoTransform(gt.data());
+  GDALRasterBand* band = mask->GetRasterBand(1);
+  if (band->RasterIO(GF_Write, 0, 0, r.grid.nx, r.grid.ny, m.data(), r.grid.nx, r.grid.ny, GDT_Byte, 0, 0) != CE_None)
+    throw std::runtime_error(gdal_error("cannot fill the extent mask"));
+  Polygons p;
+  p.ds.reset(vmem->Create("", 0, 0, 0, GDT_Unknown, nullptr));
+  p.layer = p.ds->CreateLayer("extent", srs.set ? const_cast<OGRSpatialReference*>(&srs.srs) : nullptr, wkbPolygon, nullptr);
+  OGRFieldDefn value("value", OFTInteger);
+  p.layer->CreateField(&value);
+  if (GDALPolygonize(band, band, p.layer, 0, nullptr, nullptr, nullptr) != CE_None)
+    throw std::runtime_error(gdal_error("polygonising the extent failed"));
+  return p;
+}
+
+double perimeter_of(const OGRGeometry* g) {
+  if (const auto* poly = dynamic_cast<const OGRPolygon*>(g)) {
+    double s = 0;
+    for (const OGRLinearRing* ring : *poly) s += ring->get_Length();
+    return s;
+  }
+  return 0;
+}
+
+std::pair<double, double> write_extent_to(const std::string& file, const std::string& driver_name, const Raster& r,
+                                          double threshold) {
+  const SrsHolder srs = make_srs(r.grid.crs);
+  Polygons p = polygonize(r, threshold, srs);
+  GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver_name.c_str());
+  if (!drv) throw std::runtime_error("GDAL lacks the " + driver_name + " driver");
+  std::unique_ptr<GDALDataset> out(drv->Create(file.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+  if (!out) throw std::runtime_error(gdal_error("cannot create " + file));
+  OGRLayer* layer = out->CreateLayer("extent", srs.set ? const_cast<OGRSpatialReference*>(&srs.srs) : nullptr, wkbPolygon, nullptr);
+  if (!layer) throw std::runtime_error(gdal_error("cannot create the extent layer in " + file));
+  OGRFieldDefn area("area_m2", OFTReal), perim("perimeter_m", OFTReal);
+  layer->CreateField(&area);
+  layer->CreateField(&perim);
+  double total_a = 0, total_p = 0;
+  p.layer->ResetReading();
+  const bool transaction = out->StartTransaction() == OGRERR_NONE;
+  for (auto& f : *p.layer) {
+    const OGRGeometry* g = f->GetGeometryRef();
+    if (!g) continue;
+    const double a = g->toPolygon()->get_Area(), per = perimeter_of(g);
+    total_a += a;
+    total_p += per;
+    OGRFeature feat(layer->GetLayerDefn());
+    feat.SetGeometry(g);
+    feat.SetField("area_m2", a);
+    feat.SetField("perimeter_m", per);
+    if (layer->CreateFeature(&feat) != OGRERR_NONE) throw std::runtime_error(gdal_error("cannot write a polygon to " + file));
+  }
+  if (transaction && out->CommitTransaction() != OGRERR_NONE) throw std::runtime_error(gdal_error("cannot commit " + file));
+  out.reset();
+  return {total_a, total_p};
+}
+
+std::string extent_driver(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".gpkg") return "GPKG";
+  if (ext == ".geojson" || ext == ".json") return "GeoJSON";
+  throw InputError("extent file '" + path + "': expected .gpkg or .geojson");
+}
+
+void publish(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+}
+
+}  // namespace
+
+void write_cog(const std::string& path, const Raster& r) {
+  const std::string tmp = temp_name(path);
+  try {
+    write_cog_to(tmp, r);
+    publish(tmp, path);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+std::pair<double, double> write_extent(const std::string& path, const Raster& r, double threshold) {
+  const std::string drv = extent_driver(path), tmp = temp_name(path);
+  try {
+    const auto res = write_extent_to(tmp, drv, r, threshold);
+    publish(tmp, path);
+    return res;
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
+  ExportResult res;
+  auto warn = [&](const std::string& w) {
+    res.warnings.push_back(w);
+    if (opt.warning) opt.warning(w);
+  };
+  auto log = [&](const std::string& s) { if (opt.log) opt.log(s); };
+  std::vector<std::string> what;
+  for (const auto& w : opt.what) {
+    const auto one = parse_products(w);
+    for (const auto& x : one) if (std::find(what.begin(), what.end(), x) == what.end()) what.push_back(x);
+  }
+  if (what.empty()) what = parse_products("");
+  auto wants = [&](const char* name) { return std::find(what.begin(), what.end(), name) != what.end(); };
+  if (!(opt.threshold >= 0) || !std::isfinite(opt.threshold))
+    throw InputError("threshold " + std::to_string(opt.threshold) + " m: expected >= 0");
+  if (opt.cell < 0 || !std::isfinite(opt.cell)) throw InputError("cell " + std::to_string(opt.cell) + " m: expected > 0");
+  if (!opt.crs.empty()) make_srs(opt.crs);  // an unreadable CRS fails before any work
+
+  const std::vector<std::string> snaps = list_snapshots(run_dir);
+  auto read = [](const std::string& path, SnapshotMeta* meta) {
+    try {
+      return read_snapshot(path, meta);
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      if (msg.find(path) != std::string::npos) throw;
+      throw InputError(path + ": " + msg);
+    } catch (const std::exception& e) {
+      throw InputError(path + ": cannot read the snapshot: " + e.what());
+    }
+  };
+
+  Grid grid;
+  Raster deposit, max_depth, max_speed, max_impact, arrival;
+  double dp = 0;
+  for (size_t k = 0; k < snaps.size(); ++k) {
+    SnapshotMeta meta;
+    const ParticleSet p = read(snaps[k], &meta);
+    if (k == 0) {
+      if (meta.dimension != 3)
+        throw InputError(snaps[k] + ": a " + std::to_string(meta.dimension) + "-D run has no map products (3-D only)");
+      dp = meta.dp;
+      std::optional<Georef> geo = opt.georef;
+      if (!geo && !meta.scene_file.empty()) {
+        if (fs::exists(meta.scene_file)) {
+          const SceneConfig scene = load_scene(meta.scene_file);
+          if (scene.georef.present) geo = scene.georef;
+        } else {
+          warn("the run's scene file '" + meta.scene_file + "' is not there; its georef (if any) is unknown");
+        }
+      }
+      if (geo && !geo->present) geo.reset();
+      std::string crs = opt.crs.empty() ? (geo ? geo->crs : std::string()) : opt.crs;
+      if (crs.empty())
+        warn("no CRS: products are in the run's local engineering coordinates (x, y in metres) and carry no CRS; "
+             "pass --crs to assign one");
+      // A scene may use a CRS GDAL cannot read; say so before reading the other snapshots.
+      if (!crs.empty()) make_srs(crs);
+      grid = make_grid(p, dp, opt.cell, geo ? &geo->geotransform : nullptr, crs);
+      if (opt.cell > 0 && geo)
+        warn("--cell " + std::to_string(opt.cell) + " m replaces the georef cell: products keep its origin "
+             "but no longer match the DTM grid cell for cell");
+      if (std::abs(grid.geotransform[1]) < dp * (1 - 1e-9))
+        warn("cell " + std::to_string(std::abs(grid.geotransform[1])) + " m is finer than dp " + std::to_string(dp) +
+             " m: cells without a boundary particle are nodata");
+      res.grid = grid;
+      deposit = max_depth = max_speed = max_impact = arrival = Raster(grid);
+      log("grid: " + std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " +
+          std::to_string(std::abs(grid.geotransform[1])) + " m");
+    }
+    const CellState s = bin_particles(p, meta, grid, opt.method);
+    for (size_t c = 0; c < grid.size(); ++c) {
+      const float d = s.depth.v[c];
+      if (d == kNodata) continue;
+      const bool flowing = d > opt.threshold;
+      const float u = flowing ? s.speed.v[c] : 0.0f;
+      const float q = flowing ? s.density.v[c] * u * u : 0.0f;
+      max_depth.v[c] = std::max(max_depth.v[c], d);  // kNodata is below every depth
+      max_speed.v[c] = std::max(max_speed.v[c], u);
+      max_impact.v[c] = std::max(max_impact.v[c], q);
+      if (flowing && arrival.v[c] == kNodata) arrival.v[c] = float(meta.time);
+    }
+    if (k + 1 == snaps.size()) deposit = s.depth;
+    log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");
+  }
+  res.snapshots = int(snaps.size());
+
+  // Every product goes to a temporary name first; only when all are written are they renamed.
+  const fs::path out = opt.out_dir.empty() ? fs::path(run_dir) / "products" : fs::path(opt.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw InputError("cannot create the output folder '" + out.string() + "': " + ec.message());
+  std::vector<std::pair<std::string, std::string>> staged;  // tmp, final
+  try {
+    auto raster = [&](const char* name, const char* file, const Raster& r) {
+      if (!wants(name)) return;
+      const std::string path = (out / file).string();
+      staged.emplace_back(temp_name(path), path);
+      write_cog_to(staged.back().first, r);
+    };
+    raster("deposit", "deposit.tif", deposit);
+    raster("max-depth", "max_depth.tif", max_depth);
+    raster("max-speed", "max_speed.tif", max_speed);
+    raster("max-impact", "max_impact.tif", max_impact);
+    raster("arrival", "arrival.tif", arrival);
+    if (wants("extent")) {
+      for (const char* file : {"extent.gpkg", "extent.geojson"}) {
+        const std::string path = (out / file).string();
+        staged.emplace_back(temp_name(path), path);
+        const auto [a, per] = write_extent_to(staged.back().first, extent_driver(path), max_depth, opt.threshold);
+        res.extent_area = a;
+        res.extent_perimeter = per;
+      }
+      if (res.extent_area == 0) warn("no cell reached the threshold " + std::to_string(opt.threshold) + " m: the extent is empty");
+    }
+    for (const auto& [tmp, path] : staged) {
+      publish(tmp, path);
+      res.files.push_back(path);
+    }
+  } catch (...) {
+    for (const auto& [tmp, path] : staged) fs::remove(tmp, ec);
+    throw;
+  }
+  return res;
+}
+
+}  // namespace sekiryu::post

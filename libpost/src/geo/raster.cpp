@@ -1,0 +1,151 @@
+// Particles -> grid: the grid choice and the per-cell binning of one snapshot
+// (docs/products.md, "Depth from particles").
+#include "sekiryu/post/raster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sekiryu/sim/scene.h"
+
+namespace sekiryu::post {
+
+long Grid::index(double x, double y) const {
+  const double fc = std::floor((x - geotransform[0]) / geotransform[1]);
+  const double fr = std::floor((y - geotransform[3]) / geotransform[5]);
+  if (!(fc >= 0 && fr >= 0 && fc < nx && fr < ny)) return -1;
+  return long(fr) * nx + long(fc);
+}
+
+namespace {
+
+struct Box {
+  double x0 = std::numeric_limits<double>::max(), y0 = x0;
+  double x1 = -x0, y1 = -x0;
+  bool empty() const { return x0 > x1; }
+  void add(const Vec3d& p) {
+    x0 = std::min(x0, p.x); x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y); y1 = std::max(y1, p.y);
+  }
+};
+
+Box extent_of(const ParticleSet& p) {
+  Box b, all;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!std::isfinite(p.pos[i].x) || !std::isfinite(p.pos[i].y)) continue;
+    all.add(p.pos[i]);
+    if (p.kind[i] != uint8_t(Kind::fluid)) b.add(p.pos[i]);
+  }
+  return b.empty() ? all : b;
+}
+
+// Cells needed from origin o with step d (either sign) to cover [lo, hi]; moves o back by
+// whole cells if lo (or hi for d < 0) lies before it.
+void cover(double& o, double d, double lo, double hi, int& n) {
+  const double first = d > 0 ? lo : hi, last = d > 0 ? hi : lo;
+  const double back = std::floor((first - o) / d);
+  if (back < 0) o += back * d;
+  n = int(std::floor((last - o) / d)) + 1;
+}
+
+}  // namespace
+
+Grid make_grid(const ParticleSet& p, double dp, double cell, const std::array<double, 6>* gt,
+               const std::string& crs) {
+  if (cell < 0 || !std::isfinite(cell)) throw InputError("cell size " + std::to_string(cell) + " m: expected > 0");
+  const Box b = extent_of(p);
+  if (b.empty()) throw InputError("no particles with finite positions to place a grid on");
+  Grid g;
+  g.crs = crs;
+  if (gt) {
+    g.geotransform = *gt;
+    if (g.geotransform[2] != 0 || g.geotransform[4] != 0)
+      throw InputError("rotated geotransforms (terms 2 and 4 not 0) are not supported");
+    if (g.geotransform[1] == 0 || g.geotransform[5] == 0) throw InputError("geotransform with a zero cell size");
+    if (cell > 0) {
+      g.geotransform[1] = std::copysign(cell, g.geotransform[1]);
+      g.geotransform[5] = std::copysign(cell, g.geotransform[5]);
+    }
+  } else {
+    const double c = cell > 0 ? cell : dp;
+    if (!(c > 0)) throw InputError("no cell size: the snapshot has no dp and no cell was given");
+    // Cell edges half a dp outside the outermost particles: a dp lattice sits at cell centres
+    // (cell = dp) or at least never on cell edges (cell = k dp).
+    const double e = dp > 0 ? dp / 2 : c / 2;
+    g.geotransform = {b.x0 - e, c, 0, b.y1 + e, 0, -c};
+  }
+  cover(g.geotransform[0], g.geotransform[1], b.x0, b.x1, g.nx);
+  cover(g.geotransform[3], g.geotransform[5], b.y0, b.y1, g.ny);
+  if (double(g.nx) * g.ny > 4.0e8)
+    throw InputError("grid of " + std::to_string(g.nx) + " x " + std::to_string(g.ny) +
+                     " cells is too large; choose a larger cell");
+  return g;
+}
+
+DepthMethod depth_method_from_name(const std::string& name) {
+  if (name == "column") return DepthMethod::column;
+  if (name == "surface") return DepthMethod::surface;
+  throw InputError("unknown depth method '" + name + "'; valid: column, surface");
+}
+
+CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method) {
+  const size_t n = grid.size();
+  const double dp = meta.dp;
+  const double lowest = -std::numeric_limits<double>::max();
+  std::vector<double> top_b(n, lowest), top_f(n, lowest), vol(n, 0), mass(n, 0);
+  std::vector<Vec3d> mom(n, Vec3d{0, 0, 0});  // volume-weighted velocity sum
+  const double v0 = dp * dp * dp;
+  const auto& gt = grid.geotransform;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3d& x = p.pos[i];
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) continue;
+    const long c = grid.index(x.x, x.y);
+    if (c < 0) continue;
+    if (p.kind[i] != uint8_t(Kind::fluid)) {
+      top_b[c] = std::max(top_b[c], x.z);
+      continue;
+    }
+    const double rho = p.rho[i];
+    const double vi = (meta.mass > 0 && rho > 0) ? meta.mass / rho : v0;
+    const double mi = meta.mass > 0 ? meta.mass : vi * (rho > 0 ? rho : meta.rho0);
+    const Vec3d ui = to_double(p.vel[i]);
+    top_f[c] = std::max(top_f[c], x.z);
+    auto deposit = [&](long cell, double w) {
+      vol[cell] += w * vi;
+      mass[cell] += w * mi;
+      mom[cell] += ui * (w * vi);
+    };
+    if (method == DepthMethod::surface) {
+      deposit(c, 1.0);
+      continue;
+    }
+    // Cloud-in-cell: the particle's volume goes to the 4 nearest cell centres, bilinearly.
+    const double fu = (x.x - gt[0]) / gt[1] - 0.5, fv = (x.y - gt[3]) / gt[5] - 0.5;
+    const long c0 = long(std::floor(fu)), r0 = long(std::floor(fv));
+    const double wu = fu - double(c0), wv = fv - double(r0);
+    for (int dr = 0; dr < 2; ++dr)
+      for (int dc = 0; dc < 2; ++dc) {
+        const long cc = c0 + dc, rr = r0 + dr;
+        const double w = (dc ? wu : 1 - wu) * (dr ? wv : 1 - wv);
+        if (w > 0 && cc >= 0 && rr >= 0 && cc < grid.nx && rr < grid.ny) deposit(rr * grid.nx + cc, w);
+      }
+  }
+  CellState s{Raster(grid), Raster(grid), Raster(grid), Raster(grid)};
+  const double area = grid.cell_area();
+  for (size_t c = 0; c < n; ++c) {
+    if (top_b[c] == lowest) continue;  // outside the terrain: nodata
+    const double terrain = top_b[c] + dp / 2;
+    s.terrain.v[c] = float(terrain);
+    if (vol[c] <= 0) {
+      s.depth.v[c] = s.speed.v[c] = s.density.v[c] = 0;
+      continue;
+    }
+    const double d = method == DepthMethod::column ? vol[c] / area : std::max(0.0, top_f[c] + dp / 2 - terrain);
+    s.depth.v[c] = float(d);
+    s.speed.v[c] = float(std::sqrt(norm2(mom[c])) / vol[c]);
+    s.density.v[c] = float(mass[c] / vol[c]);
+  }
+  return s;
+}
+
+}  // namespace sekiryu::post
