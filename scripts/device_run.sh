@@ -17,6 +17,7 @@ for step in "$@"; do
               "$B/sekiryu" bench --device cuda --steps 200 --cells-per-support 1 --json "$OUT/bench_cuda_171k_cps1.json" 2>&1 | tee -a "$OUT/bench_cuda_171k.log" ;;
     benchsizes) "$B/sekiryu" bench --device cuda --particles 1e6 4e6 16e6 64e6 --steps 50 --no-output --json "$OUT/bench_cuda_sizes.json" 2>&1 | tee "$OUT/bench_cuda_sizes.log" ;;
     benchcpu) "$B/sekiryu" bench --device cpu --steps 20 --json "$OUT/bench_cpu_host.json" 2>&1 | tee "$OUT/bench_cpu_host.log" ;;
-    large=*) "$B/sekiryu" bench --device cuda --particles "${step#large=}" --settings dualsphysics --steps 10 --warmup 3 --json "$OUT/bench_cuda_large.json" 2>&1 | tee "$OUT/bench_cuda_large.log" ;;
+    large=*) "$B/sekiryu" bench --device cuda --particles "${step#large=}" --settings dualsphysics --cells-per-support 1 \
+               --steps 8 --warmup 2 --no-output --json "$OUT/bench_cuda_largest.json" 2>&1 | tee "$OUT/bench_cuda_largest.log" ;;
   esac
 done

@@ -81,7 +81,7 @@ struct SpsPass {
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     const Vec3f vi = p.vel[i];
     float gxx = 0, gxy = 0, gxz = 0, gyx = 0, gyy = 0, gyz = 0, gzx = 0, gzy = 0, gzz = 0;
-    auto body = [&](uint32_t j) {
+    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       if (j == i) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
       const float r2 = norm2(rij);
@@ -123,7 +123,7 @@ struct ForcePass {
     }
     Vec3f acc{0, 0, 0};
     float drho = 0, vsig = 0;
-    auto body = [&](uint32_t j) {
+    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       const bool fluid_j = p.kind[j] == uint8_t(Kind::fluid);
       if ((!fluid_i && !fluid_j) || j == i) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);

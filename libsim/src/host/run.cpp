@@ -17,6 +17,8 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   ParticleSet resumed;
   SnapshotMeta resumed_meta;
   SceneConfig sc = scene;
+  // Snapshots name their scene by absolute path, so products can find its georef from anywhere.
+  if (!sc.file.empty() && fs::exists(sc.file)) sc.file = fs::absolute(sc.file).lexically_normal().string();
   if (!opt.restart.empty()) {
     resumed = read_snapshot(opt.restart, &resumed_meta);
     if (resumed.size() != built.size() || resumed_meta.dp != scene.dp || resumed_meta.scene != scene.name)
