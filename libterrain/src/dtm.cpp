@@ -11,15 +11,12 @@
 
 #include "gdal_util.h"
 #include "sekiryu/sim/scene.h"
+#include "text_util.h"
 
 namespace sekiryu::terrain {
 namespace {
 
-std::string num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
+using detail::num;
 
 // Pixel coordinates (fractional, pixel-is-area) of a projected point.
 bool to_pixel(const std::array<double, 6>& gt, double x, double y, double& u, double& v) {

@@ -9,15 +9,12 @@
 #include <limits>
 
 #include "sekiryu/sim/scene.h"
+#include "text_util.h"
 
 namespace sekiryu::terrain {
 namespace {
 
-std::string num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
+using detail::num;
 
 std::string too_many(size_t n, const GenerateOptions& o, const std::string& what) {
   const double gib = double(n) * o.bytes_per_particle / (1024.0 * 1024.0 * 1024.0);

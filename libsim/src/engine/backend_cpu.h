@@ -46,7 +46,7 @@ struct CpuBackend {
     return r;
   }
 
-  // Stable counting sort by key (keys < nkeys, or kOutside which goes last): O(n + nkeys).
+  // Stable counting sort by key (keys <= nkeys; nkeys marks a particle outside): O(n + nkeys).
   // Writes sorted keys back and perm[new] = old.
   void sort(uint32_t* keys, uint32_t* perm, uint32_t n, uint32_t nkeys) {
     count_.assign(size_t(nkeys) + 2, 0);

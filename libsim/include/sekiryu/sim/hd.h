@@ -5,10 +5,8 @@
 // otherwise leave some of them as calls (measured: up to 2x slower on CPU).
 #if defined(__CUDACC__)
 #define SK_HD __host__ __device__ __forceinline__
-#define SK_HD_FN __host__ __device__
 #define SK_INLINE_LAMBDA
 #else
 #define SK_HD inline __attribute__((always_inline))
-#define SK_HD_FN
 #define SK_INLINE_LAMBDA __attribute__((always_inline))
 #endif
