@@ -124,12 +124,11 @@ struct ForcePass {
     Vec3f acc{0, 0, 0};
     float drho = 0, vsig = 0;
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
-      // Distance first: most candidates fail it, and it also drops j == i (r2 = 0).
+      const bool fluid_j = p.kind[j] == uint8_t(Kind::fluid);
+      if ((!fluid_i && !fluid_j) || j == i) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
       const float r2 = norm2(rij);
       if (r2 >= f.r2max || r2 < 1e-24f) return;
-      const bool fluid_j = p.kind[j] == uint8_t(Kind::fluid);
-      if (!fluid_i && !fluid_j) return;
       const float fac = k.fac(sqrtf(r2));
       const Vec3f gw = rij * fac;
       const Vec3f vij = vi - p.vel[j];
