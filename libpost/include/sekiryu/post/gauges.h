@@ -1,0 +1,71 @@
+#pragma once
+// Gauges from a run's snapshots (docs/products.md, "Gauges"): point gauges (pressure,
+// velocity, flow depth) and wall-force gauges (force of the fluid on the boundary particles
+// in a box). Host-only, no GDAL. Works for 2-D (x-z plane) and 3-D snapshots.
+#include <string>
+#include <vector>
+
+#include "sekiryu/sim/particles.h"
+#include "sekiryu/sim/vec.h"
+
+namespace sekiryu::post {
+
+// The equation of state the run used: p = B((rho/rho0)^gamma - 1), B = rho0 c0^2 / gamma.
+// rho0 comes from the snapshot; c0 is not in a snapshot (Derived::c0 of the run), gamma is the
+// scene's eos.gamma.
+struct GaugeEos {
+  double c0 = 0;      // m/s, > 0
+  double gamma = 7.0;
+};
+
+struct PointGauge {
+  std::string name;
+  double x = 0, y = 0, z = 0;  // m; 2-D snapshots ignore y
+};
+
+// Force on the boundary particles (fixed or moving) inside [min, max] (inclusive), along
+// `normal` (normalised here; points from the fluid into the wall).
+struct WallForceGauge {
+  std::string name;
+  Vec3d min{}, max{};
+  Vec3d normal{1, 0, 0};
+};
+
+struct PointReading {
+  double pressure = 0;     // Pa; 0 with no fluid particle within 2h
+  Vec3d velocity{};        // m/s
+  double depth = 0;        // m; 0 with no fluid in the column, NaN with fluid but no bed below
+  int neighbours = 0;      // fluid particles within 2h
+};
+
+struct WallReading {
+  double force = 0;          // N (3-D) or N/m (2-D, per unit width) along the normal
+  double mean_pressure = 0;  // Pa, over the boundary particles in the box
+  int particles = 0;         // boundary particles in the box
+};
+
+double tait_pressure(double rho, double rho0, const GaugeEos& eos);
+
+// Shepard-normalised SPH interpolation (Wendland C2, support 2h, volume mass/rho) of pressure
+// and velocity over fluid particles; flow depth from the particle column at (x, y).
+PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotMeta& m,
+                      const GaugeEos& eos);
+// DBC approximation: each boundary particle in the box carries p(rho_b) over dp^(dim-1).
+WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m,
+                     const GaugeEos& eos);
+
+struct GaugeSet {
+  std::vector<PointGauge> points;
+  std::vector<WallForceGauge> walls;
+};
+
+// Reads every snapshot of a run folder (RUN/snapshots/snap_*.h5, or RUN itself if it holds
+// them; sorted by name) and writes OUT/gauges_<name>.csv per gauge (time + one column per
+// quantity). Every file is written to a temporary name; all are renamed into place only after
+// every snapshot was read and every file written. Throws InputError on no snapshots, a bad
+// snapshot, an empty or duplicate gauge name, or c0 <= 0 (before any file is created).
+// Returns the final paths.
+std::vector<std::string> write_gauges(const std::string& run_dir, const std::string& out_dir,
+                                      const GaugeSet& gauges, const GaugeEos& eos);
+
+}  // namespace sekiryu::post
