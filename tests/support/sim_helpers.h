@@ -78,6 +78,31 @@ inline double interp(const std::vector<std::pair<double, double>>& t, double x) 
   return t.back().second;
 }
 
+// The still-water tank of the hydrostatic validation (2-D, 0.6 m wide, 0.3 m of water,
+// dp 0.015 m, 3 DBC layers), shared by the tests that need settled water.
+inline SceneConfig hydrostatic_tank_scene(IntegratorKind integ) {
+  SceneConfig s;
+  s.file = "<hydrostatic tank>";
+  s.name = "hydrostatic";
+  s.dimension = 2;
+  s.dp = 0.015;
+  s.t_end = 1e9;
+  s.integrator.kind = integ;
+  s.eos.zeta = 20;
+  s.viscosity.alpha = 0.02;
+  FluidBox f;
+  f.min = {0, 0, 0};
+  f.max = {0.6, 0, 0.3};
+  s.fluid.push_back(f);
+  BoundaryBox b;
+  b.min = {0, 0, 0};
+  b.max = {0.6, 0, 0.45};
+  b.faces.zmax = false;
+  b.layers = 3;
+  s.boundaries.push_back(b);
+  return s;
+}
+
 // "quick" under sanitizers: fewer steps where a test says so.
 inline bool quick() {
   const char* s = std::getenv("SEKIRYU_TEST_SCALE");

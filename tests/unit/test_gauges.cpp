@@ -15,33 +15,11 @@
 #include "sekiryu/post/gauges.h"
 #include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/snapshot_io.h"
+#include "support/sim_helpers.h"
 
 namespace sekiryu {
 namespace {
 namespace fs = std::filesystem;
-
-SceneConfig tank() {
-  SceneConfig s;
-  s.file = "<gauge tank>";
-  s.name = "gauge_tank";
-  s.dimension = 2;
-  s.dp = 0.015;
-  s.t_end = 1e9;
-  s.integrator.kind = IntegratorKind::symplectic;
-  s.eos.zeta = 20;
-  s.viscosity.alpha = 0.02;
-  FluidBox f;
-  f.min = {0, 0, 0};
-  f.max = {0.6, 0, 0.3};
-  s.fluid.push_back(f);
-  BoundaryBox b;
-  b.min = {0, 0, 0};
-  b.max = {0.6, 0, 0.45};
-  b.faces.zmax = false;
-  b.layers = 3;
-  s.boundaries.push_back(b);
-  return s;
-}
 
 struct Settled {
   SceneConfig scene;
@@ -54,7 +32,7 @@ struct Settled {
 const Settled& settled() {
   static const Settled st = [] {
     Settled r;
-    r.scene = tank();
+    r.scene = test::hydrostatic_tank_scene(IntegratorKind::symplectic);
     const ParticleSet p0 = build_particles(r.scene);
     auto e = make_engine(r.scene, p0, Device::cpu);
     const auto t0 = std::chrono::steady_clock::now();

@@ -11,31 +11,8 @@
 namespace sekiryu {
 namespace {
 
-SceneConfig tank(IntegratorKind integ) {
-  SceneConfig s;
-  s.file = "<hydrostatic tank>";
-  s.name = "hydrostatic";
-  s.dimension = 2;
-  s.dp = 0.015;
-  s.t_end = 1e9;
-  s.integrator.kind = integ;
-  s.eos.zeta = 20;
-  s.viscosity.alpha = 0.02;
-  FluidBox f;
-  f.min = {0, 0, 0};
-  f.max = {0.6, 0, 0.3};
-  s.fluid.push_back(f);
-  BoundaryBox b;
-  b.min = {0, 0, 0};
-  b.max = {0.6, 0, 0.45};
-  b.faces.zmax = false;
-  b.layers = 3;
-  s.boundaries.push_back(b);
-  return s;
-}
-
 void check(IntegratorKind integ) {
-  const SceneConfig s = tank(integ);
+  const SceneConfig s = test::hydrostatic_tank_scene(integ);
   const ParticleSet p0 = build_particles(s);
   auto e = make_engine(s, p0, Device::cpu);
   const long steps = 20000;
