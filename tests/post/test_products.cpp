@@ -43,6 +43,7 @@ void add(ParticleSet& p, Vec3d x, Kind k, Vec3f v = {0, 0, 0}) {
   p.id.push_back(uint32_t(p.id.size()));
   p.kind.push_back(uint8_t(k));
   p.group.push_back(0);
+  p.material.push_back(0);
 }
 
 SnapshotMeta meta_for(double dp, double t, const std::string& scene_file = "") {

@@ -123,7 +123,7 @@ TEST_F(VtkWriter, VtuHeaderAndAppendedBlocksDecode) {
   const std::map<std::string, std::pair<std::string, std::string>> expected = {
       {"TimeValue", {"Float64", ""}}, {"pos", {"Float64", "3"}},       {"vel", {"Float32", "3"}},
       {"rho", {"Float32", ""}},       {"id", {"UInt32", ""}},          {"kind", {"UInt8", ""}},
-      {"group", {"UInt8", ""}},       {"connectivity", {"Int64", ""}}, {"offsets", {"Int64", ""}},
+      {"group", {"UInt8", ""}},       {"material", {"UInt8", ""}},     {"connectivity", {"Int64", ""}}, {"offsets", {"Int64", ""}},
       {"types", {"UInt8", ""}}};
   ASSERT_EQ(v.arrays.size(), expected.size());
   for (const auto& [name, tc] : expected) {

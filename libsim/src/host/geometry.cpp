@@ -1,6 +1,7 @@
 // Particles on one global lattice (spacing dp, anchored at the origin) so that boxes written
 // independently line up; where a fluid point coincides with a boundary point the boundary wins,
 // and where boundary boxes overlap the earlier one does.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -79,7 +80,21 @@ ParticleSet build_particles(const SceneConfig& s) {
                        " m but the scene " + s.file + " says dp = " + std::to_string(s.dp) + " m");
     for (size_t i = 0; i < p.size(); ++i)
       if (p.id[i] != i) throw InputError(s.particles_file + ": dataset id is not 0..N-1 in order");
-    if (p.count(Kind::fluid) == 0) throw InputError(s.particles_file + ": holds no fluid particle");
+    const size_t nmat = std::max<size_t>(1, s.materials.size());
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] > uint8_t(Kind::bed))
+        throw InputError(s.particles_file + ": dataset kind: particle " + std::to_string(i) + " has kind " +
+                         std::to_string(int(p.kind[i])) + " (valid: 0 fluid, 1 fixed, 2 moving, 3 bed)");
+      if (p.material[i] >= nmat)
+        throw InputError(s.particles_file + ": dataset material: particle " + std::to_string(i) +
+                         " has material " + std::to_string(int(p.material[i])) + " but the scene " + s.file +
+                         " defines " + std::to_string(s.materials.size()) + " materials");
+      if (p.kind[i] == uint8_t(Kind::bed) && (s.materials.empty() || !s.materials[p.material[i]].erodible))
+        throw InputError(s.particles_file + ": particle " + std::to_string(i) +
+                         " is a bed particle (kind 3) but its material is not erodible in " + s.file);
+    }
+    if (p.count(Kind::fluid) + p.count(Kind::bed) == 0)
+      throw InputError(s.particles_file + ": holds no fluid particle");
     return p;
   }
   const double dp = s.dp;
@@ -102,6 +117,7 @@ ParticleSet build_particles(const SceneConfig& s) {
       p.id[count] = uint32_t(count);
       p.kind[count] = uint8_t(kind);
       p.group[count] = group;
+      p.material[count] = 0;
     }
     ++count;
   };
@@ -148,22 +164,27 @@ ParticleSet build_particles(const SceneConfig& s) {
   for (size_t b = 0; b < s.fluid.size(); ++b)
     for (size_t n = ranges[b].first; n < ranges[b].second; ++n) {
       p.vel[n] = to_float(s.fluid[b].velocity);
+      p.material[n] = uint8_t(s.fluid[b].material_index);
+      if (s.rheology_enabled() && s.materials[size_t(s.fluid[b].material_index)].erodible)
+        p.kind[n] = uint8_t(Kind::bed);
       fz_lo = std::min(fz_lo, p.pos[n].z);
       fz_hi = std::max(fz_hi, p.pos[n].z);
     }
-  if (p.count(Kind::fluid) == 0)
+  if (p.count(Kind::fluid) + p.count(Kind::bed) == 0)
     throw InputError(s.file + ": the fluid boxes hold no lattice point at dp = " + std::to_string(dp) +
                      " m (or all coincide with boundary points)");
   const double c0 = sound_speed(s, fz_lo, fz_hi);
-  const sph::Tait eos = sph::Tait::make(float(s.eos.rho0), float(c0), float(s.eos.gamma));
   const double gz = -s.gravity.z;
   for (size_t b = 0; b < s.fluid.size(); ++b) {
+    const double rho0 = s.rheology_enabled() ? s.materials[size_t(s.fluid[b].material_index)].rho0 : s.eos.rho0;
+    const sph::Tait eos = sph::Tait::make(float(rho0), float(c0), float(s.eos.gamma));
+    for (size_t n = ranges[b].first; n < ranges[b].second; ++n) p.rho[n] = float(rho0);
     if (!s.fluid[b].hydrostatic || gz <= 0) continue;
     double top = -1e300;
     for (size_t n = ranges[b].first; n < ranges[b].second; ++n) top = std::max(top, p.pos[n].z);
     top += 0.5 * dp;  // the free surface lies half a spacing above the top particles
     for (size_t n = ranges[b].first; n < ranges[b].second; ++n)
-      p.rho[n] = float(eos.density(s.eos.rho0 * gz * (top - p.pos[n].z)));
+      p.rho[n] = float(eos.density(rho0 * gz * (top - p.pos[n].z)));
   }
   return p;
 }

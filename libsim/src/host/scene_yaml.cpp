@@ -202,6 +202,14 @@ constexpr Name<BoxFill> kFills[] = {{"surface", BoxFill::surface}, {"solid", Box
 constexpr Name<bool BoxFaces::*> kFaces[] = {{"xmin", &BoxFaces::xmin}, {"xmax", &BoxFaces::xmax},
                                              {"ymin", &BoxFaces::ymin}, {"ymax", &BoxFaces::ymax},
                                              {"zmin", &BoxFaces::zmin}, {"zmax", &BoxFaces::zmax}};
+constexpr Name<RheologyKind> kRheologies[] = {{"newtonian", RheologyKind::newtonian},
+                                              {"bingham", RheologyKind::bingham},
+                                              {"cross", RheologyKind::cross},
+                                              {"herschel_bulkley", RheologyKind::herschel_bulkley},
+                                              {"hbp", RheologyKind::hbp}};
+constexpr Name<YieldKind> kYields[] = {{"constant", YieldKind::constant},
+                                       {"mohr_coulomb", YieldKind::mohr_coulomb},
+                                       {"drucker_prager", YieldKind::drucker_prager}};
 constexpr Name<int> kAxes[] = {{"x", 0}, {"y", 1}, {"z", 2}};
 
 template <class T, std::size_t N>
@@ -237,12 +245,80 @@ void read_box(const Map& m, Vec3d& min, Vec3d& max, int dim) {
                 "xyz"[k] + " = " + num(component(min, k)) + " (got " + show(fmax.node) + ")");
 }
 
+void read_materials(const Field& list, SceneConfig& s) {
+  for (const Field& item : items(list)) {
+    const Map m(item, {"name", "rho0", "rheology", "mu", "mu_inf", "n", "m", "mu_max", "yield", "tau_y",
+                       "cohesion", "phi", "erodible", "porosity", "water_content", "saturated",
+                       "pore_fluid_rho0"});
+    if (s.materials.size() == size_t(kMaxMaterials))
+      item.fail("at most " + std::to_string(kMaxMaterials) + " materials");
+    Material& mat = s.materials.emplace_back();
+    mat.line = item.where();
+    const Field name = m.need("name");
+    read(name, mat.name);
+    for (std::size_t j = 0; j + 1 < s.materials.size(); ++j)
+      if (s.materials[j].name == mat.name)
+        name.fail("duplicate material name " + show(name.node) + ", already used by materials[" +
+                  std::to_string(j) + "]");
+    read(m["rho0"], mat.rho0, kPositive);
+    read(m["rheology"], mat.rheology, kRheologies);
+    read(m["mu"], mat.mu, kNonNegative);
+    read(m["mu_inf"], mat.mu_inf, kNonNegative);
+    read(m["n"], mat.n, {.lo = 0.1, .hi = 3.0});
+    read(m["m"], mat.m, kPositive);
+    read(m["mu_max"], mat.mu_max, kNonNegative);
+    read(m["yield"], mat.yield, kYields);
+    read(m["tau_y"], mat.tau_y, kNonNegative);
+    read(m["cohesion"], mat.cohesion, kNonNegative);
+    const Field phi = m["phi"];
+    read(phi, mat.phi, {.lo = 0, .hi = 89});
+    read(m["erodible"], mat.erodible);
+    read(m["porosity"], mat.porosity, {.lo = 0, .hi = 1, .hi_open = true});
+    const Field wc = m["water_content"];
+    read(wc, mat.water_content, {.lo = 0, .hi = 1});
+    read(m["saturated"], mat.saturated);
+    read(m["pore_fluid_rho0"], mat.pore_fluid_rho0, kPositive);
+    if (mat.water_content > mat.porosity)
+      wc.fail(num(mat.water_content) + " exceeds porosity = " + num(mat.porosity) +
+              " (the water fills at most the pores)");
+    const bool pressure_yield = mat.yield != YieldKind::constant;
+    if (pressure_yield && mat.rheology == RheologyKind::newtonian)
+      m["yield"].fail("a pressure-dependent yield needs a yield-stress rheology (bingham, "
+                      "herschel_bulkley, hbp or cross), not newtonian");
+    if (mat.erodible && mat.rheology == RheologyKind::newtonian)
+      m["erodible"].fail("an erodible bed needs a yield-stress rheology, not newtonian");
+    if (mat.rheology == RheologyKind::cross && mat.mu_inf > mat.mu)
+      m["mu_inf"].fail(num(mat.mu_inf) + " exceeds mu = " + num(mat.mu) +
+                       " (Cross: mu is the zero-shear viscosity, mu_inf the high-shear one)");
+    if (mat.rheology != RheologyKind::newtonian && mat.yield == YieldKind::constant && mat.tau_y == 0 &&
+        mat.rheology != RheologyKind::herschel_bulkley && mat.rheology != RheologyKind::hbp &&
+        mat.rheology != RheologyKind::cross)
+      m["tau_y"].fail("bingham needs tau_y > 0 (use newtonian for a plain viscous fluid)");
+    if (mat.saturated && mat.pore_fluid_rho0 >= mat.rho0)
+      m["pore_fluid_rho0"].fail(num(mat.pore_fluid_rho0) + " must be below rho0 = " + num(mat.rho0) +
+                                " of the saturated mixture");
+  }
+}
+
+// A box's material by name; without materials the key is refused, with them it defaults to
+// the first.
+int material_index(const Field& f, const SceneConfig& s, std::string& name) {
+  if (!f.present()) return 0;
+  read(f, name);
+  if (s.materials.empty()) f.fail("no materials are defined; add a materials list to use " + show(f.node));
+  for (std::size_t j = 0; j < s.materials.size(); ++j)
+    if (s.materials[j].name == name) return int(j);
+  std::string known;
+  for (const Material& m : s.materials) known += (known.empty() ? "" : ", ") + m.name;
+  f.fail("unknown material " + show(f.node) + "; defined: " + known);
+}
+
 SceneConfig build(const Field& top) {
   SceneConfig s;
   s.file = top.file;
   const Map root(top, {"name", "dimension", "dp", "gravity", "time", "kernel", "eos", "viscosity",
                        "density_diffusion", "integrator", "neighbours", "domain", "output", "fluid",
-                       "boundaries", "motions", "particles", "georef"});
+                       "boundaries", "motions", "materials", "particles", "georef"});
   read(root["name"], s.name);
   read(root["dimension"], s.dimension, {.lo = 2, .hi = 3});
   const int dim = s.dimension;
@@ -326,15 +402,22 @@ SceneConfig build(const Field& top) {
     s.georef.present = true;
   }
 
+  read_materials(root["materials"], s);
+  if (!s.materials.empty() && s.viscosity.kind == ViscosityKind::laminar_sps)
+    visc["model"].fail("laminar_sps cannot be combined with materials (the rheology sets the "
+                       "viscous stress); use laminar (rheology only) or artificial (rheology plus "
+                       "artificial viscosity alpha)");
+
   const bool from_file = !s.particles_file.empty();
   const Field fluid = from_file ? root["fluid"] : root.need("fluid");
   if (from_file && (fluid.present() || root["boundaries"].present()))
     root["particles"].fail("a scene takes its particles either from a file or from fluid/boundaries boxes, not both");
   for (const Field& item : items(fluid)) {
-    const Map m(item, {"min", "max", "velocity", "hydrostatic"});
+    const Map m(item, {"min", "max", "velocity", "hydrostatic", "material"});
     FluidBox& b = s.fluid.emplace_back();
     b.line = item.where();
     read_box(m, b.min, b.max, dim);
+    b.material_index = material_index(m["material"], s, b.material);
     read(m["velocity"], b.velocity, dim, Y::must_be_zero);
     read(m["hydrostatic"], b.hydrostatic);
   }

@@ -10,7 +10,9 @@
 
 namespace sekiryu {
 
-enum class Kind : uint8_t { fluid = 0, boundary_fixed = 1, boundary_moving = 2 };
+// bed: an erodible-bed particle that has not yielded yet; it is held in place (like a boundary)
+// until the yield test passes, then it turns fluid (entrained) for good.
+enum class Kind : uint8_t { fluid = 0, boundary_fixed = 1, boundary_moving = 2, bed = 3 };
 
 //  X(member, element type, components, unit, description)
 #define SEKIRYU_PARTICLE_FIELDS(X)                                                     \
@@ -18,8 +20,9 @@ enum class Kind : uint8_t { fluid = 0, boundary_fixed = 1, boundary_moving = 2 }
   X(vel, float, 3, "m/s", "velocity")                                                  \
   X(rho, float, 1, "kg/m3", "density")                                                 \
   X(id, uint32_t, 1, "1", "particle id, stable over the run")                          \
-  X(kind, uint8_t, 1, "1", "0 fluid, 1 fixed boundary, 2 moving boundary")            \
-  X(group, uint8_t, 1, "1", "index of the prescribed motion of a moving boundary")
+  X(kind, uint8_t, 1, "1", "0 fluid, 1 fixed boundary, 2 moving boundary, 3 held bed")            \
+  X(group, uint8_t, 1, "1", "index of the prescribed motion of a moving boundary")          \
+  X(material, uint8_t, 1, "1", "index into the scene's materials (0 without materials)")
 
 struct ParticleSet {
   std::vector<Vec3d> pos;
@@ -28,10 +31,11 @@ struct ParticleSet {
   std::vector<uint32_t> id;
   std::vector<uint8_t> kind;
   std::vector<uint8_t> group;
+  std::vector<uint8_t> material;
 
   size_t size() const { return pos.size(); }
   void resize(size_t n) {
-    pos.resize(n); vel.resize(n); rho.resize(n); id.resize(n); kind.resize(n); group.resize(n);
+    pos.resize(n); vel.resize(n); rho.resize(n); id.resize(n); kind.resize(n); group.resize(n); material.resize(n);
   }
   size_t count(Kind k) const {
     size_t c = 0;

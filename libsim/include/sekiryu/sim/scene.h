@@ -63,8 +63,41 @@ struct BoxFaces {  // which faces a surface box draws
   bool xmin = true, xmax = true, ymin = true, ymax = true, zmin = true, zmax = true;
 };
 
+// Effective-viscosity laws (thesis 3.1-3.8, in the simple-shear-consistent form of
+// docs/rheology.md): tau = 2 mu_eff D, gamma_dot = sqrt(2 D:D).
+enum class RheologyKind { newtonian, bingham, cross, herschel_bulkley, hbp };
+// Where the yield stress comes from: a constant, or the effective pressure p' (3.9-3.12).
+enum class YieldKind { constant, mohr_coulomb, drucker_prager };
+
+// One material: a source mass, an erodible bed, a granular column. Materials are indexed in
+// the order the scene lists them; particles carry that index.
+struct Material {
+  std::string name;
+  double rho0 = 1000.0;      // kg/m3 reference density (the Tait EOS per phase)
+  RheologyKind rheology = RheologyKind::newtonian;
+  double mu = 1.0e-3;        // Pa s: Newtonian viscosity, Bingham plastic viscosity, HB/HBP
+                             // consistency K (Pa s^n), Cross zero-shear viscosity mu_0
+  double mu_inf = 0.0;       // Pa s, Cross high-shear viscosity
+  double n = 1.0;            // flow index (HB, HBP; the Cross exponent)
+  double m = 100.0;          // s, Papanastasiou exponent (HBP)
+  double mu_max = 0.0;       // Pa s, effective-viscosity cap; 0: automatic (docs/rheology.md)
+  YieldKind yield = YieldKind::constant;
+  double tau_y = 0.0;        // Pa, constant yield stress
+  double cohesion = 0.0;     // Pa (Mohr-Coulomb, Drucker-Prager)
+  double phi = 0.0;          // degrees, friction angle (Mohr-Coulomb, Drucker-Prager)
+  bool erodible = false;     // bed: particles are held in place until they yield (3.13, 3.15)
+  double porosity = 0.0;     // volume fraction of pores
+  double water_content = 0.0;  // volumetric water content (<= porosity)
+  bool saturated = false;    // yield on p' = p - p_w with the pore pressure of 3.16
+  double pore_fluid_rho0 = 1000.0;  // kg/m3, the pore water's reference density (3.16)
+  std::string line;          // "file:line" where it was defined
+};
+constexpr int kMaxMaterials = 8;
+
 struct FluidBox {
   Vec3d min{}, max{};       // m
+  std::string material;     // name in materials; empty: the first (or the scene's only) material
+  int material_index = 0;   // resolved by the parser
   Vec3d velocity{};         // m/s initial velocity
   bool hydrostatic = true;  // initial density from the Tait hydrostatic profile
   std::string line;         // "file:line" where it was defined, for messages
@@ -129,6 +162,15 @@ struct SceneConfig {
   std::vector<FluidBox> fluid;
   std::vector<BoundaryBox> boundaries;
   std::vector<Motion> motions;
+  // Empty: one Newtonian phase with eos.rho0 and the viscosity block (the rheology module is
+  // off and costs nothing). Non-empty: per-particle materials with their own rho0 and law.
+  std::vector<Material> materials;
+  bool rheology_enabled() const { return !materials.empty(); }
+  bool has_erodible() const {
+    for (const Material& m : materials)
+      if (m.erodible) return true;
+    return false;
+  }
   std::string particles_file;  // prepared particles (HDF5 snapshot format) instead of boxes
   Georef georef;
 };
