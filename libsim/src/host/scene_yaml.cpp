@@ -318,7 +318,9 @@ SceneConfig build(const Field& top) {
   s.file = top.file;
   const Map root(top, {"name", "dimension", "dp", "gravity", "time", "kernel", "eos", "viscosity",
                        "density_diffusion", "integrator", "neighbours", "domain", "output", "fluid",
-                       "boundaries", "motions", "materials", "particles", "georef"});
+                       "boundaries", "motions", "materials", "particles", "georef",
+                       // read by libpost (post::load_gauges), not by the solver
+                       "gauges"});
   read(root["name"], s.name);
   read(root["dimension"], s.dimension, {.lo = 2, .hi = 3});
   const int dim = s.dimension;
