@@ -56,6 +56,36 @@ if(SEKIRYU_GEO)
   endif()
 endif()
 
+# Off-screen images (`sekiryu render`): EGL + OpenGL 3.3 + Cairo. Without them the rest builds.
+option(SEKIRYU_RENDER "Build the EGL/OpenGL/Cairo renderer (sekiryu render)" ON)
+if(SEKIRYU_RENDER)
+  find_package(OpenGL COMPONENTS OpenGL EGL)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo)
+  endif()
+  if(NOT (OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND AND CAIRO_FOUND))
+    message(STATUS "sekiryu: rendering OFF (needs libegl-dev, libopengl-dev and libcairo2-dev; "
+                   "EGL ${OpenGL_EGL_FOUND}, OpenGL ${OpenGL_OpenGL_FOUND}, cairo ${CAIRO_FOUND})")
+    set(SEKIRYU_RENDER OFF)
+  endif()
+endif()
+message(STATUS "sekiryu: renderer ${SEKIRYU_RENDER}")
+# OpenVDB level sets of the flow surface (optional). Its CMake module needs TBB found first.
+option(SEKIRYU_VDB "Write OpenVDB level sets of the flow (needs libopenvdb-dev)" ON)
+if(SEKIRYU_VDB)
+  find_package(TBB QUIET)
+  list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB)
+  if(TBB_FOUND)
+    find_package(OpenVDB QUIET)
+  endif()
+  if(NOT OpenVDB_FOUND)
+    message(STATUS "sekiryu: OpenVDB level sets OFF (needs libopenvdb-dev, libtbb-dev, libboost-iostreams-dev)")
+    set(SEKIRYU_VDB OFF)
+  endif()
+endif()
+message(STATUS "sekiryu: OpenVDB ${SEKIRYU_VDB}")
+
 add_library(sekiryu_warnings INTERFACE)
 target_compile_options(sekiryu_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas>

@@ -1,5 +1,5 @@
 # libpost: products from snapshots. src/*.cpp needs no GDAL (VTK output); src/geo/*.cpp
-# (rasters, extents) is built with SEKIRYU_GEO.
+# (rasters, extents) is built with SEKIRYU_GEO, src/render/ (EGL, GL, Cairo) with SEKIRYU_RENDER.
 file(GLOB SEKIRYU_POST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sekiryu_post ${SEKIRYU_POST_SOURCES})
 target_include_directories(sekiryu_post PUBLIC include)
@@ -11,4 +11,9 @@ if(SEKIRYU_GEO)
     target_link_libraries(sekiryu_post PRIVATE GDAL::GDAL)
   endif()
   target_compile_definitions(sekiryu_post PUBLIC SEKIRYU_HAVE_GEO=1)
+endif()
+if(SEKIRYU_RENDER)
+  target_sources(sekiryu_post PRIVATE src/render/render.cpp src/render/egl_gl.cpp)
+  target_link_libraries(sekiryu_post PRIVATE OpenGL::EGL OpenGL::OpenGL PkgConfig::CAIRO)
+  target_compile_definitions(sekiryu_post PUBLIC SEKIRYU_HAVE_RENDER=1)
 endif()

@@ -2,7 +2,9 @@
 # Installs the Debian 12 packages sekiryu builds with, only those missing (idempotent).
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config libhdf5-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-      libeigen3-dev libgtest-dev libgdal-dev gdal-bin)
+      libeigen3-dev libgtest-dev libgdal-dev gdal-bin
+      libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libcairo2-dev ffmpeg
+      libopenvdb-dev libtbb-dev libboost-iostreams-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,4 +1,5 @@
-# One file per subcommand; geo/*.cpp (prepare, export) needs GDAL and is built with SEKIRYU_GEO.
+# One file per subcommand; geo/*.cpp (prepare, export) needs GDAL and is built with SEKIRYU_GEO,
+# render/*.cpp with SEKIRYU_RENDER.
 file(GLOB SEKIRYU_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sekiryu ${SEKIRYU_APP_SOURCES})
 target_include_directories(sekiryu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -13,3 +14,7 @@ if(SEKIRYU_GEO)
   target_link_libraries(sekiryu PRIVATE sekiryu_terrain GDAL::GDAL)
 endif()
 target_compile_definitions(sekiryu PRIVATE SEKIRYU_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+if(SEKIRYU_RENDER)
+  file(GLOB SEKIRYU_APP_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  target_sources(sekiryu PRIVATE ${SEKIRYU_APP_RENDER_SOURCES})
+endif()

@@ -10,4 +10,7 @@ std::function<int()> add_bench(CLI::App& app);
 std::function<int()> add_prepare(CLI::App& app);  // geo/cmd_prepare.cpp (libterrain)
 std::function<int()> add_export(CLI::App& app);   // geo/cmd_export.cpp (libpost rasters)
 #endif
+#ifdef SEKIRYU_HAVE_RENDER
+std::function<int()> add_render(CLI::App& app);   // render/cmd_render.cpp (EGL images)
+#endif
 }  // namespace sekiryu::app

@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
   app.get_subcommand("prepare")->callback([&] { action = prepare; });
   app.get_subcommand("export")->callback([&] { action = exporter; });
 #endif
+#ifdef SEKIRYU_HAVE_RENDER
+  auto renderer = sekiryu::app::add_render(app);
+  app.get_subcommand("render")->callback([&] { action = renderer; });
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

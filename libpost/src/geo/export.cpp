@@ -54,21 +54,6 @@ std::vector<std::string> parse_products(const std::string& csv) {
   return out;
 }
 
-std::vector<std::string> list_snapshots(const std::string& run_dir) {
-  if (!fs::is_directory(run_dir)) throw InputError("run folder '" + run_dir + "' does not exist");
-  fs::path dir = fs::path(run_dir) / "snapshots";
-  if (!fs::is_directory(dir)) dir = run_dir;
-  std::vector<std::string> snaps;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && name.rfind("snap_", 0) == 0 && e.path().extension() == ".h5")
-      snaps.push_back(e.path().string());
-  }
-  if (snaps.empty()) throw InputError("no snapshots (snap_NNNN.h5) in '" + dir.string() + "'");
-  std::sort(snaps.begin(), snaps.end());
-  return snaps;
-}
-
 namespace {
 
 void gdal_init() {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sekiryu/post/raster.h"
+#include "sekiryu/post/run_files.h"
 #include "sekiryu/sim/scene.h"
 
 namespace sekiryu::post {
@@ -45,10 +46,6 @@ struct ExportResult {
   double extent_area = 0;       // m2, sum over the extent polygons
   double extent_perimeter = 0;  // m
 };
-
-// Snapshots of a run folder (RUN/snapshots/snap_*.h5, or RUN itself if it holds them), sorted.
-// Throws InputError if there are none.
-std::vector<std::string> list_snapshots(const std::string& run_dir);
 
 // Reads every snapshot (a missing or truncated one: InputError naming it), accumulates the
 // products and writes them to options.out_dir.

@@ -1,0 +1,12 @@
+#pragma once
+// What a run folder holds, for every product (host-only, no GDAL).
+#include <string>
+#include <vector>
+
+namespace sekiryu::post {
+
+// Snapshots of a run folder (RUN/snapshots/snap_*.h5, or RUN itself if it holds them), sorted.
+// Throws InputError if the folder does not exist or holds none.
+std::vector<std::string> list_snapshots(const std::string& run_dir);
+
+}  // namespace sekiryu::post
