@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sekiryu/post/volumes.h"
 #include "sekiryu/sim/snapshot_io.h"
 
 namespace sekiryu::post {
@@ -29,6 +30,9 @@ const std::vector<ProductInfo>& products() {
       {"max-impact", "max_impact.tif", "Pa", "maximum rho v^2 where depth > threshold"},
       {"arrival", "arrival.tif", "s", "first snapshot time with depth > threshold (nodata: never)"},
       {"extent", "extent.gpkg, extent.geojson", "m2, m", "cells with maximum depth > threshold as polygons"},
+      {"erosion-depth", "erosion_depth.tif", "m",
+       "bed lowering: entrained bed particles by the cell they started in, x dp^3 / cell area"},
+      {"volumes", "volumes.csv, volumes.h5", "m3", "fluid, source, entrained, held bed, moving, deposited, by material"},
   };
   return list;
 }
@@ -258,8 +262,13 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   };
 
   Grid grid;
-  Raster deposit, max_depth, max_speed, max_impact, arrival;
+  Raster deposit, max_depth, max_speed, max_impact, arrival, erosion;
   double dp = 0;
+  // Erosion: the cell each held bed particle of the first snapshot started in, by id.
+  std::vector<long> bed_cell;
+  VolumeOptions vol_opt;
+  Table volumes;
+  volumes.name = "volumes";
   for (size_t k = 0; k < snaps.size(); ++k) {
     SnapshotMeta meta;
     const ParticleSet p = read(snaps[k], &meta);
@@ -291,7 +300,19 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         warn("cell " + std::to_string(std::abs(grid.geotransform[1])) + " m is finer than dp " + std::to_string(dp) +
              " m: cells without a boundary particle are nodata");
       res.grid = grid;
-      deposit = max_depth = max_speed = max_impact = arrival = Raster(grid);
+      deposit = max_depth = max_speed = max_impact = arrival = erosion = Raster(grid);
+      if (wants("erosion-depth"))
+        for (size_t i = 0; i < p.size(); ++i) {
+          if (p.kind[i] != uint8_t(Kind::bed)) continue;
+          if (p.id[i] >= bed_cell.size()) bed_cell.resize(size_t(p.id[i]) + 1, -1);
+          bed_cell[p.id[i]] = grid.index(p.pos[i].x, p.pos[i].y);
+        }
+      if (wants("volumes")) {
+        std::string why;
+        if (!materials_from_scene(meta.scene_file, vol_opt, &why))
+          warn("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
+        volumes.columns = volume_columns(vol_opt);
+      }
       log("grid: " + std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " +
           std::to_string(std::abs(grid.geotransform[1])) + " m");
     }
@@ -307,7 +328,20 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       max_impact.v[c] = std::max(max_impact.v[c], q);
       if (flowing && arrival.v[c] == kNodata) arrival.v[c] = float(meta.time);
     }
-    if (k + 1 == snaps.size()) deposit = s.depth;
+    if (k == 0 && wants("erosion-depth"))
+      for (size_t c = 0; c < grid.size(); ++c) erosion.v[c] = s.depth.v[c] == kNodata ? kNodata : 0.0f;
+    if (wants("volumes")) volumes.rows.push_back(volume_row(p, meta, vol_opt));
+    if (k + 1 == snaps.size()) {
+      deposit = s.depth;
+      // A bed particle that yielded is fluid for good: the last snapshot holds all erosion.
+      const float per = float(dp * dp * dp / grid.cell_area());
+      if (wants("erosion-depth"))
+        for (size_t i = 0; i < p.size(); ++i) {
+          if (p.kind[i] != uint8_t(Kind::fluid) || p.id[i] >= bed_cell.size()) continue;
+          const long c = bed_cell[p.id[i]];
+          if (c >= 0 && erosion.v[size_t(c)] != kNodata) erosion.v[size_t(c)] += per;
+        }
+    }
     log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");
   }
   res.snapshots = int(snaps.size());
@@ -330,6 +364,15 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     raster("max-speed", "max_speed.tif", max_speed);
     raster("max-impact", "max_impact.tif", max_impact);
     raster("arrival", "arrival.tif", arrival);
+    raster("erosion-depth", "erosion_depth.tif", erosion);
+    if (wants("volumes")) {
+      for (const char* file : {"volumes.csv", "volumes.h5"}) {
+        const std::string path = (out / file).string();
+        staged.emplace_back(temp_name(path), path);
+        if (std::string(file).ends_with(".csv")) write_csv(staged.back().first, volumes);
+        else write_h5(staged.back().first, {volumes});
+      }
+    }
     if (wants("extent")) {
       for (const char* file : {"extent.gpkg", "extent.geojson"}) {
         const std::string path = (out / file).string();

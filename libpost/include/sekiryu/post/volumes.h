@@ -1,0 +1,33 @@
+#pragma once
+// Volume time series of a run (docs/products.md, "Volumes"): source material, entrained bed,
+// held bed, deposited, by material. Host-only. Particle volume is dp^dimension (the lattice
+// volume each particle stands for; m3 in 3-D, m2 per unit width in 2-D).
+#include <string>
+#include <vector>
+
+#include "sekiryu/post/table.h"
+#include "sekiryu/sim/particles.h"
+
+namespace sekiryu::post {
+
+struct VolumeOptions {
+  // Per material index: name and whether it is an erodible bed. Empty: read from the run's scene
+  // (SnapshotMeta::scene_file); without a scene every fluid particle counts as source.
+  std::vector<std::string> names;
+  std::vector<bool> erodible;
+  double rest_speed = 0.05;  // m/s; fluid slower than this counts as deposited
+};
+
+// One snapshot's row: time_s, fluid_m3, source_m3, entrained_m3, bed_held_m3, moving_m3,
+// deposited_m3, then fluid_<name>_m3 per material. `columns` names them.
+std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o);
+std::vector<std::string> volume_columns(const VolumeOptions& o);
+
+// Every snapshot of a run folder; fills names/erodible from the scene when empty (a warning
+// goes to `warnings` when the scene cannot be read). Throws InputError on no or bad snapshots.
+Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std::string>* warnings = nullptr);
+
+// Reads the materials (name, erodible) of a scene file into o; false (and a message) if it fails.
+bool materials_from_scene(const std::string& scene_file, VolumeOptions& o, std::string* why);
+
+}  // namespace sekiryu::post

@@ -1,0 +1,92 @@
+// Volume time series (docs/products.md, "Volumes").
+#include "sekiryu/post/volumes.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "sekiryu/post/run_files.h"
+#include "sekiryu/sim/scene.h"
+#include "sekiryu/sim/snapshot_io.h"
+
+namespace sekiryu::post {
+namespace fs = std::filesystem;
+
+std::vector<std::string> volume_columns(const VolumeOptions& o) {
+  std::vector<std::string> c = {"time_s", "fluid_m3", "source_m3", "entrained_m3", "bed_held_m3", "moving_m3",
+                                "deposited_m3"};
+  const size_t n = std::max<size_t>(o.names.size(), 1);
+  for (size_t k = 0; k < n; ++k)
+    c.push_back("fluid_" + (k < o.names.size() && !o.names[k].empty() ? o.names[k] : "material" + std::to_string(k)) +
+                "_m3");
+  return c;
+}
+
+std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o) {
+  const double v = std::pow(m.dp, m.dimension);
+  const size_t nmat = std::max<size_t>(o.names.size(), 1);
+  double fluid = 0, entrained = 0, bed = 0, moving = 0;
+  std::vector<double> by(nmat, 0.0);
+  const double rest2 = o.rest_speed * o.rest_speed;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const uint8_t k = p.kind[i], mat = p.material[i];
+    if (k == uint8_t(Kind::bed)) {
+      bed += v;
+      continue;
+    }
+    if (k != uint8_t(Kind::fluid)) continue;
+    fluid += v;
+    if (mat < o.erodible.size() && o.erodible[mat]) entrained += v;
+    if (mat < nmat) by[mat] += v;
+    if (norm2(to_double(p.vel[i])) >= rest2) moving += v;
+  }
+  std::vector<double> row = {m.time, fluid, fluid - entrained, entrained, bed, moving, fluid - moving};
+  row.insert(row.end(), by.begin(), by.end());
+  return row;
+}
+
+bool materials_from_scene(const std::string& scene_file, VolumeOptions& o, std::string* why) {
+  if (scene_file.empty() || !fs::exists(scene_file)) {
+    if (why) *why = "the run's scene file '" + scene_file + "' is not there";
+    return false;
+  }
+  try {
+    const SceneConfig s = load_scene(scene_file);
+    o.names.clear();
+    o.erodible.clear();
+    for (const auto& mat : s.materials) {
+      o.names.push_back(mat.name);
+      o.erodible.push_back(mat.erodible);
+    }
+    return true;
+  } catch (const std::exception& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+}
+
+Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std::string>* warnings) {
+  if (!(o.rest_speed >= 0)) throw InputError("rest speed " + std::to_string(o.rest_speed) + " m/s: expected >= 0");
+  const auto snaps = list_snapshots(run_dir);
+  Table t;
+  t.name = "volumes";
+  for (size_t k = 0; k < snaps.size(); ++k) {
+    SnapshotMeta m;
+    ParticleSet p;
+    try {
+      p = read_snapshot(snaps[k], &m);
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      throw InputError(msg.find(snaps[k]) != std::string::npos ? msg : snaps[k] + ": " + msg);
+    }
+    if (k == 0) {
+      std::string why;
+      if (o.names.empty() && !materials_from_scene(m.scene_file, o, &why) && warnings)
+        warnings->push_back("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
+      t.columns = volume_columns(o);
+    }
+    t.rows.push_back(volume_row(p, m, o));
+  }
+  return t;
+}
+
+}  // namespace sekiryu::post

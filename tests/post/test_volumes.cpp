@@ -1,0 +1,127 @@
+// Volume time series and the erosion-depth raster on a synthetic two-snapshot run with known
+// answers: a source slab that comes to rest and an erodible bed whose top two layers over half
+// its area are entrained and carried 1.2 m downstream.
+#include <gtest/gtest.h>
+
+#include <gdal_priv.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "post/synthetic.h"
+#include "sekiryu/post/export.h"
+#include "sekiryu/post/volumes.h"
+#include "sekiryu/sim/snapshot_io.h"
+
+namespace sekiryu::post {
+namespace {
+
+constexpr double kDp = 0.05, kV = kDp * kDp * kDp;
+
+// Terrain [0, 3] x [0, 2]; source (material 0) 10 x 20 x 4 particles at x in [0.1, 0.6];
+// bed (material 1, held) 20 x 20 x 4 over [1, 2] x [0.5, 1.5]. `eroded`: the bed's layers 2-3
+// over x < 1.5 (10 x 20 x 2 = 400 particles) are fluid, moved to x + 1.2, at 0.5 m/s, and the
+// source is at rest.
+ParticleSet make_run(bool eroded) {
+  Plane pl;
+  pl.dp = kDp;
+  ParticleSet p = pl.make(false);
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 10; ++i)
+      for (int k = 0; k < 4; ++k)
+        add(p, {0.1 + (i + 0.5) * kDp, 0.5 + (j + 0.5) * kDp, (k + 0.5) * kDp}, Kind::fluid,
+            eroded ? Vec3f{0, 0, 0} : Vec3f{1, 0, 0}, 0);
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i)
+      for (int k = 0; k < 4; ++k) {
+        const double x = 1.0 + (i + 0.5) * kDp, y = 0.5 + (j + 0.5) * kDp, z = (k + 0.5) * kDp;
+        if (eroded && k >= 2 && x < 1.5) add(p, {x + 1.2, y, z}, Kind::fluid, {0.5f, 0, 0}, 1);
+        else add(p, {x, y, z}, Kind::bed, {0, 0, 0}, 1);
+      }
+  return p;
+}
+
+struct ErodedRun {
+  TempDir tmp{"volumes"};
+  fs::path dir = tmp.path / "run";
+  ErodedRun() {
+    fs::create_directories(dir / "snapshots");
+    const std::string scene = (dir / "scene.yaml").string();
+    std::ofstream(scene) << "dimension: 3\ndp: 0.05\ntime: {end: 2}\nparticles: snapshots/snap_0000.h5\n"
+                            "materials:\n  - name: debris\n  - name: bed\n    rheology: bingham\n    tau_y: 50\n    erodible: true\n";
+    write_snapshot((dir / "snapshots/snap_0000.h5").string(), make_run(false), meta_for(kDp, 0, scene));
+    write_snapshot((dir / "snapshots/snap_0001.h5").string(), make_run(true), meta_for(kDp, 1, scene));
+  }
+};
+
+TEST(Volumes, SourceEntrainedBedAndDeposit) {
+  const ErodedRun run;
+  std::vector<std::string> warnings;
+  const Table t = volume_series(run.dir.string(), {}, &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  const std::vector<std::string> cols = {"time_s", "fluid_m3", "source_m3", "entrained_m3", "bed_held_m3",
+                                         "moving_m3", "deposited_m3", "fluid_debris_m3", "fluid_bed_m3"};
+  EXPECT_EQ(t.columns, cols);
+  ASSERT_EQ(t.rows.size(), 2u);
+  const std::vector<double> r0 = {0, 800 * kV, 800 * kV, 0, 1600 * kV, 800 * kV, 0, 800 * kV, 0};
+  const std::vector<double> r1 = {1, 1200 * kV, 800 * kV, 400 * kV, 1200 * kV, 400 * kV, 800 * kV, 800 * kV, 400 * kV};
+  for (size_t c = 0; c < cols.size(); ++c) {
+    EXPECT_NEAR(t.rows[0][c], r0[c], 1e-12) << cols[c];
+    EXPECT_NEAR(t.rows[1][c], r1[c], 1e-12) << cols[c];
+  }
+  // Without materials nothing is erodible: every fluid particle is source.
+  VolumeOptions none;
+  none.names = {"a", "b"};
+  none.erodible = {false, false};
+  const Table u = volume_series(run.dir.string(), none);
+  EXPECT_NEAR(u.rows[1][2], 1200 * kV, 1e-12);
+  EXPECT_NEAR(u.rows[1][3], 0, 1e-12);
+}
+
+TEST(Volumes, ErosionDepthRasterAndFilesFromExport) {
+  const ErodedRun run;
+  ExportOptions o;
+  o.what = {"erosion-depth,volumes"};
+  o.out_dir = (run.tmp.path / "out").string();
+  const ExportResult r = export_run(run.dir.string(), o);
+  ASSERT_EQ(r.files.size(), 3u);
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open((run.tmp.path / "out/erosion_depth.tif").c_str(), GDAL_OF_RASTER));
+  ASSERT_TRUE(ds);
+  const int nx = ds->GetRasterXSize(), ny = ds->GetRasterYSize();
+  std::vector<float> v(size_t(nx) * ny);
+  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nx, ny, v.data(), nx, ny, GDT_Float32, 0, 0), CE_None);
+  double gt[6];
+  ds->GetGeoTransform(gt);
+  double eroded_volume = 0;
+  int two_layers = 0;
+  for (int row = 0; row < ny; ++row)
+    for (int c = 0; c < nx; ++c) {
+      const double x = gt[0] + (c + 0.5) * gt[1], y = gt[3] + (row + 0.5) * gt[5];
+      const float e = v[size_t(row) * nx + c];
+      const bool in = x > 1.0 && x < 1.5 && y > 0.5 && y < 1.5;
+      ASSERT_NE(e, kNodata) << x << ", " << y;  // the whole grid is terrain
+      EXPECT_NEAR(e, in ? 2 * kDp : 0.0, 1e-6) << x << ", " << y;
+      two_layers += in;
+      eroded_volume += e * gt[1] * -gt[5];
+    }
+  EXPECT_EQ(two_layers, 200);
+  EXPECT_NEAR(eroded_volume, 400 * kV, 1e-6);
+  std::ifstream csv(run.tmp.path / "out/volumes.csv");
+  std::string header, row0, row1;
+  std::getline(csv, header);
+  std::getline(csv, row0);
+  std::getline(csv, row1);
+  EXPECT_EQ(header, "time_s,fluid_m3,source_m3,entrained_m3,bed_held_m3,moving_m3,deposited_m3,fluid_debris_m3,fluid_bed_m3");
+  EXPECT_EQ(row1.substr(0, 2), "1,");
+  std::ifstream h5(run.tmp.path / "out/volumes.h5", std::ios::binary);
+  char sig[4] = {};
+  h5.read(sig, 4);
+  EXPECT_EQ(std::string(sig + 1, 3), "HDF");
+  for (const auto& e : fs::directory_iterator(run.tmp.path / "out"))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+}  // namespace
+}  // namespace sekiryu::post
