@@ -100,9 +100,23 @@ bool Polygon::contains(double x, double y) const {
   return false;
 }
 
-std::vector<Polygon> read_polygons(const std::string& path, const std::string& target_crs_wkt) {
+namespace {
+
+// The attributes and the geometry (in the target CRS) of one feature.
+struct RawFeature {
+  long fid = -1;
+  std::string name;
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> texts;
+  std::unique_ptr<OGRGeometry> geom;
+};
+
+// Opens the first layer of `path` and hands every feature, transformed into the target CRS,
+// to `f`. One place for the CRS rules of docs/terrain.md (RFC 7946 degrees, reprojection).
+template <class F>
+void for_each_feature(const std::string& path, const std::string& target_crs_wkt, F&& f) {
   detail::register_gdal();
-  if (!std::filesystem::exists(path)) throw InputError(path + ": no such polygon file");
+  if (!std::filesystem::exists(path)) throw InputError(path + ": no such vector file");
   detail::QuietGdal quiet;
   GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_VERBOSE_ERROR));
   if (!ds) throw InputError(path + ": not a vector file OGR can read (" + detail::QuietGdal::last_error() + ")");
@@ -118,62 +132,135 @@ std::vector<Polygon> read_polygons(const std::string& path, const std::string& t
     ct.reset(OGRCreateCoordinateTransformation(&s2, &target));
     if (!ct) throw InputError(path + ": cannot transform its CRS into the DTM's (" + detail::QuietGdal::last_error() + ")");
   }
-  std::vector<Polygon> out;
   layer->ResetReading();
   OGRFeatureDefn* defn = layer->GetLayerDefn();
   for (auto& feat : *layer) {
-    Polygon p;
-    p.file = path;
-    p.fid = long(feat->GetFID());
-    for (int f = 0; f < defn->GetFieldCount(); ++f) {
-      if (!feat->IsFieldSetAndNotNull(f)) continue;
-      const OGRFieldDefn* fd = defn->GetFieldDefn(f);
+    RawFeature r;
+    r.fid = long(feat->GetFID());
+    for (int k = 0; k < defn->GetFieldCount(); ++k) {
+      if (!feat->IsFieldSetAndNotNull(k)) continue;
+      const OGRFieldDefn* fd = defn->GetFieldDefn(k);
       std::string key = fd->GetNameRef();
       std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return char(std::tolower(c)); });
       const OGRFieldType t = fd->GetType();
-      if (t == OFTReal || t == OFTInteger || t == OFTInteger64) p.numbers[key] = feat->GetFieldAsDouble(f);
-      else if (key == "name") p.name = feat->GetFieldAsString(f);
+      if (t == OFTReal || t == OFTInteger || t == OFTInteger64) r.numbers[key] = feat->GetFieldAsDouble(k);
+      else if (t == OFTString) r.texts[key] = feat->GetFieldAsString(k);
     }
+    if (const auto it = r.texts.find("name"); it != r.texts.end()) r.name = it->second;
+    const std::string label = path + " feature " + std::to_string(r.fid) + (r.name.empty() ? "" : " (" + r.name + ")");
     OGRGeometry* g = feat->GetGeometryRef();
-    if (!g || g->IsEmpty()) throw InputError(p.label() + ": has no geometry");
-    std::unique_ptr<OGRGeometry> geom(g->clone());
+    if (!g || g->IsEmpty()) throw InputError(label + ": has no geometry");
+    r.geom.reset(g->clone());
     if (ct && layer->GetSpatialRef()->IsGeographic()) {
       OGREnvelope env;
-      geom->getEnvelope(&env);
+      r.geom->getEnvelope(&env);
       if (env.MinX < -180 || env.MaxX > 180 || env.MinY < -90 || env.MaxY > 90)
-        throw InputError(p.label() + ": the layer says its CRS is geographic (degrees; GeoJSON without a \"crs\" member "
+        throw InputError(label + ": the layer says its CRS is geographic (degrees; GeoJSON without a \"crs\" member "
                          "means WGS 84) but the coordinates are not degrees; declare the projected CRS, e.g. "
                          "ogr2ogr -a_srs EPSG:<code> fixed.gpkg " + path);
     }
-    if (ct && geom->transform(ct.get()) != OGRERR_NONE)
-      throw InputError(p.label() + ": cannot be transformed into the DTM's CRS (" + detail::QuietGdal::last_error() + ")");
-    const OGRwkbGeometryType type = wkbFlatten(geom->getGeometryType());
+    if (ct && r.geom->transform(ct.get()) != OGRERR_NONE)
+      throw InputError(label + ": cannot be transformed into the DTM's CRS (" + detail::QuietGdal::last_error() + ")");
+    f(r, label);
+  }
+}
+
+Bounds2 bounds_of(const std::vector<Ring>& rings) {
+  Bounds2 b{1e300, 1e300, -1e300, -1e300};
+  for (const Ring& r : rings)
+    for (const auto& v : r) {
+      b.xmin = std::min(b.xmin, v[0]); b.xmax = std::max(b.xmax, v[0]);
+      b.ymin = std::min(b.ymin, v[1]); b.ymax = std::max(b.ymax, v[1]);
+    }
+  return b;
+}
+
+}  // namespace
+
+std::vector<Polygon> read_polygons(const std::string& path, const std::string& target_crs_wkt) {
+  std::vector<Polygon> out;
+  for_each_feature(path, target_crs_wkt, [&](RawFeature& r, const std::string& label) {
+    Polygon p;
+    p.file = path;
+    p.fid = r.fid;
+    p.name = r.name;
+    p.numbers = std::move(r.numbers);
+    p.texts = std::move(r.texts);
+    const OGRwkbGeometryType type = wkbFlatten(r.geom->getGeometryType());
     if (type == wkbPolygon) {
-      add_polygon(geom->toPolygon(), p);
+      add_polygon(r.geom->toPolygon(), p);
     } else if (type == wkbMultiPolygon) {
-      for (const OGRPolygon* part : *geom->toMultiPolygon()) add_polygon(part, p);
+      for (const OGRPolygon* part : *r.geom->toMultiPolygon()) add_polygon(part, p);
     } else {
-      throw InputError(p.label() + ": is a " + OGRGeometryTypeToName(type) + "; a polygon is needed");
+      throw InputError(label + ": is a " + OGRGeometryTypeToName(type) + "; a polygon is needed");
     }
     bool valid = true;
     if (OGRGeometryFactory::haveGEOS()) {
-      valid = geom->IsValid();
+      valid = r.geom->IsValid();
     } else {
-      for (const Ring& r : p.rings) valid = valid && !ring_self_intersects(r);
+      for (const Ring& ring : p.rings) valid = valid && !ring_self_intersects(ring);
     }
     if (!valid)
-      throw InputError(p.label() + ": is not a valid polygon (self-intersecting or otherwise invalid); fix it, e.g. "
+      throw InputError(label + ": is not a valid polygon (self-intersecting or otherwise invalid); fix it, e.g. "
                        "ogr2ogr -makevalid fixed.gpkg " + path + ", or QGIS 'Fix geometries'");
-    if (!(p.area > 0)) throw InputError(p.label() + ": has zero area");
-    p.bounds = Bounds2{1e300, 1e300, -1e300, -1e300};
-    for (const Ring& r : p.rings)
-      for (const auto& v : r) {
-        p.bounds.xmin = std::min(p.bounds.xmin, v[0]); p.bounds.xmax = std::max(p.bounds.xmax, v[0]);
-        p.bounds.ymin = std::min(p.bounds.ymin, v[1]); p.bounds.ymax = std::max(p.bounds.ymax, v[1]);
-      }
+    if (!(p.area > 0)) throw InputError(label + ": has zero area");
+    p.bounds = bounds_of(p.rings);
     out.push_back(std::move(p));
-  }
+  });
   if (out.empty()) throw InputError(path + ": holds no polygon");
+  return out;
+}
+
+std::string Polyline::label() const {
+  std::string s = file + " feature " + std::to_string(fid);
+  if (!name.empty()) s += " (" + name + ")";
+  return s;
+}
+
+double Polyline::distance(double x, double y) const {
+  double best = 1e300;
+  for (const Ring& r : parts)
+    for (size_t k = 0; k + 1 < r.size(); ++k) {
+      const double ax = r[k][0], ay = r[k][1], bx = r[k + 1][0] - ax, by = r[k + 1][1] - ay;
+      const double l2 = bx * bx + by * by;
+      const double t = l2 > 0 ? std::clamp(((x - ax) * bx + (y - ay) * by) / l2, 0.0, 1.0) : 0.0;
+      best = std::min(best, std::hypot(x - ax - t * bx, y - ay - t * by));
+    }
+  return best;
+}
+
+double Polyline::length() const {
+  double l = 0;
+  for (const Ring& r : parts)
+    for (size_t k = 0; k + 1 < r.size(); ++k) l += std::hypot(r[k + 1][0] - r[k][0], r[k + 1][1] - r[k][1]);
+  return l;
+}
+
+std::vector<Polyline> read_polylines(const std::string& path, const std::string& target_crs_wkt) {
+  std::vector<Polyline> out;
+  for_each_feature(path, target_crs_wkt, [&](RawFeature& r, const std::string& label) {
+    Polyline p;
+    p.file = path;
+    p.fid = r.fid;
+    p.name = r.name;
+    p.numbers = std::move(r.numbers);
+    p.texts = std::move(r.texts);
+    auto add = [&](const OGRLineString* ls) {
+      Ring part;
+      for (int k = 0; k < ls->getNumPoints(); ++k) part.push_back({ls->getX(k), ls->getY(k)});
+      if (part.size() >= 2) p.parts.push_back(std::move(part));
+    };
+    const OGRwkbGeometryType type = wkbFlatten(r.geom->getGeometryType());
+    if (type == wkbLineString) add(r.geom->toLineString());
+    else if (type == wkbMultiLineString)
+      for (const OGRLineString* part : *r.geom->toMultiLineString()) add(part);
+    else
+      throw InputError(label + ": is a " + OGRGeometryTypeToName(type) + "; a line (the dam's axis) is needed");
+    if (p.parts.empty() || !(p.length() > 0)) throw InputError(label + ": has zero length");
+    p.bounds = bounds_of(p.parts);
+    out.push_back(std::move(p));
+  });
+  if (out.empty()) throw InputError(path + ": holds no line");
   return out;
 }
 

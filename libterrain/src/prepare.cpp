@@ -2,62 +2,70 @@
 // temporary folder beside the output, renamed into place only when everything is written.
 #include "sekiryu/terrain/prepare.h"
 
-#include <unistd.h>
-
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "scene_writer.h"
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/sim/snapshot_io.h"
 #include "sekiryu/terrain/dtm.h"
 #include "sekiryu/terrain/generate.h"
 #include "sekiryu/terrain/polygons.h"
+#include "text_util.h"
 
 namespace sekiryu::terrain {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr double kG = 9.81, kRho0 = 1000, kGamma = 7, kZeta = 20;
+using detail::shortest;
+constexpr double kG = 9.81, kRho0 = 1000, kGamma = 7;
 constexpr double kBytesPerParticle = 150;
 
-std::string num(double v) {  // shortest text that reads back to the same double
-  char b[64];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
+using detail::cat;
+
+void positive(const std::optional<double>& v, const char* option) {
+  if (v && !(*v > 0) ) throw InputError(cat(option, " = ", shortest(*v), " m: must be > 0"));
 }
 
-template <class... A>
-std::string cat(const A&... a) {  // (g++ 12 warns falsely on "literal" + std::string temporaries)
-  std::string r;
-  (r += ... += a);
-  return r;
+// A feature's numeric attribute, else the option; a non-numeric attribute is an error.
+template <class F>
+std::optional<double> number(const F& f, const std::string& key, const std::optional<double>& fallback) {
+  if (const auto it = f.numbers.find(key); it != f.numbers.end()) return it->second;
+  if (const auto it = f.texts.find(key); it != f.texts.end())
+    throw InputError(cat(f.label(), ": attribute `", key, "` = '", it->second, "' is not a number"));
+  return fallback;
 }
 
-std::string vec3(double a, double b, double c) { return cat("[", num(a), ", ", num(b), ", ", num(c), "]"); }
-
-std::string yaml_quote(const std::string& s) {  // single-quoted YAML scalar
-  std::string o;
-  o.reserve(s.size() + 8);
-  o.push_back('\'');
-  for (char c : s) {
-    o.push_back(c);
-    if (c == '\'') o.push_back('\'');
+// The material of a feature: attribute `material`, else the option, else `dflt` (-1: none).
+template <class F>
+int material_of(const F& f, const detail::MaterialsFile* mats, const std::string& option, const char* option_name,
+                int dflt, const char* what) {
+  std::string name;
+  std::string who = f.label();
+  if (const auto it = f.texts.find("material"); it != f.texts.end()) name = it->second;
+  else if (!option.empty()) { name = option; who = cat(option_name, " (for ", f.label(), ")"); }
+  if (!mats) {
+    if (!name.empty())
+      throw InputError(cat(who, ": material '", name, "' given but no materials are defined; pass --materials FILE"));
+    return 0;
   }
-  o.push_back('\'');
-  return o;
+  if (name.empty()) {
+    if (dflt < 0)
+      throw InputError(cat(f.label(), ": no ", what, " material: give the attribute `material` or ", option_name,
+                           " (defined: ", mats->names(), ")"));
+    return dflt;
+  }
+  return mats->index(name, who);
 }
 
-std::vector<Source> read_sources(const PrepareOptions& o, const std::string& crs_wkt) {
-  if (o.depth && !(*o.depth > 0)) {
-    std::ostringstream m;
-    m << "--depth = " << *o.depth << " m: must be > 0";
-    throw InputError(m.str());
-  }
+std::vector<Source> read_sources(const PrepareOptions& o, const std::string& crs_wkt, const detail::MaterialsFile* mats) {
+  positive(o.depth, "--depth");
+  int dflt = -1;
+  if (mats)
+    for (size_t k = 0; k < mats->materials.size() && dflt < 0; ++k)
+      if (!mats->materials[k].erodible) dflt = int(k);
   std::vector<Source> out;
   for (const std::string& file : o.sources)
     for (Polygon& p : read_polygons(file, crs_wkt)) {
@@ -66,49 +74,85 @@ std::vector<Source> read_sources(const PrepareOptions& o, const std::string& crs
       if (d != p.numbers.end() && v != p.numbers.end())
         throw InputError(p.label() + ": has both `depth` and `volume`; give one");
       if (v != p.numbers.end()) s.volume = v->second;
-      else if (d != p.numbers.end()) s.depth = d->second;
-      else s.depth = o.depth;
+      else s.depth = number(p, "depth", o.depth);
+      s.material = material_of(p, mats, o.source_material, "--source-material", dflt, "source");
       s.shape = std::move(p);
       out.push_back(std::move(s));
     }
   return out;
 }
 
-std::string scene_yaml(const PrepareOptions& o, const Dtm& dtm, const Model& m, const std::string& name) {
-  const double dp = o.dp;
-  const double zlo = m.terrain_zmin - 2 * dp;
-  const double ztop = std::max(m.terrain_zmax, m.fluid_zmax) + m.max_depth + 10 * dp;
-  const double margin = dp;  // the lattice's outer particles stay strictly inside
-  std::ostringstream y;
-  y << "# Prepared by `sekiryu prepare` from " << dtm.file << " (docs/terrain.md).\n"
-    << "# Every physics key is written explicitly; edit freely, the particles stay valid while dp is kept.\n"
-    << "name: " << yaml_quote(name) << "\n"
-    << "dimension: 3\n"
-    << "dp: " << num(dp) << "\n"
-    << "gravity: " << vec3(0, 0, -kG) << "\n"
-    << "time:\n  end: " << num(o.t_end) << "\n"
-    << "kernel:\n  type: wendland\n  h_over_dp: " << num(std::sqrt(3.0)) << "\n"
-    << "eos:\n  rho0: " << num(kRho0) << "\n  gamma: " << num(kGamma) << "\n  c0: " << num(m.c0)
-    << "            # zeta sqrt(g * deepest source column), as used for the initial densities\n"
-    << "  zeta: " << num(kZeta) << "\n  h_ref: 0\n"
-    << "viscosity:\n  model: artificial\n  alpha: 0.1\n  nu: 1.0e-6\n  cs: 0.12\n  ci: 0.0066\n  boundary: true\n"
-    << "density_diffusion:\n  model: fourtakas\n  delta: 0.1\n"
-    << "integrator:\n  scheme: symplectic\n  verlet_ns: 40\n  cfl: 0.2\n  viscous_dt_coef: 0.125\n"
-    << "  dt_fixed: 0\n  dt_min: 1.0e-9\n"
-    << "neighbours:\n  cells_per_support: 2\n"
-    << "domain:                # terrain bounding box; z from below the deepest layer to above the highest mass\n"
-    << "  min: " << vec3(m.xmin - margin, m.ymin - margin, zlo) << "\n"
-    << "  max: " << vec3(m.xmax + margin, m.ymax + margin, ztop) << "\n"
-    << "  periodic: []\n"
-    << "output:\n  every: " << num(o.output_every) << "\n  vtk: true\n"
-    << "particles: particles.h5\n"
-    << "georef:\n  crs: " << yaml_quote(dtm.crs_name.empty() ? dtm.crs_wkt : dtm.crs_name) << "\n  geotransform: [";
-  for (int k = 0; k < 6; ++k) y << (k ? ", " : "") << num(dtm.geotransform[size_t(k)]);
-  y << "]\n";
-  return y.str();
+// A raster that must share the DTM's CRS (a raster without one is taken to be in it).
+Dtm load_aligned_raster(const std::string& path, const Dtm& dtm, const char* option) {
+  Dtm r;
+  try {
+    r = load_dtm(path, "");
+  } catch (const InputError& e) {
+    if (std::string(e.what()).find("has no CRS") == std::string::npos) throw;
+    r = load_dtm(path, dtm.crs_wkt);
+  }
+  if (!same_crs(r.crs_wkt, dtm.crs_wkt))
+    throw InputError(cat(path, " (", option, "): its CRS differs from the DTM's ", dtm.file,
+                         "; reproject it, e.g. gdalwarp -t_srs ", dtm.crs_name.empty() ? "<DTM CRS>" : dtm.crs_name, " ",
+                         path, " aligned.tif"));
+  return r;
 }
 
-nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, double seconds) {
+std::vector<ErosionZone> read_zones(const PrepareOptions& o, const Dtm& dtm, const Dtm* raster,
+                                    const detail::MaterialsFile* mats) {
+  positive(o.bed_depth, "--bed-depth");
+  std::vector<ErosionZone> out;
+  if (o.erosion.empty()) return out;
+  if (!mats) throw InputError(cat("--erosion ", o.erosion.front(), ": erosion zones need --materials with an erodible material"));
+  int dflt = -1;
+  for (size_t k = 0; k < mats->materials.size() && dflt < 0; ++k)
+    if (mats->materials[k].erodible) dflt = int(k);
+  for (const std::string& file : o.erosion)
+    for (Polygon& p : read_polygons(file, dtm.crs_wkt)) {
+      ErosionZone z;
+      z.depth = number(p, "bed_depth", o.bed_depth);
+      if (!p.numbers.count("bed_depth") && raster) z.depth.reset();  // the raster wins over --bed-depth
+      z.depth_raster = raster;
+      z.material = material_of(p, mats, o.bed_material, "--bed-material", dflt, "bed");
+      z.shape = std::move(p);
+      out.push_back(std::move(z));
+    }
+  return out;
+}
+
+std::vector<Structure> read_structures(const PrepareOptions& o, const std::string& crs_wkt) {
+  positive(o.dam_height, "--dam-height");
+  positive(o.dam_thickness, "--dam-thickness");
+  positive(o.building_height, "--building-height");
+  std::vector<Structure> out;
+  for (const std::string& file : o.check_dams)
+    for (Polyline& l : read_polylines(file, crs_wkt)) {
+      Structure s;
+      s.type = Structure::Type::check_dam;
+      s.crest_z = number(l, "crest_z", std::nullopt);
+      const auto h = number(l, "height", o.dam_height);
+      const auto t = number(l, "thickness", o.dam_thickness);
+      if (!s.crest_z && !h) throw InputError(l.label() + ": no crest: give the attribute `height` (m) or `crest_z`, or --dam-height");
+      if (!t) throw InputError(l.label() + ": no thickness: give the attribute `thickness` (m) or --dam-thickness");
+      s.height = h.value_or(0.0);
+      s.thickness = *t;
+      s.axis = std::move(l);
+      out.push_back(std::move(s));
+    }
+  for (const std::string& file : o.buildings)
+    for (Polygon& p : read_polygons(file, crs_wkt)) {
+      Structure s;
+      s.type = Structure::Type::building;
+      const auto h = number(p, "height", o.building_height);
+      if (!h) throw InputError(p.label() + ": no height: give the attribute `height` (m) or --building-height");
+      s.height = *h;
+      s.footprint = std::move(p);
+      out.push_back(std::move(s));
+    }
+  return out;
+}
+
+nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, const GenerateOptions& g, double seconds) {
   using nlohmann::json;
   json s;
   s["dtm"] = dtm.file;
@@ -118,20 +162,60 @@ nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, 
   s["crs_wkt"] = dtm.crs_wkt;
   s["geotransform"] = dtm.geotransform;
   s["pixel_is_point"] = dtm.pixel_is_point;
-  s["counts"] = {{"boundary_fixed", m.boundary}, {"fluid", m.fluid}, {"total", m.boundary + m.fluid}};
+  const size_t total = m.particles.size();
+  s["counts"] = {{"boundary_fixed", m.boundary}, {"boundary_moving", m.moving}, {"fluid", m.fluid}, {"bed", m.bed},
+                 {"total", total}, {"structures", m.structure}};
+  // Counts by material (boundaries carry material 0 but are no material's mass).
+  json bym = json::array();
+  const size_t nmat = std::max<size_t>(1, g.materials.size());
+  std::vector<size_t> nf(nmat, 0), nb(nmat, 0);
+  for (size_t i = 0; i < total; ++i) {
+    if (m.particles.kind[i] == uint8_t(Kind::fluid)) ++nf[m.particles.material[i]];
+    if (m.particles.kind[i] == uint8_t(Kind::bed)) ++nb[m.particles.material[i]];
+  }
+  const double dp3 = o.dp * o.dp * o.dp;
+  for (size_t k = 0; k < nmat; ++k)
+    bym.push_back({{"material", g.materials.empty() ? std::string("(default)") : g.materials[k].name},
+                   {"index", k},
+                   {"rho0", g.materials.empty() ? g.rho0 : g.materials[k].rho0},
+                   {"fluid", nf[k]}, {"bed", nb[k]},
+                   {"volume_m3", double(nf[k] + nb[k]) * dp3}});
+  s["counts_by_material"] = bym;
   double vol = 0;
   json src = json::array();
   for (const SourceReport& r : m.sources) {
     vol += r.volume;
-    src.push_back({{"polygon", r.label}, {"polygon_area_m2", r.polygon_area}, {"target_volume_m3", r.target_volume},
-                   {"volume_m3", r.volume}, {"particles", r.particles}, {"columns", r.columns},
-                   {"mean_depth_m", r.mean_depth}, {"max_depth_m", r.max_depth}});
+    src.push_back({{"polygon", r.label}, {"material", r.material}, {"polygon_area_m2", r.polygon_area},
+                   {"target_volume_m3", r.target_volume}, {"volume_m3", r.volume}, {"particles", r.particles},
+                   {"columns", r.columns}, {"mean_depth_m", r.mean_depth}, {"max_depth_m", r.max_depth}});
   }
   s["sources"] = src;
   s["source_volume_m3"] = vol;
+  double bvol = 0;
+  json beds = json::array();
+  for (const BedReport& r : m.beds) {
+    bvol += r.volume;
+    beds.push_back({{"polygon", r.label}, {"material", r.material}, {"polygon_area_m2", r.polygon_area},
+                    {"mean_depth_m", r.mean_depth}, {"target_volume_m3", r.target_volume}, {"volume_m3", r.volume},
+                    {"particles", r.particles}, {"columns", r.columns}, {"structure_columns", r.structure_columns},
+                    {"max_depth_m", r.max_depth}});
+  }
+  s["erosion_zones"] = beds;
+  s["bed_volume_m3"] = bvol;
+  json st = json::array();
+  for (const StructureReport& r : m.structures) {
+    json e = {{"feature", r.label}, {"type", r.type}, {"columns", r.columns}, {"particles", r.particles},
+              {"height_m", r.height}, {"top_z_m", r.top_z}};
+    if (r.type == "check_dam") {
+      e["crest_z_m"] = r.crest_z;
+      e["effective_thickness_m"] = r.effective_thickness;
+    }
+    st.push_back(e);
+  }
+  s["structures"] = st;
   s["bbox"] = {{"min", {m.xmin, m.ymin, m.terrain_zmin}}, {"max", {m.xmax, m.ymax, std::max(m.terrain_zmax, m.fluid_zmax)}}};
   s["c0_m_per_s"] = m.c0;
-  s["memory_estimate_bytes"] = double(m.boundary + m.fluid) * kBytesPerParticle;
+  s["memory_estimate_bytes"] = double(total) * kBytesPerParticle;
   s["memory_estimate_note"] = "about 150 bytes per particle (host + device buffers of the solver)";
   s["prepare_seconds"] = seconds;
   return s;
@@ -144,12 +228,26 @@ PrepareResult prepare(const PrepareOptions& o) {
   if (o.out.empty()) throw InputError("--out: an output folder is required");
   if (o.dtm.empty()) throw InputError("--dtm: a raster is required");
   if (o.sources.empty()) throw InputError("--source: at least one source polygon file is required");
-  if (!(o.dp > 0) || !std::isfinite(o.dp)) throw InputError(cat("--dp = ", num(o.dp), " m: must be > 0"));
-  if (!(o.t_end > 0)) throw InputError(cat("--t-end = ", num(o.t_end), " s: must be > 0"));
-  if (!(o.output_every >= 0)) throw InputError(cat("--output-every = ", num(o.output_every), " s: must be >= 0"));
+  if (!(o.dp > 0) || !std::isfinite(o.dp)) throw InputError(cat("--dp = ", shortest(o.dp), " m: must be > 0"));
+  if (!(o.t_end > 0)) throw InputError(cat("--t-end = ", shortest(o.t_end), " s: must be > 0"));
+  if (!(o.output_every >= 0)) throw InputError(cat("--output-every = ", shortest(o.output_every), " s: must be >= 0"));
+  if (!(o.zeta > 0)) throw InputError(cat("--zeta = ", shortest(o.zeta), ": must be > 0"));
   const fs::path out = fs::absolute(o.out).lexically_normal();
   if (fs::exists(out) && !o.overwrite)
     throw InputError(out.string() + ": the output folder exists; remove it or pass --force");
+  if (o.materials.empty() && (!o.source_material.empty() || !o.bed_material.empty()))
+    throw InputError(cat(!o.source_material.empty() ? "--source-material " + o.source_material : "--bed-material " + o.bed_material,
+                         ": no materials are defined; pass --materials FILE"));
+
+  std::optional<detail::MaterialsFile> mats;
+  if (!o.materials.empty()) mats = detail::read_materials_file(o.materials);
+  const detail::MaterialsFile* mp = mats ? &*mats : nullptr;
+  if (mp && !o.source_material.empty()) mp->index(o.source_material, "--source-material");
+  if (mp && !o.bed_material.empty()) {
+    const int k = mp->index(o.bed_material, "--bed-material");
+    if (!mp->materials[size_t(k)].erodible)
+      throw InputError(cat("--bed-material ", o.bed_material, ": not erodible in ", mp->path, "; a bed needs erodible: true"));
+  }
 
   const Dtm dtm = load_dtm(o.dtm, o.crs);
   std::optional<Polygon> area;
@@ -160,57 +258,60 @@ PrepareResult prepare(const PrepareOptions& o) {
                        std::to_string(polys.size()));
     area = std::move(polys.front());
   }
-  const std::vector<Source> sources = read_sources(o, dtm.crs_wkt);
+  const std::vector<Source> sources = read_sources(o, dtm.crs_wkt, mp);
+  std::optional<Dtm> bed_raster;
+  if (!o.bed_depth_raster.empty()) bed_raster = load_aligned_raster(o.bed_depth_raster, dtm, "--bed-depth-raster");
+  const std::vector<ErosionZone> zones = read_zones(o, dtm, bed_raster ? &*bed_raster : nullptr, mp);
+  const std::vector<Structure> structures = read_structures(o, dtm.crs_wkt);
+
   GenerateOptions g;
   g.dp = o.dp;
   g.layers = o.layers;
-  g.rho0 = kRho0; g.gamma = kGamma; g.g = kG; g.zeta = kZeta;
+  g.gamma = kGamma; g.g = kG; g.zeta = o.zeta;
   g.max_particles = o.max_particles;
   g.bytes_per_particle = kBytesPerParticle;
-  const Model m = generate(dtm, area ? &*area : nullptr, sources, g);
+  if (mp)
+    for (const Material& mt : mp->materials) g.materials.push_back({mt.name, mt.rho0, mt.erodible});
+  // Boundaries take the first source's density, so wall and flow particles weigh alike.
+  g.rho0 = mp ? g.materials[size_t(sources.front().material)].rho0 : kRho0;
+  const Model m = generate(dtm, area ? &*area : nullptr, sources, g, zones, structures);
   const std::string name = o.name.empty() ? out.filename().string() : o.name;
 
-  // Everything goes to a temporary sibling first.
-  fs::create_directories(out.parent_path());
-  const fs::path tmp = out.parent_path() / cat(".", out.filename().string(), ".tmp-", std::to_string(getpid()));
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
+  detail::SceneText t;
+  t.header = cat("Prepared by `sekiryu prepare` from ", dtm.file, " (docs/terrain.md).");
+  t.name = name;
+  t.dp = o.dp; t.rho0 = g.rho0; t.gamma = kGamma; t.zeta = o.zeta; t.c0 = m.c0; t.g = kG;
+  t.c0_note = "zeta sqrt(g * deepest source + bed column), as used for the initial densities";
+  t.t_end = o.t_end;
+  t.output_every = o.output_every;
+  const double dp = o.dp;
+  t.domain_min = {m.xmin - dp, m.ymin - dp, m.terrain_zmin - 2 * dp};
+  t.domain_max = {m.xmax + dp, m.ymax + dp, std::max(m.terrain_zmax, m.fluid_zmax) + m.max_depth + 10 * dp};
+  t.domain_note = "terrain bounding box; z from below the deepest layer to above the highest mass";
+  t.crs = dtm.crs_name.empty() ? dtm.crs_wkt : dtm.crs_name;
+  t.geotransform = dtm.geotransform;
+  t.materials = mp;
+
+  SnapshotMeta meta;
+  meta.dp = dp;
+  meta.dimension = 3;
+  meta.h = std::sqrt(3.0) * dp;
+  meta.rho0 = g.rho0;
+  meta.mass = g.rho0 * dp * dp * dp;
+  meta.scene = name;
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   PrepareResult r;
-  try {
-    SnapshotMeta meta;
-    meta.dp = o.dp;
-    meta.dimension = 3;
-    meta.h = std::sqrt(3.0) * o.dp;
-    meta.rho0 = kRho0;
-    meta.mass = kRho0 * o.dp * o.dp * o.dp;
-    meta.scene = name;
-    meta.scene_file = (out / "scene.yaml").string();
-    write_snapshot((tmp / "particles.h5").string(), m.particles, meta);
-    {
-      std::ofstream f(tmp / "scene.yaml");
-      f << scene_yaml(o, dtm, m, name);
-      if (!f) throw InputError((tmp / "scene.yaml").string() + ": cannot write");
-    }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.summary_json = summary(o, dtm, m, secs).dump(2) + "\n";
-    {
-      std::ofstream f(tmp / "summary.json");
-      f << r.summary_json;
-      if (!f) throw InputError((tmp / "summary.json").string() + ": cannot write");
-    }
-    if (fs::exists(out)) fs::remove_all(out);
-    fs::rename(tmp, out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  r.summary_json = summary(o, dtm, m, g, secs).dump(2) + "\n";
+  detail::write_scene_folder(out.string(), o.overwrite, m.particles, meta, detail::scene_yaml(t), r.summary_json);
   r.scene_file = (out / "scene.yaml").string();
   r.particles_file = (out / "particles.h5").string();
   r.summary_file = (out / "summary.json").string();
   r.boundary = m.boundary;
   r.fluid = m.fluid;
+  r.bed = m.bed;
+  r.structure = m.structure;
   for (const SourceReport& s : m.sources) r.source_volume += s.volume;
+  for (const BedReport& s : m.beds) r.bed_volume += s.volume;
   return r;
 }
 

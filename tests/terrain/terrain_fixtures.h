@@ -6,11 +6,15 @@
 #include <ogrsf_frmts.h>
 
 #include <filesystem>
+#include <fstream>
+#include <cmath>
 #include <map>
+#include <unordered_map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "sekiryu/sim/particles.h"
 #include "sekiryu/terrain/faux_dtm.h"
 #include "sekiryu/terrain/polygons.h"
 
@@ -26,12 +30,16 @@ inline fs::path fresh_dir(const std::string& name) {
 }
 
 struct Feature {
-  Ring ring;                                  // outer ring (not closed)
+  Feature(Ring r, std::map<std::string, double> n = {}, std::map<std::string, std::string> t = {})
+      : ring(std::move(r)), numbers(std::move(n)), texts(std::move(t)) {}
+  Ring ring;                                  // outer ring (not closed); a line's vertices for write_lines
   std::map<std::string, double> numbers;      // numeric attributes
+  std::map<std::string, std::string> texts;   // string attributes
 };
 
-inline std::string write_polygons(const fs::path& path, const std::vector<Feature>& features,
-                                  const std::string& crs = "EPSG:32633", const std::string& driver = "GeoJSON") {
+// Polygon (or, with lines = true, line-string) features through any OGR driver.
+inline std::string write_features(const fs::path& path, const std::vector<Feature>& features, const std::string& crs,
+                                  const std::string& driver, bool lines) {
   GDALAllRegister();
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver.c_str());
   if (!drv) throw std::runtime_error("no OGR driver " + driver);
@@ -40,26 +48,62 @@ inline std::string write_polygons(const fs::path& path, const std::vector<Featur
   if (!ds) throw std::runtime_error("cannot create " + path.string());
   OGRSpatialReference srs;
   srs.SetFromUserInput(crs.c_str());
-  OGRLayer* layer = ds->CreateLayer("polygons", &srs, wkbPolygon, nullptr);
-  std::vector<std::string> fields;
-  for (const Feature& f : features)
-    for (const auto& kv : f.numbers)
-      if (std::find(fields.begin(), fields.end(), kv.first) == fields.end()) fields.push_back(kv.first);
-  for (const std::string& name : fields) {
-    OGRFieldDefn fd(name.c_str(), OFTReal);
+  OGRLayer* layer = ds->CreateLayer("features", &srs, lines ? wkbLineString : wkbPolygon, nullptr);
+  std::vector<std::pair<std::string, OGRFieldType>> fields;
+  auto add_field = [&](const std::string& name, OGRFieldType t) {
+    for (const auto& f : fields)
+      if (f.first == name) return;
+    fields.emplace_back(name, t);
+  };
+  for (const Feature& f : features) {
+    for (const auto& kv : f.numbers) add_field(kv.first, OFTReal);
+    for (const auto& kv : f.texts) add_field(kv.first, OFTString);
+  }
+  for (const auto& [name, type] : fields) {
+    OGRFieldDefn fd(name.c_str(), type);
     layer->CreateField(&fd);
   }
   for (const Feature& f : features) {
     OGRFeature feat(layer->GetLayerDefn());
     for (const auto& [k, v] : f.numbers) feat.SetField(k.c_str(), v);
-    OGRLinearRing lr;
-    for (const auto& p : f.ring) lr.addPoint(p[0], p[1]);
-    lr.addPoint(f.ring.front()[0], f.ring.front()[1]);
-    OGRPolygon poly;
-    poly.addRing(&lr);
-    feat.SetGeometry(&poly);
+    for (const auto& [k, v] : f.texts) feat.SetField(k.c_str(), v.c_str());
+    if (lines) {
+      OGRLineString ls;
+      for (const auto& p : f.ring) ls.addPoint(p[0], p[1]);
+      feat.SetGeometry(&ls);
+    } else {
+      OGRLinearRing lr;
+      for (const auto& p : f.ring) lr.addPoint(p[0], p[1]);
+      lr.addPoint(f.ring.front()[0], f.ring.front()[1]);
+      OGRPolygon poly;
+      poly.addRing(&lr);
+      feat.SetGeometry(&poly);
+    }
     if (layer->CreateFeature(&feat) != OGRERR_NONE) throw std::runtime_error("cannot write a feature");
   }
+  return path.string();
+}
+
+inline std::string write_polygons(const fs::path& path, const std::vector<Feature>& features,
+                                  const std::string& crs = "EPSG:32633", const std::string& driver = "GeoJSON") {
+  return write_features(path, features, crs, driver, false);
+}
+
+inline std::string write_lines(const fs::path& path, const std::vector<Feature>& features,
+                               const std::string& crs = "EPSG:32633") {
+  return write_features(path, features, crs, "GeoJSON", true);
+}
+
+// A source material (HBP, Mohr-Coulomb) and an erodible bed material, in the scene format.
+inline std::string write_materials(const fs::path& path) {
+  std::ofstream f(path);
+  f << "# test materials\n"
+       "materials:\n"
+       "  - name: debris\n    rho0: 1900\n    rheology: hbp\n    mu: 5\n    m: 100\n"
+       "    yield: mohr_coulomb\n    phi: 30\n    cohesion: 50\n"
+       "  - name: soil\n    rho0: 2000\n    rheology: hbp\n    mu: 5\n    m: 100\n"
+       "    yield: mohr_coulomb\n    phi: 30\n    cohesion: 100\n    erodible: true\n"
+       "    porosity: 0.4\n    water_content: 0.25\n";
   return path.string();
 }
 
@@ -89,5 +133,32 @@ inline Ring pentagon(const FauxDtmSpec& s, double cx, double cy, double r) {
 inline Ring rect(const FauxDtmSpec& s, double ax, double ay, double bx, double by) {
   return {{s.x0 + ax, s.y0 - ay}, {s.x0 + bx, s.y0 - ay}, {s.x0 + bx, s.y0 - by}, {s.x0 + ax, s.y0 - by}};
 }
+
+// Smallest distance between a particle of kind in `a` and one of kind in `b`, searched in the
+// 5 x 5 lattice columns around each (enough for distances up to 2 dp).
+template <class A, class B>
+double min_distance(const ParticleSet& p, double dp, A&& in_a, B&& in_b) {
+  std::unordered_map<int64_t, std::vector<size_t>> cols;
+  auto key = [&](double x, double y) {
+    return (int64_t(std::floor(x / dp)) << 32) ^ (int64_t(std::floor(y / dp)) & 0xffffffff);
+  };
+  for (size_t i = 0; i < p.size(); ++i)
+    if (in_b(p.kind[i])) cols[key(p.pos[i].x, p.pos[i].y)].push_back(i);
+  double best = 1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!in_a(p.kind[i])) continue;
+    for (int a = -2; a <= 2; ++a)
+      for (int b = -2; b <= 2; ++b) {
+        const auto it = cols.find(key(p.pos[i].x + a * dp, p.pos[i].y + b * dp));
+        if (it == cols.end()) continue;
+        for (size_t j : it->second)
+          if (j != i) best = std::min(best, std::sqrt(norm2(p.pos[i] - p.pos[j])));
+      }
+  }
+  return best;
+}
+
+inline bool is_mass(uint8_t k) { return k == uint8_t(Kind::fluid) || k == uint8_t(Kind::bed); }
+inline bool is_wall(uint8_t k) { return k == uint8_t(Kind::boundary_fixed) || k == uint8_t(Kind::boundary_moving); }
 
 }  // namespace sekiryu::terrain::test

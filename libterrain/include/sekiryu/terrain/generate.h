@@ -1,6 +1,8 @@
 #pragma once
-// Particles from a DTM and polygons at spacing dp: terrain boundary layers under the surface
-// and source fluid columns above it, on one xy lattice of cell centres ((i + 0.5) dp).
+// Particles from a DTM and polygons at spacing dp, on one xy lattice of cell centres
+// ((i + 0.5) dp): terrain boundary layers under the surface, erodible bed columns that replace
+// the top of the terrain under erosion zones, check dams and buildings standing on the
+// surface, and source fluid columns above it.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,19 +18,48 @@ struct Source {
   Polygon shape;
   std::optional<double> depth;   // m
   std::optional<double> volume;  // m3 (wins over depth when both are known)
+  int material = 0;              // index into GenerateOptions::materials
+};
+
+// An erosion zone: bed particles from the DTM surface down to the bed depth.
+struct ErosionZone {
+  Polygon shape;
+  std::optional<double> depth;   // m, constant over the zone
+  const Dtm* depth_raster = nullptr;  // m, sampled per column where `depth` is not set
+  int material = 0;              // must be erodible
+};
+
+// A check dam (axis polyline, level crest) or a building (footprint polygon, roof at a height
+// above the ground of each column), as fixed boundary particles standing on the terrain.
+struct Structure {
+  enum class Type { check_dam, building } type = Type::building;
+  Polygon footprint;             // building
+  Polyline axis;                 // check dam
+  double height = 0;             // m: building above ground; dam crest above the lowest ground under it
+  std::optional<double> crest_z; // m, absolute crest elevation of a dam (wins over height)
+  double thickness = 0;          // m, dam thickness across its axis
+  std::string label() const { return type == Type::building ? footprint.label() : axis.label(); }
+};
+
+struct MaterialInfo {
+  std::string name;
+  double rho0 = 1000;            // kg/m3
+  bool erodible = false;
 };
 
 struct GenerateOptions {
   double dp = 0;                 // m
-  int layers = 3;                // terrain boundary layers (>= 1)
-  double rho0 = 1000, gamma = 7, g = 9.81;
-  double zeta = 20;              // c0 = zeta sqrt(g * deepest source column)
+  int layers = 3;                // terrain boundary layers (>= 1); also building wall and roof thickness
+  double rho0 = 1000, gamma = 7, g = 9.81;  // rho0: boundaries, and the fluid without materials
+  double zeta = 20;              // c0 = zeta sqrt(g * deepest source + bed column)
+  std::vector<MaterialInfo> materials;  // empty: one phase of rho0
   size_t max_particles = 50'000'000;
   double bytes_per_particle = 150;  // memory estimate of the solver (host + device)
 };
 
 struct SourceReport {
   std::string label;
+  std::string material;
   double polygon_area = 0;      // m2
   double target_volume = 0;     // m3: volume attribute, or polygon area x depth
   size_t columns = 0;           // lattice columns inside the polygon
@@ -38,27 +69,59 @@ struct SourceReport {
   double max_depth = 0;         // m: tallest column
 };
 
-struct Model {
-  ParticleSet particles;        // id order: terrain boundary first, then sources
-  std::vector<int16_t> layer;   // per particle: boundary layer (0 = surface), -1 for fluid
-  std::vector<SourceReport> sources;
-  double dp = 0, c0 = 0;
-  size_t boundary = 0, fluid = 0;
-  double terrain_zmin = 0, terrain_zmax = 0;   // m, of the boundary particles
-  double fluid_zmax = 0;
-  double xmin = 0, ymin = 0, xmax = 0, ymax = 0;  // all particles
-  double max_depth = 0;         // m, deepest source column
+struct BedReport {
+  std::string label;
+  std::string material;
+  double polygon_area = 0;      // m2
+  double mean_depth = 0;        // m, target depth averaged over the zone's columns
+  double target_volume = 0;     // m3: polygon area x mean depth, less what structures cover
+  size_t columns = 0;           // lattice columns holding bed
+  size_t structure_columns = 0; // columns of the zone under a dam or building (no bed there)
+  size_t particles = 0;
+  double volume = 0;            // m3: particles x dp^3
+  double max_depth = 0;         // m: deepest column
 };
 
-// Throws InputError: no source, a negative or missing depth, a source that leaves the DTM or
-// the computation area or covers nodata (naming the polygon), or more particles than
-// max_particles (count and memory in the message, before anything is allocated).
-// `area` null: the DTM's valid extent.
+struct StructureReport {
+  std::string label;
+  std::string type;             // "check_dam" or "building"
+  size_t columns = 0;
+  size_t particles = 0;
+  double height = 0;            // m, requested
+  double crest_z = 0;           // m, dams: crest elevation used
+  double effective_thickness = 0;  // m, dams: the band of columns drawn (>= dp / sqrt 2 so it has no gap)
+  double top_z = 0;             // m, highest particle
+};
+
+struct Model {
+  ParticleSet particles;        // id order: terrain boundary, structures, bed, sources
+  std::vector<int16_t> layer;   // per particle: terrain layer (0 = top of the terrain boundary), -1 otherwise
+  std::vector<SourceReport> sources;
+  std::vector<BedReport> beds;
+  std::vector<StructureReport> structures;
+  double dp = 0, c0 = 0;
+  size_t boundary = 0, fluid = 0, bed = 0, moving = 0;  // boundary: fixed, structures included
+  size_t structure = 0;         // of `boundary`: dam and building particles
+  double terrain_zmin = 0, terrain_zmax = 0;   // m, of the boundary particles (structures included)
+  double fluid_zmax = 0;
+  double xmin = 0, ymin = 0, xmax = 0, ymax = 0;  // all particles
+  double max_depth = 0;         // m, deepest source + bed column (sets c0)
+};
+
+// Throws InputError: no source, a negative or missing depth, a source or zone that leaves the
+// DTM or the computation area or covers nodata (naming the polygon), a source on a structure,
+// an erosion zone whose material is not erodible, or more particles than max_particles (count
+// and memory in the message, before anything is allocated). `area` null: the DTM's valid extent.
 Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources,
-               const GenerateOptions& opt);
+               const GenerateOptions& opt, const std::vector<ErosionZone>& zones = {},
+               const std::vector<Structure>& structures = {});
 
 // Particles a lattice at dp would need, estimated from areas alone (no sampling).
 size_t estimate_particles(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources,
-                          const GenerateOptions& opt);
+                          const GenerateOptions& opt, const std::vector<ErosionZone>& zones = {});
+
+// Tait density of a phase of reference density rho0 under `pressure` (Pa), with the solver's
+// per-phase B = rho0 c0^2 / gamma: the initial densities then start the run at rest.
+double tait_density(double rho0, double pressure, double c0, double gamma);
 
 }  // namespace sekiryu::terrain

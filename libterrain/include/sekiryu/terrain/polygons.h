@@ -18,6 +18,7 @@ struct Polygon {
   std::string name;                // attribute `name` if any
   std::vector<Ring> rings;         // outer rings and holes of all parts (even-odd rule)
   std::map<std::string, double> numbers;  // numeric attributes that are set (not NULL)
+  std::map<std::string, std::string> texts;  // string attributes that are set (keys lower case)
   double area = 0;                 // m2 (holes removed)
   Bounds2 bounds;
 
@@ -32,5 +33,24 @@ struct Polygon {
 // (and feature id) on an unreadable file, an empty layer, a non-polygon geometry or an invalid
 // (self-intersecting) polygon.
 std::vector<Polygon> read_polygons(const std::string& path, const std::string& target_crs_wkt);
+
+// A line feature (check-dam axis): one or more parts of projected vertices.
+struct Polyline {
+  std::string file;
+  long fid = -1;
+  std::string name;
+  std::vector<Ring> parts;         // open vertex lists, one per part of a multi-line
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> texts;
+  Bounds2 bounds;
+
+  std::string label() const;
+  double distance(double x, double y) const;  // m, to the nearest segment
+  double length() const;
+};
+
+// Reads every line / multi-line feature of the first layer of `path` (same CRS rules as
+// read_polygons). Throws InputError naming file and feature on a non-line geometry.
+std::vector<Polyline> read_polylines(const std::string& path, const std::string& target_crs_wkt);
 
 }  // namespace sekiryu::terrain
