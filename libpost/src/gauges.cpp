@@ -9,7 +9,11 @@
 #include <set>
 #include <sstream>
 
-#include "sekiryu/sim/scene.h"  // InputError
+#include <yaml-cpp/yaml.h>
+
+#include "sekiryu/post/table.h"
+#include "sekiryu/sim/engine.h"  // derive
+#include "sekiryu/sim/scene.h"   // InputError, load_scene
 #include "sekiryu/sim/snapshot_io.h"
 
 namespace sekiryu::post {
@@ -132,9 +136,59 @@ WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const Snapsh
   return out;
 }
 
-std::vector<std::string> write_gauges(const std::string& run_dir, const std::string& out_dir,
-                                      const GaugeSet& gauges, const GaugeEos& eos) {
-  check_eos(eos);
+SectionReading evaluate(const SectionGauge& g, const ParticleSet& p, const SnapshotMeta& m,
+                        const ParticleSet* prev, double prev_time) {
+  const int dim = m.dimension;
+  const Vec3d n = g.normal * (1.0 / std::sqrt(norm2(g.normal)));
+  auto inside = [&](const Vec3d& x) {
+    return x.x >= g.min.x && x.x <= g.max.x && x.z >= g.min.z && x.z <= g.max.z &&
+           (dim == 2 || (x.y >= g.min.y && x.y <= g.max.y));
+  };
+  auto dist = [&](const Vec3d& x) {
+    const Vec3d r = x - g.point;
+    return r.x * n.x + (dim == 2 ? 0.0 : r.y * n.y) + r.z * n.z;
+  };
+  SectionReading out;
+  const double half = 0.5 * m.dp;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != uint8_t(Kind::fluid) || !inside(p.pos[i])) continue;
+    if (std::abs(dist(p.pos[i])) >= half) continue;
+    const Vec3d v = to_double(p.vel[i]);
+    const double vn = v.x * n.x + (dim == 2 ? 0.0 : v.y * n.y) + v.z * n.z;
+    out.flux += m.mass / p.rho[i] * vn / m.dp;
+    out.mass_flux += m.mass * vn / m.dp;
+    ++out.in_slab;
+  }
+  if (!prev || !(m.time > prev_time)) {
+    out.crossing = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  // Snapshots are in id order, but match by id so a reordered file still pairs particles.
+  std::vector<long> at;
+  for (size_t j = 0; j < prev->size(); ++j) {
+    if (prev->id[j] >= at.size()) at.resize(size_t(prev->id[j]) + 1, -1);
+    at[prev->id[j]] = long(j);
+  }
+  double vol = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != uint8_t(Kind::fluid) || p.id[i] >= at.size() || at[p.id[i]] < 0) continue;
+    const Vec3d& x0 = prev->pos[size_t(at[p.id[i]])];
+    const Vec3d& x1 = p.pos[i];
+    const double d0 = dist(x0), d1 = dist(x1);
+    const int sign = (d0 < 0 && d1 >= 0) ? 1 : (d0 >= 0 && d1 < 0) ? -1 : 0;
+    if (!sign) continue;
+    const double t = d0 / (d0 - d1);  // where the straight path meets the plane
+    if (!inside(x0 + (x1 - x0) * t)) continue;
+    vol += sign * m.mass / p.rho[i];
+    out.crossed += sign;
+  }
+  out.crossing = vol / (m.time - prev_time);
+  return out;
+}
+
+namespace {
+
+void check_names(const GaugeSet& gauges) {
   std::set<std::string> names;
   auto check_name = [&](const std::string& n) {
     if (n.empty()) throw InputError("gauges: a gauge has an empty name");
@@ -149,59 +203,207 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
     if (g.min.x > g.max.x || g.min.y > g.max.y || g.min.z > g.max.z)
       throw InputError("gauges: wall gauge '" + g.name + "' has min > max");
   }
+  for (const auto& g : gauges.sections) {
+    check_name(g.name);
+    if (!(norm2(g.normal) > 0)) throw InputError("gauges: section '" + g.name + "' has a zero normal");
+    if (g.min.x > g.max.x || g.min.y > g.max.y || g.min.z > g.max.z)
+      throw InputError("gauges: section '" + g.name + "' has min > max");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> write_gauges(const std::string& run_dir, const std::string& out_dir,
+                                      const GaugeSet& gauges, const GaugeEos& eos, const GaugeOutput& output) {
+  check_eos(eos);
+  check_names(gauges);
   const std::vector<std::string> snaps = snapshots_of(run_dir);
 
-  std::vector<std::ostringstream> rows(gauges.points.size() + gauges.walls.size());
-  for (size_t k = 0; k < gauges.points.size(); ++k)
-    rows[k] << "time_s,pressure_Pa,vx_m_s,vy_m_s,vz_m_s,depth_m,neighbours\n";
-  for (size_t k = 0; k < gauges.walls.size(); ++k)
-    rows[gauges.points.size() + k] << "time_s,force_N_or_N_per_m,mean_pressure_Pa,particles\n";
-  for (const std::string& s : snaps) {
+  std::vector<Table> tables;
+  for (const auto& g : gauges.points)
+    tables.push_back({g.name, {"time_s", "pressure_Pa", "vx_m_s", "vy_m_s", "vz_m_s", "depth_m", "neighbours"}, {}});
+  for (const auto& g : gauges.walls)
+    tables.push_back({g.name, {"time_s", "force_N_or_N_per_m", "mean_pressure_Pa", "particles"}, {}});
+  for (const auto& g : gauges.sections)
+    tables.push_back({g.name, {"time_s", "discharge_flux_m3_s", "discharge_crossing_m3_s", "mass_flux_kg_s",
+                               "particles_in_slab", "particles_crossed"}, {}});
+  ParticleSet prev;
+  double prev_time = 0;
+  for (size_t k = 0; k < snaps.size(); ++k) {
     SnapshotMeta m;
-    const ParticleSet p = read_snapshot(s, &m);  // InputError naming the file
+    ParticleSet p = read_snapshot(snaps[k], &m);  // InputError naming the file
     if (!(m.h > 0) || !(m.dp > 0) || !(m.mass > 0) || !(m.rho0 > 0))
-      throw InputError(s + ": snapshot metadata lacks h, dp, mass or rho0");
-    for (size_t k = 0; k < gauges.points.size(); ++k) {
-      const PointReading r = evaluate(gauges.points[k], p, m, eos);
-      rows[k] << num(m.time) << ',' << num(r.pressure) << ',' << num(r.velocity.x) << ','
-              << num(r.velocity.y) << ',' << num(r.velocity.z) << ',' << num(r.depth) << ','
-              << r.neighbours << '\n';
+      throw InputError(snaps[k] + ": snapshot metadata lacks h, dp, mass or rho0");
+    size_t t = 0;
+    for (const auto& g : gauges.points) {
+      const PointReading r = evaluate(g, p, m, eos);
+      tables[t++].rows.push_back({m.time, r.pressure, r.velocity.x, r.velocity.y, r.velocity.z, r.depth,
+                                  double(r.neighbours)});
     }
-    for (size_t k = 0; k < gauges.walls.size(); ++k) {
-      const WallReading r = evaluate(gauges.walls[k], p, m, eos);
-      rows[gauges.points.size() + k] << num(m.time) << ',' << num(r.force) << ','
-                                     << num(r.mean_pressure) << ',' << r.particles << '\n';
+    for (const auto& g : gauges.walls) {
+      const WallReading r = evaluate(g, p, m, eos);
+      tables[t++].rows.push_back({m.time, r.force, r.mean_pressure, double(r.particles)});
+    }
+    for (const auto& g : gauges.sections) {
+      const SectionReading r = evaluate(g, p, m, k ? &prev : nullptr, prev_time);
+      tables[t++].rows.push_back({m.time, r.flux, r.crossing, r.mass_flux, double(r.in_slab), double(r.crossed)});
+    }
+    if (!gauges.sections.empty()) {
+      prev = std::move(p);
+      prev_time = m.time;
     }
   }
 
-  std::vector<std::string> finals, temps;
-  for (const auto& g : gauges.points) finals.push_back((fs::path(out_dir) / ("gauges_" + g.name + ".csv")).string());
-  for (const auto& g : gauges.walls) finals.push_back((fs::path(out_dir) / ("gauges_" + g.name + ".csv")).string());
-  auto cleanup = [&] {
-    std::error_code ec;
-    for (const auto& t : temps) fs::remove(t, ec);
-  };
-  fs::create_directories(out_dir);
-  for (size_t k = 0; k < finals.size(); ++k) {
-    const std::string tmp = finals[k] + ".tmp";
-    temps.push_back(tmp);
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << rows[k].str();
-    f.close();
-    if (!f) {
-      cleanup();
-      throw std::runtime_error("gauges: cannot write '" + tmp + "'");
-    }
-  }
-  for (size_t k = 0; k < finals.size(); ++k) {
-    std::error_code ec;
-    fs::rename(temps[k], finals[k], ec);
-    if (ec) {
-      cleanup();
-      throw std::runtime_error("gauges: cannot rename '" + temps[k] + "' to '" + finals[k] + "': " + ec.message());
-    }
+  std::vector<std::string> finals;
+  for (const auto& t : tables) finals.push_back((fs::path(out_dir) / ("gauges_" + t.name + ".csv")).string());
+  if (output.h5 && !tables.empty()) finals.push_back((fs::path(out_dir) / "gauges.h5").string());
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError("gauges: cannot create the output folder '" + out_dir + "': " + ec.message());
+  try {
+    for (size_t k = 0; k < tables.size(); ++k) write_csv(temp_path(finals[k]), tables[k]);
+    if (output.h5 && !tables.empty()) write_h5(temp_path(finals.back()), tables);
+    publish(finals);
+  } catch (...) {
+    discard(finals);
+    throw;
   }
   return finals;
+}
+
+namespace {
+
+std::string where(const std::string& file, const YAML::Node& n) {
+  return file + ":" + std::to_string(n.Mark().line + 1);
+}
+
+Vec3d vec3(const YAML::Node& n, const std::string& file, const std::string& key, int dim) {
+  if (!n.IsSequence() || (n.size() != 3 && !(dim == 2 && n.size() == 2)))
+    throw InputError(where(file, n) + ": " + key + ": expected [x, y, z]" + (dim == 2 ? " or [x, z]" : "") +
+                     ", got '" + YAML::Dump(n) + "'");
+  double v[3];
+  for (size_t i = 0; i < n.size(); ++i) {
+    try {
+      v[i] = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(where(file, n) + ": " + key + "[" + std::to_string(i) + "]: '" + n[i].Scalar() +
+                       "' is not a number");
+    }
+    if (!std::isfinite(v[i])) throw InputError(where(file, n) + ": " + key + ": not finite");
+  }
+  if (n.size() == 2) return {v[0], 0.0, v[1]};
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+GaugeSet load_gauges(const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file + ": " + e.what());
+  }
+  GaugeSet set;
+  const YAML::Node list = root["gauges"];
+  if (!list) return set;
+  const int dim = root["dimension"] ? root["dimension"].as<int>(3) : 3;
+  if (!list.IsSequence()) throw InputError(where(file, list) + ": gauges: expected a list of gauges");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node g = list[i];
+    const std::string at = "gauges[" + std::to_string(i) + "]";
+    if (!g.IsMap()) throw InputError(where(file, g) + ": " + at + ": expected a mapping with name and type");
+    const std::string type = g["type"] ? g["type"].Scalar() : "";
+    const std::string name = g["name"] ? g["name"].Scalar() : "";
+    if (name.empty()) throw InputError(where(file, g) + ": " + at + ".name: required");
+    const std::string key = at + " '" + name + "'";
+    std::set<std::string> allowed = {"name", "type"};
+    auto need = [&](const char* k) {
+      allowed.insert(k);
+      if (!g[k]) throw InputError(where(file, g) + ": " + key + ": '" + k + "' is required for a " + type + " gauge");
+      return vec3(g[k], file, key + "." + k, dim);
+    };
+    auto maybe = [&](const char* k, Vec3d dflt) {
+      allowed.insert(k);
+      return g[k] ? vec3(g[k], file, key + "." + k, dim) : dflt;
+    };
+    if (type == "point") {
+      const Vec3d x = need("position");
+      set.points.push_back({name, x.x, x.y, x.z});
+    } else if (type == "wall") {
+      set.walls.push_back({name, need("min"), need("max"), need("normal")});
+    } else if (type == "section") {
+      SectionGauge s;
+      s.name = name;
+      s.point = need("point");
+      s.normal = need("normal");
+      s.min = maybe("min", s.min);
+      s.max = maybe("max", s.max);
+      set.sections.push_back(s);
+    } else {
+      throw InputError(where(file, g) + ": " + key + ".type: '" + type + "'; valid: point, wall, section");
+    }
+    for (const auto& kv : g) {
+      const std::string k = kv.first.Scalar();
+      if (!allowed.count(k)) {
+        std::string valid;
+        for (const auto& a : allowed) valid += (valid.empty() ? "" : ", ") + a;
+        throw InputError(where(file, kv.first) + ": " + key + ": unknown key '" + k + "' for a " + type +
+                         " gauge; valid: " + valid);
+      }
+    }
+  }
+  try {
+    check_names(set);
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());
+  }
+  return set;
+}
+
+void check_in_domain(const GaugeSet& set, const Vec3d& lo, const Vec3d& hi, int dim, const std::string& file) {
+  auto in = [&](const Vec3d& x) {
+    return x.x >= lo.x && x.x <= hi.x && x.z >= lo.z && x.z <= hi.z && (dim == 2 || (x.y >= lo.y && x.y <= hi.y));
+  };
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "[" + std::string.
+  auto str = [](const Vec3d& x) {
+    std::string s(1, '[');
+    s += num(x.x);
+    s += ", ";
+    s += num(x.y);
+    s += ", ";
+    s += num(x.z);
+    s += ']';
+    return s;
+  };
+  const std::string dom = "the domain " + str(lo) + " .. " + str(hi);
+  for (const auto& g : set.points)
+    if (!in({g.x, g.y, g.z}))
+      throw InputError(file + ": gauge '" + g.name + "': position " + str({g.x, g.y, g.z}) + " lies outside " + dom);
+  for (const auto& g : set.walls) {
+    const bool overlap = g.max.x >= lo.x && g.min.x <= hi.x && g.max.z >= lo.z && g.min.z <= hi.z &&
+                         (dim == 2 || (g.max.y >= lo.y && g.min.y <= hi.y));
+    if (!overlap)
+      throw InputError(file + ": gauge '" + g.name + "': box " + str(g.min) + " .. " + str(g.max) + " lies outside " + dom);
+  }
+  for (const auto& g : set.sections)
+    if (!in(g.point))
+      throw InputError(file + ": gauge '" + g.name + "': point " + str(g.point) + " lies outside " + dom);
+}
+
+std::vector<std::string> write_scene_gauges(const std::string& run_dir, const std::string& out_dir) {
+  const std::vector<std::string> snaps = snapshots_of(run_dir);
+  SnapshotMeta m;
+  const ParticleSet p = read_snapshot(snaps.front(), &m);
+  if (m.scene_file.empty() || !fs::exists(m.scene_file))
+    throw InputError(snaps.front() + ": the run's scene file '" + m.scene_file +
+                     "' is not there: its gauges (and c0) are unknown");
+  const GaugeSet set = load_gauges(m.scene_file);
+  if (set.empty()) return {};
+  const SceneConfig scene = load_scene(m.scene_file);
+  const Derived d = derive(scene, p);
+  check_in_domain(set, d.domain_min, d.domain_max, scene.dimension, m.scene_file);
+  return write_gauges(run_dir, out_dir, set, GaugeEos{d.c0, scene.eos.gamma}, GaugeOutput{true});
 }
 
 }  // namespace sekiryu::post

@@ -15,7 +15,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sekiryu/post/gauges.h"
 #include "sekiryu/post/volumes.h"
+#include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/snapshot_io.h"
 
 namespace sekiryu::post {
@@ -33,6 +35,7 @@ const std::vector<ProductInfo>& products() {
       {"erosion-depth", "erosion_depth.tif", "m",
        "bed lowering: entrained bed particles by the cell they started in, x dp^3 / cell area"},
       {"volumes", "volumes.csv, volumes.h5", "m3", "fluid, source, entrained, held bed, moving, deposited, by material"},
+      {"gauges", "gauges_<name>.csv, gauges.h5", "Pa, m/s, m, N, m3/s", "the gauges the scene declares (points, walls, sections)"},
   };
   return list;
 }
@@ -249,6 +252,27 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   if (!opt.crs.empty()) make_srs(opt.crs);  // an unreadable CRS fails before any work
 
   const std::vector<std::string> snaps = list_snapshots(run_dir);
+  // Scene gauges are checked (parsed, inside the domain) before any snapshot is binned.
+  bool gauges = false;
+  if (wants("gauges")) {
+    SnapshotMeta m0;
+    const ParticleSet p0 = read_snapshot(snaps.front(), &m0);
+    if (m0.scene_file.empty() || !fs::exists(m0.scene_file)) {
+      const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
+        return w.find("gauges") != std::string::npos;
+      });
+      if (asked)
+        throw InputError("gauges: the run's scene file '" + m0.scene_file + "' is not there");
+    } else {
+      const GaugeSet set = load_gauges(m0.scene_file);
+      if (!set.empty()) {
+        const SceneConfig scene = load_scene(m0.scene_file);
+        const Derived d = derive(scene, p0);
+        check_in_domain(set, d.domain_min, d.domain_max, scene.dimension, m0.scene_file);
+        gauges = true;
+      }
+    }
+  }
   auto read = [](const std::string& path, SnapshotMeta* meta) {
     try {
       return read_snapshot(path, meta);
@@ -387,6 +411,8 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       publish(tmp, path);
       res.files.push_back(path);
     }
+    if (gauges)
+      for (const auto& f : write_scene_gauges(run_dir, out.string())) res.files.push_back(f);
   } catch (...) {
     for (const auto& [tmp, path] : staged) fs::remove(tmp, ec);
     throw;

@@ -31,6 +31,14 @@ struct WallForceGauge {
   Vec3d normal{1, 0, 0};
 };
 
+// Discharge through a plane: the plane through `point` with unit `normal` (positive discharge
+// along it), limited to the box [min, max] (default: unbounded).
+struct SectionGauge {
+  std::string name;
+  Vec3d point{}, normal{1, 0, 0};
+  Vec3d min{-1e300, -1e300, -1e300}, max{1e300, 1e300, 1e300};
+};
+
 struct PointReading {
   double pressure = 0;     // Pa; 0 with no fluid particle within 2h
   Vec3d velocity{};        // m/s
@@ -54,9 +62,39 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
 WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m,
                      const GaugeEos& eos);
 
+// Two estimates (docs/products.md, "Gauges"):
+// - flux: the instantaneous sum over fluid particles within dp/2 of the plane (in the box) of
+//   V_i (v_i . n) / dp, V_i = mass / rho_i; mass_flux the same with the mass;
+// - crossing: the signed volume of fluid particles (matched by id) that crossed the plane
+//   between the previous snapshot and this one, / the time between them. It conserves volume
+//   exactly (summed over a run it is the volume that passed) but averages over the interval.
+struct SectionReading {
+  double flux = 0;       // m3/s (m2/s per unit width in 2-D)
+  double mass_flux = 0;  // kg/s (kg/s/m in 2-D)
+  double crossing = 0;   // m3/s; NaN for the first snapshot
+  int in_slab = 0;       // fluid particles within dp/2 of the plane
+  int crossed = 0;       // net particles that crossed since the previous snapshot
+};
+SectionReading evaluate(const SectionGauge& g, const ParticleSet& p, const SnapshotMeta& m,
+                        const ParticleSet* previous, double previous_time);
+
 struct GaugeSet {
   std::vector<PointGauge> points;
   std::vector<WallForceGauge> walls;
+  std::vector<SectionGauge> sections;
+  bool empty() const { return points.empty() && walls.empty() && sections.empty(); }
+};
+
+// The scene file's top-level `gauges:` list (docs/scene.md, "gauges"); an empty set when the
+// scene has none. Throws InputError naming file, line, key and value.
+GaugeSet load_gauges(const std::string& scene_file);
+// Throws InputError naming the gauge when a point, a wall box or a section point lies outside
+// the domain [lo, hi] (2-D ignores y).
+void check_in_domain(const GaugeSet& g, const Vec3d& lo, const Vec3d& hi, int dimension,
+                     const std::string& scene_file);
+
+struct GaugeOutput {
+  bool h5 = false;  // also OUT/gauges.h5, a group per gauge (the CSV columns)
 };
 
 // Reads every snapshot of a run folder (RUN/snapshots/snap_*.h5, or RUN itself if it holds
@@ -66,6 +104,11 @@ struct GaugeSet {
 // snapshot, an empty or duplicate gauge name, or c0 <= 0 (before any file is created).
 // Returns the final paths.
 std::vector<std::string> write_gauges(const std::string& run_dir, const std::string& out_dir,
-                                      const GaugeSet& gauges, const GaugeEos& eos);
+                                      const GaugeSet& gauges, const GaugeEos& eos, const GaugeOutput& out = {});
+
+// The gauges a run's scene declares, written as above with HDF5: reads the scene of the first
+// snapshot (SnapshotMeta::scene_file), derives c0 and the domain as the solver does and checks
+// every gauge lies inside. Returns the files (none when the scene declares no gauges).
+std::vector<std::string> write_scene_gauges(const std::string& run_dir, const std::string& out_dir);
 
 }  // namespace sekiryu::post
