@@ -1,0 +1,114 @@
+// The USGS flume generator: volumes of the source and the bed, the geometry of the chute,
+// the headgate as a moving boundary, and the scene the solver reads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "sekiryu/sim/engine.h"
+#include "sekiryu/sim/scene.h"
+#include "sekiryu/terrain/flume.h"
+#include "terrain_fixtures.h"
+
+namespace sekiryu::terrain {
+namespace {
+using namespace test;
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(UsgsFlume, VolumesGeometryAndGate) {
+  const auto dir = fresh_dir("flume");
+  FlumeOptions o;
+  o.dp = 0.2;  // coarser than the bed: 0.6 particles per column on average, the volume still matched
+  o.out = (dir / "flume").string();
+  const PrepareResult r = prepare_usgs_flume(o);
+  const double bed_want = 47 * 2 * 0.12, src_want = 6;
+  const double bed_err = r.bed_volume / bed_want - 1, src_err = r.source_volume / src_want - 1;
+  EXPECT_LT(std::abs(bed_err), 0.01);
+  EXPECT_LT(std::abs(src_err), 0.01);
+  EXPECT_EQ(r.bed, size_t(std::llround(bed_want / 0.008)));
+  EXPECT_EQ(r.fluid, size_t(std::llround(src_want / 0.008)));
+  EXPECT_GT(r.moving, 0u);
+
+  const SceneConfig s = load_scene(r.scene_file);
+  ASSERT_EQ(s.motions.size(), 1u);
+  EXPECT_EQ(s.motions[0].name, "headgate");
+  const double th = 31 * kPi / 180;
+  // The gate lifts along the bed normal (sin 31, 0, cos 31).
+  EXPECT_NEAR(s.motions[0].velocity.x / s.motions[0].velocity.z, std::tan(th), 1e-9);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_TRUE(s.materials[1].erodible);
+  const ParticleSet p = build_particles(s);
+  ASSERT_EQ(p.size(), r.boundary + r.moving + r.bed + r.fluid);
+  size_t gate = 0;
+  double bed_smin = 1e300, bed_smax = -1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec3d& x = p.pos[i];
+    // Along-bed distance and height above the bed on the straight chute.
+    const double sb = x.x * std::cos(th) - x.z * std::sin(th), n = x.x * std::sin(th) + x.z * std::cos(th);
+    if (p.kind[i] == uint8_t(Kind::boundary_moving)) {
+      ++gate;
+      EXPECT_EQ(p.group[i], 0);
+      EXPECT_GE(sb, -1e-9);
+      EXPECT_LT(sb, 3 * o.dp);
+    } else if (p.kind[i] == uint8_t(Kind::bed)) {
+      EXPECT_EQ(p.material[i], 1);
+      bed_smin = std::min(bed_smin, sb);
+      bed_smax = std::max(bed_smax, sb);
+      EXPECT_GT(n, 0.5 * o.dp);   // on the concrete floor
+      EXPECT_LT(n, 1.5 * o.dp);   // 12 cm: at most one particle of 0.2 m
+      EXPECT_LE(std::abs(x.y), 1.0);
+    } else if (p.kind[i] == uint8_t(Kind::fluid)) {
+      EXPECT_LT(sb, 0.0);         // behind the gate
+      EXPECT_GT(sb, -3.3);        // the wedge: 1.9 m deep at the gate, 3.2 m long
+      EXPECT_EQ(p.material[i], 0);
+    }
+  }
+  EXPECT_EQ(gate, r.moving);
+  EXPECT_NEAR(bed_smin, 6.0, 1e-6);
+  EXPECT_NEAR(bed_smax, 53.0 - o.dp, 1e-6);
+  EXPECT_GE(min_distance(p, o.dp, is_mass, is_wall), 0.5 * o.dp);
+
+  // The runout pad falls at 2.4 degrees: the surface layer of its last two columns.
+  double xlast = -1e300;
+  for (size_t i = 0; i < p.size(); ++i) xlast = std::max(xlast, p.pos[i].x);
+  const double pad = 2.4 * kPi / 180, xprev = xlast - o.dp * std::cos(pad);
+  double z_last = -1e300, z_prev = -1e300;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (std::abs(p.pos[i].x - xlast) < 0.004) z_last = std::max(z_last, p.pos[i].z);
+    if (std::abs(p.pos[i].x - xprev) < 0.004) z_prev = std::max(z_prev, p.pos[i].z);
+  }
+  EXPECT_NEAR(z_prev - z_last, o.dp * std::sin(pad), 1e-9);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(r.summary_file));
+  EXPECT_NEAR(j["source_depth_at_gate_m"].get<double>(), std::sqrt(6 * std::tan(th)), 1e-9);
+  std::printf("[ flume dp 0.2 ] bed %zu particles %.4f m3 (error %.2e), source %zu particles %.4f m3 (error %.2e), "
+              "gate %zu, fixed %zu, total %zu\n",
+              r.bed, r.bed_volume, bed_err, r.fluid, r.source_volume, src_err, r.moving, r.boundary, p.size());
+
+  auto e = make_engine(s, p, Device::cpu);
+  e->step();
+  EXPECT_EQ(e->steps(), 1);
+}
+
+TEST(UsgsFlume, BareBedAndDpThatDoesNotDivideTheDepth) {
+  const auto dir = fresh_dir("flume_bare");
+  FlumeOptions o;
+  o.dp = 0.25;
+  o.out = (dir / "bare").string();
+  o.no_bed = true;
+  const PrepareResult r = prepare_usgs_flume(o);
+  EXPECT_EQ(r.bed, 0u);
+  EXPECT_NEAR(r.source_volume, 6.0, 0.5 * 0.25 * 0.25 * 0.25);
+  o.no_bed = false;
+  o.overwrite = true;
+  o.dp = 0.16;  // 12.5 columns across (13 drawn, 2.08 m), 0.75 particles of bed: the volume is kept
+  const PrepareResult r2 = prepare_usgs_flume(o);
+  EXPECT_LT(std::abs(r2.bed_volume / 11.28 - 1), 0.01);
+  o.dp = 0.9;  // the channel cannot hold 2 particles across
+  EXPECT_THROW(prepare_usgs_flume(o), InputError);
+}
+
+}  // namespace
+}  // namespace sekiryu::terrain
