@@ -3,6 +3,7 @@
 #include "sekiryu/post/vtk_writer.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cerrno>
 #include <cstdint>
@@ -148,6 +149,66 @@ void PvdSeries::add(double time, const std::string& vtu_file_relative) {
   }
   xml += "  </Collection>\n</VTKFile>\n";
   write_atomically(path_, [&](std::FILE* f) { std::fwrite(xml.data(), 1, xml.size(), f); });
+}
+
+size_t write_terrain_vtp(const std::string& path, const Raster& t) {
+  const Grid& g = t.grid;
+  const auto& gt = g.geotransform;
+  std::vector<int64_t> vid(g.size(), -1);
+  std::vector<double> xyz;
+  std::vector<float> elev;
+  for (int r = 0; r < g.ny; ++r)
+    for (int c = 0; c < g.nx; ++c) {
+      const size_t k = size_t(r) * g.nx + c;
+      if (t.v[k] == kNodata) continue;
+      vid[k] = int64_t(elev.size());
+      xyz.insert(xyz.end(), {gt[0] + (c + 0.5) * gt[1], gt[3] + (r + 0.5) * gt[5], double(t.v[k])});
+      elev.push_back(t.v[k]);
+    }
+  std::vector<int64_t> conn, offs;
+  for (int r = 0; r + 1 < g.ny; ++r)
+    for (int c = 0; c + 1 < g.nx; ++c) {
+      const size_t k = size_t(r) * g.nx + c;
+      const int64_t a = vid[k], b = vid[k + 1], d = vid[k + g.nx], e = vid[k + g.nx + 1];
+      if (a < 0 || b < 0 || d < 0 || e < 0) continue;
+      // Counter-clockwise seen from above (rows run south when dy < 0).
+      const bool flip = (gt[1] > 0) == (gt[5] < 0);
+      for (const auto& tri : {std::array<int64_t, 3>{a, d, b}, std::array<int64_t, 3>{b, d, e}}) {
+        conn.insert(conn.end(), {tri[0], flip ? tri[1] : tri[2], flip ? tri[2] : tri[1]});
+        offs.push_back(int64_t(conn.size()));
+      }
+    }
+  const size_t npts = elev.size(), ntri = offs.size();
+  write_atomically(path, [&](std::FILE* f) {
+    uint64_t off = 0;
+    auto arr = [&](const char* type, const char* name, int comps, size_t bytes) {
+      std::fprintf(f, "        <DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"appended\" offset=\"%llu\"/>\n",
+                   type, name, comps, static_cast<unsigned long long>(off));
+      off += 8 + bytes;
+    };
+    std::fprintf(f, "<?xml version=\"1.0\"?>\n<!-- sekiryu terrain: elevation in m, x y in the scene's metres -->\n"
+                    "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+                    "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfPolys=\"%zu\">\n", npts, ntri);
+    std::fprintf(f, "      <PointData Scalars=\"elevation\">\n");
+    arr("Float32", "elevation", 1, elev.size() * 4);
+    std::fprintf(f, "      </PointData>\n      <Points>\n");
+    arr("Float64", "Points", 3, xyz.size() * 8);
+    std::fprintf(f, "      </Points>\n      <Polys>\n");
+    arr("Int64", "connectivity", 1, conn.size() * 8);
+    arr("Int64", "offsets", 1, offs.size() * 8);
+    std::fprintf(f, "      </Polys>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _");
+    auto blob = [&](const void* data, size_t bytes) {
+      const uint64_t n = bytes;
+      std::fwrite(&n, 8, 1, f);
+      if (bytes) std::fwrite(data, 1, bytes, f);
+    };
+    blob(elev.data(), elev.size() * 4);
+    blob(xyz.data(), xyz.size() * 8);
+    blob(conn.data(), conn.size() * 8);
+    blob(offs.data(), offs.size() * 8);
+    std::fprintf(f, "\n  </AppendedData>\n</VTKFile>\n");
+  });
+  return ntri;
 }
 
 }  // namespace sekiryu::post

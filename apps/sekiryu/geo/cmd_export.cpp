@@ -12,6 +12,7 @@ namespace sekiryu::app {
 std::function<int()> add_export(CLI::App& app) {
   struct Args {
     std::string run, what, out, crs, method = "column";
+    std::vector<int> level_sets;
     double cell = 0, threshold = 0.1;
     bool quiet = false;
   };
@@ -29,6 +30,8 @@ std::function<int()> add_export(CLI::App& app) {
   cmd->add_option("--crs", a->crs, "CRS of the products (WKT or EPSG:NNNN), replacing the scene's; assigned, not reprojected");
   cmd->add_option("--depth-method", a->method, "Flow depth from particles: column or surface (docs/products.md)")
       ->capture_default_str();
+  cmd->add_option("--level-sets", a->level_sets, "Snapshot numbers for the OpenVDB level sets (default: the last)")
+      ->delimiter(',');
   cmd->add_flag("--quiet,-q", a->quiet, "Only warnings and errors");
   return [a] {
     post::ExportOptions o;
@@ -38,6 +41,7 @@ std::function<int()> add_export(CLI::App& app) {
     o.threshold = a->threshold;
     o.crs = a->crs;
     o.method = post::depth_method_from_name(a->method);
+    o.level_sets = a->level_sets;
     if (!a->quiet) o.log = [](const std::string& s) { std::printf("%s\n", s.c_str()); };
     o.warning = [](const std::string& s) { std::fprintf(stderr, "sekiryu export: warning: %s\n", s.c_str()); };
     const post::ExportResult r = post::export_run(a->run, o);

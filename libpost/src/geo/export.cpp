@@ -7,6 +7,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -16,6 +17,8 @@
 #include <stdexcept>
 
 #include "sekiryu/post/gauges.h"
+#include "sekiryu/post/level_set.h"
+#include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/post/volumes.h"
 #include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/snapshot_io.h"
@@ -35,6 +38,10 @@ const std::vector<ProductInfo>& products() {
       {"erosion-depth", "erosion_depth.tif", "m",
        "bed lowering: entrained bed particles by the cell they started in, x dp^3 / cell area"},
       {"volumes", "volumes.csv, volumes.h5", "m3", "fluid, source, entrained, held bed, moving, deposited, by material"},
+      {"terrain", "terrain.vtp", "m", "the terrain (top boundary particles + dp/2) as a ParaView surface"},
+#ifdef SEKIRYU_HAVE_VDB
+      {"level-set", "flow_<snapshot>.vdb", "m", "OpenVDB level set of the flow surface (spheres of radius dp)"},
+#endif
       {"gauges", "gauges_<name>.csv, gauges.h5", "Pa, m/s, m, N, m3/s", "the gauges the scene declares (points, walls, sections)"},
   };
   return list;
@@ -252,6 +259,19 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   if (!opt.crs.empty()) make_srs(opt.crs);  // an unreadable CRS fails before any work
 
   const std::vector<std::string> snaps = list_snapshots(run_dir);
+  // Level sets: the chosen snapshot numbers (NNNN of snap_NNNN.h5), else the last.
+  std::vector<size_t> level_set_at;
+  if (opt.level_sets.empty()) {
+    level_set_at.push_back(snaps.size() - 1);
+  } else {
+    for (const int n : opt.level_sets) {
+      size_t at = snaps.size();
+      for (size_t k = 0; k < snaps.size(); ++k)
+        if (std::strtol(fs::path(snaps[k]).stem().string().c_str() + 5, nullptr, 10) == n) at = k;
+      if (at == snaps.size()) throw InputError("--level-sets " + std::to_string(n) + ": no such snapshot in " + run_dir);
+      level_set_at.push_back(at);
+    }
+  }
   // Scene gauges are checked (parsed, inside the domain) before any snapshot is binned.
   bool gauges = false;
   if (wants("gauges")) {
@@ -290,6 +310,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   double dp = 0;
   // Erosion: the cell each held bed particle of the first snapshot started in, by id.
   std::vector<long> bed_cell;
+  Raster terrain0;
   VolumeOptions vol_opt;
   Table volumes;
   volumes.name = "volumes";
@@ -352,6 +373,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       max_impact.v[c] = std::max(max_impact.v[c], q);
       if (flowing && arrival.v[c] == kNodata) arrival.v[c] = float(meta.time);
     }
+    if (k == 0) terrain0 = s.terrain;
     if (k == 0 && wants("erosion-depth"))
       for (size_t c = 0; c < grid.size(); ++c) erosion.v[c] = s.depth.v[c] == kNodata ? kNodata : 0.0f;
     if (wants("volumes")) volumes.rows.push_back(volume_row(p, meta, vol_opt));
@@ -389,6 +411,23 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     raster("max-impact", "max_impact.tif", max_impact);
     raster("arrival", "arrival.tif", arrival);
     raster("erosion-depth", "erosion_depth.tif", erosion);
+    if (wants("terrain")) {
+      const std::string path = (out / "terrain.vtp").string();
+      staged.emplace_back(temp_name(path), path);
+      write_terrain_vtp(staged.back().first, terrain0);
+    }
+#ifdef SEKIRYU_HAVE_VDB
+    if (wants("level-set"))
+      for (const size_t k : level_set_at) {
+        SnapshotMeta m;
+        const ParticleSet p = read(snaps[k], &m);
+        const std::string path = (out / ("flow_" + fs::path(snaps[k]).stem().string().substr(5) + ".vdb")).string();
+        staged.emplace_back(temp_name(path), path);
+        const LevelSetInfo li = write_flow_level_set(staged.back().first, p, m);
+        log("level set " + path + ": " + std::to_string(li.active_voxels) + " active voxels of " +
+            std::to_string(li.voxel) + " m from " + std::to_string(li.particles) + " particles");
+      }
+#endif
     if (wants("volumes")) {
       for (const char* file : {"volumes.csv", "volumes.h5"}) {
         const std::string path = (out / file).string();

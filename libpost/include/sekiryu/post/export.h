@@ -34,6 +34,7 @@ struct ExportOptions {
   std::string crs;                // overrides the scene's CRS (assigned, not reprojected)
   std::optional<Georef> georef;   // overrides the scene's georef (library callers, tests)
   DepthMethod method = DepthMethod::column;
+  std::vector<int> level_sets;    // snapshot numbers for `level-set`; empty: the last
   std::function<void(const std::string&)> log;      // progress lines
   std::function<void(const std::string&)> warning;  // warning lines
 };

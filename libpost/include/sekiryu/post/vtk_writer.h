@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "sekiryu/post/raster.h"
 #include "sekiryu/sim/particles.h"
 
 namespace sekiryu::post {
@@ -12,6 +13,12 @@ namespace sekiryu::post {
 // Writes particles as VTK vertices with point data for every field of the particle list
 // (names and units from SEKIRYU_PARTICLE_FIELDS). Written to a temporary name, then renamed.
 void write_vtu(const std::string& path, const ParticleSet& p, const SnapshotMeta& meta);
+
+// The terrain as a VTK XML PolyData surface: a vertex at each cell centre of `terrain` (z its
+// value), two triangles per 2 x 2 block of cells that all have terrain (kNodata ones are holes),
+// point data "elevation" (m). Raw appended binary, written to a temporary name, then renamed.
+// Returns the number of triangles.
+size_t write_terrain_vtp(const std::string& path, const Raster& terrain);
 
 // Keeps the .pvd index of a series up to date; each add() rewrites it atomically.
 class PvdSeries {
