@@ -1,0 +1,89 @@
+// The demo catchment: the committed files in data/demo-catchment are the generator's, and
+// they prepare into the scene the demo runs (volumes, counts, slopes).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sekiryu/sim/engine.h"
+#include "sekiryu/sim/scene.h"
+#include "sekiryu/terrain/demo.h"
+#include "sekiryu/terrain/dtm.h"
+#include "sekiryu/terrain/prepare.h"
+#include "terrain_fixtures.h"
+
+namespace sekiryu::terrain {
+namespace {
+using namespace test;
+
+const fs::path kDemo = fs::path(SEKIRYU_DATA_DIR) / "demo-catchment";
+constexpr double kPi = 3.14159265358979323846;
+
+std::string slurp(const fs::path& path) {
+  std::ifstream f(path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// SEKIRYU_REGENERATE_DEMO=1 terrain_tests --gtest_filter='DemoCatchment.*' rewrites the files.
+TEST(DemoCatchment, CommittedFilesAreTheGenerators) {
+  const DemoCatchment d;
+  if (std::getenv("SEKIRYU_REGENERATE_DEMO")) write_demo_catchment(d, kDemo.string());
+  const auto dir = fresh_dir("demo_gen");
+  write_demo_catchment(d, dir.string());
+  for (const char* f : {"area.geojson", "source.geojson", "erosion.geojson", "check_dam.geojson", "buildings.geojson"})
+    EXPECT_EQ(slurp(dir / f), slurp(kDemo / f)) << f;
+  const Dtm a = load_dtm((kDemo / "dtm.tif").string()), b = load_dtm((dir / "dtm.tif").string());
+  ASSERT_EQ(a.z.size(), b.z.size());
+  for (size_t k = 0; k < a.z.size(); ++k) ASSERT_EQ(a.z[k], b.z[k]) << k;
+  EXPECT_EQ(a.crs_name, "EPSG:32632");
+  EXPECT_LT(fs::file_size(kDemo / "dtm.tif"), 200'000u);
+  // The thalweg: 30 degrees on the upper channel, 5 on the fan.
+  auto slope = [&](double u) {
+    const double y = d.y0 - d.thalweg_v;
+    return std::atan((*a.elevation(d.x0 + u - 2, y) - *a.elevation(d.x0 + u + 2, y)) / 4) * 180 / kPi;
+  };
+  EXPECT_NEAR(slope(50), 30, 0.01);
+  EXPECT_NEAR(slope(170), 5, 0.01);
+}
+
+TEST(DemoCatchment, PreparesWithItsVolumesAndStructures) {
+  const auto dir = fresh_dir("demo_prep");
+  PrepareOptions o;
+  o.dtm = (kDemo / "dtm.tif").string();
+  o.area = (kDemo / "area.geojson").string();
+  o.sources = {(kDemo / "source.geojson").string()};
+  o.erosion = {(kDemo / "erosion.geojson").string()};
+  o.check_dams = {(kDemo / "check_dam.geojson").string()};
+  o.buildings = {(kDemo / "buildings.geojson").string()};
+  o.materials = (kDemo / "materials.yaml").string();
+  o.dp = 1.0;
+  o.zeta = 10;
+  o.t_end = 1;
+  o.out = (dir / "demo").string();
+  const PrepareResult r = prepare(o);
+  EXPECT_LT(std::abs(r.source_volume / (24 * 12 * 3.0) - 1), 0.01);
+  EXPECT_LT(std::abs(r.bed_volume / (60 * 8 * 1.0) - 1), 0.01);
+  const nlohmann::json j = nlohmann::json::parse(slurp(r.summary_file));
+  ASSERT_EQ(j["structures"].size(), 3u);
+  EXPECT_EQ(j["structures"][0]["type"], "check_dam");
+  EXPECT_GT(j["structures"][0]["particles"].get<int>(), 0);
+  // 10 x 8 columns 6 m high; the 4 x 2 columns more than 3 from the outside hold only the
+  // 3-layer roof. House B: 8 x 9 columns, 2 x 3 of them roof only.
+  EXPECT_EQ(j["structures"][1]["particles"], 72 * 6 + 8 * 3);
+  EXPECT_EQ(j["structures"][2]["particles"], 66 * 6 + 6 * 3);
+  const SceneConfig s = load_scene(r.scene_file);
+  ASSERT_EQ(s.materials.size(), 2u);
+  const ParticleSet p = build_particles(s);
+  EXPECT_GE(min_distance(p, o.dp, is_mass, is_wall), 0.5 * o.dp);
+  std::printf("[ demo dp 1 ] %zu particles: %zu boundary (%zu structures), %zu bed (%.1f m3), %zu fluid (%.1f m3)\n", p.size(),
+              r.boundary, r.structure, r.bed, r.bed_volume, r.fluid, r.source_volume);
+}
+
+}  // namespace
+}  // namespace sekiryu::terrain
