@@ -21,25 +21,14 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Drop below the top along the thalweg: the integral of tan(angle), the angle falling
-// linearly from steep to fan over the transition (integrated in fine steps: no closed form
-// needed and the profile is smooth to machine precision at pixel scale).
+// linearly (rate k) from steep to fan over the transition, where it is -ln(cos angle) / k.
 double drop(const DemoCatchment& d, double u) {
   const double a0 = d.steep_deg * kPi / 180, a1 = d.fan_deg * kPi / 180;
-  auto angle = [&](double x) {
-    if (x <= d.transition_start) return a0;
-    if (x >= d.transition_end) return a1;
-    return a0 + (a1 - a0) * (x - d.transition_start) / (d.transition_end - d.transition_start);
-  };
-  const double u1 = std::min(u, d.transition_start);
-  double z = u1 * std::tan(a0);
+  const double k = (a1 - a0) / (d.transition_end - d.transition_start);
+  double z = std::min(u, d.transition_start) * std::tan(a0);
   if (u > d.transition_start) {
-    const double u2 = std::min(u, d.transition_end);
-    const int n = 2000;
-    const double h = (u2 - d.transition_start) / n;
-    for (int k = 0; k < n; ++k) {  // Simpson
-      const double x = d.transition_start + k * h;
-      z += h / 6 * (std::tan(angle(x)) + 4 * std::tan(angle(x + 0.5 * h)) + std::tan(angle(x + h)));
-    }
+    const double a = a0 + k * (std::min(u, d.transition_end) - d.transition_start);
+    z += (std::log(std::cos(a0)) - std::log(std::cos(a))) / k;
   }
   if (u > d.transition_end) z += (u - d.transition_end) * std::tan(a1);
   return z;

@@ -20,7 +20,7 @@ struct FlumeOptions {
   double transition_start = 74, transition_end = 82.5;  // m, along the bed
   double width = 2, wall_height = 1.2;                  // m
   double reservoir_wall_height = 2.4;                   // m, walls behind the gate (s < 0)
-  double pad_length = 30, pad_width = 8;                // m
+  double pad_length = 40, pad_width = 8;                // m (runouts of 114 m from the gate were measured)
   double bed_start = 6, bed_end = 53;                   // m, along the bed
   std::optional<double> bed_depth;  // m, default 0.12
   double source_volume = 6;         // m3, a wedge behind the gate with a horizontal free surface
