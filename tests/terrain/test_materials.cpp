@@ -206,6 +206,30 @@ TEST(PrepareMaterials, BadMaterialsZonesAndStructuresAreRefused) {
     expect_refused(in, "dampoly.geojson feature 0", "line");
   }
   {
+    Inputs in = bed_case("mat_depth_raster_crs");
+    in.opt.erosion = {write_polygons(in.dir / "z.geojson", {{rect(in.spec, 10, 5, 16, 9), {}, {{"material", "soil"}}}})};
+    FauxDtmSpec d = in.spec;
+    d.crs = "EPSG:32634";
+    in.opt.bed_depth_raster = write_faux_dtm(d, (in.dir / "depth34.tif").string());
+    expect_refused(in, "depth34.tif", "gdalwarp");
+  }
+  {
+    Inputs in = bed_case("mat_depth_raster_nodata");
+    in.opt.erosion = {write_polygons(in.dir / "z.geojson", {{rect(in.spec, 10, 5, 16, 9), {}, {{"material", "soil"}}}})};
+    FauxDtmSpec d = in.spec;
+    d.crs = "";  // taken to be in the DTM's CRS
+    d.shape = FauxShape::plane;
+    d.z0 = 0.5;
+    d.nodata = -1;
+    d.hole = Bounds2{d.x0 + 12, d.y0 - 8, d.x0 + 14, d.y0 - 6};
+    in.opt.bed_depth_raster = write_faux_dtm(d, (in.dir / "depth_holes.tif").string());
+    expect_refused(in, "z.geojson feature 0", "depth_holes.tif has no value");
+    d.nodata.reset();
+    in.opt.bed_depth_raster = write_faux_dtm(d, (in.dir / "depth_ok.tif").string());
+    const PrepareResult r = prepare(in.opt);  // 6 x 4 m x 0.5 m from the raster
+    EXPECT_NEAR(r.bed_volume, 12.0, 0.5 * 0.125);
+  }
+  {
     Inputs in = bed_case("mat_house_no_height");
     in.opt.buildings = {write_polygons(in.dir / "h.geojson", {{rect(in.spec, 18, 10, 22, 13), {}}})};
     expect_refused(in, "h.geojson feature 0", "height");
