@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <unordered_map>
 
 #include "sekiryu/sim/scene.h"
 #include "text_util.h"
@@ -144,7 +145,8 @@ size_t estimate_particles(const Dtm& dtm, const Polygon* area, const std::vector
 }
 
 Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources, const GenerateOptions& o,
-               const std::vector<ErosionZone>& zones, const std::vector<Structure>& structures) {
+               const std::vector<ErosionZone>& zones, const std::vector<Structure>& structures,
+               const std::vector<Boulder>& boulders) {
   check_inputs(dtm, area, sources, o, zones, structures);
   if (const size_t est = estimate_particles(dtm, area, sources, o, zones); est > o.max_particles)
     throw InputError(too_many(est, o, dtm.file));
@@ -259,6 +261,76 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
     m.structures.push_back(rep);
   }
 
+  // Boulders: lattice points z = surface + k dp (k >= 1) inside the placed mesh, so they keep
+  // the lattice's spacing to the terrain, to each other and to the flow.
+  struct BPoint { size_t c; int32_t k; };
+  std::vector<std::vector<BPoint>> bpoints(boulders.size());
+  std::vector<uint8_t> boulder_col(boulders.empty() ? 0 : ncols, 0);
+  {
+    std::unordered_map<uint64_t, size_t> owner;  // (column, k) -> boulder
+    for (size_t bi = 0; bi < boulders.size(); ++bi) {
+      const Boulder& b = boulders[bi];
+      TriMesh mesh = b.mesh;
+      const V3 lo0 = mesh.lo(), hi0 = mesh.hi();
+      double shift = 0;
+      if (b.z) {
+        shift = *b.z;
+      } else {  // rest on the ground: the lowest vertex above the terrain under it by dp/2
+        shift = -1e300;
+        for (const V3& v : mesh.v) {
+          const auto g = dtm.elevation(v[0], v[1]);
+          if (!g) throw InputError(b.label + ": the DTM " + dtm.file + " has no ground under the boulder at " + at(v[0], v[1]));
+          shift = std::max(shift, *g + 0.5 * dp - v[2]);
+        }
+      }
+      for (V3& v : mesh.v) v[2] += shift;
+      BoulderReport rep;
+      rep.label = b.label;
+      rep.mesh = b.mesh.file;
+      rep.mesh_volume = mesh.volume();
+      rep.mass = b.density * rep.mesh_volume;
+      const V3 g = mesh.centroid();
+      rep.centre = {g[0], g[1], g[2]};
+      const auto in = mesh.inertia();
+      for (size_t k = 0; k < 9; ++k) rep.inertia[k] = b.density * in[k];
+      const double zlo = lo0[2] + shift, zhi = hi0[2] + shift;
+      for (int64_t gj = int64_t(std::floor(lo0[1] / dp)); gj <= int64_t(std::ceil(hi0[1] / dp)); ++gj)
+        for (int64_t gi = int64_t(std::floor(lo0[0] / dp)); gi <= int64_t(std::ceil(hi0[0] / dp)); ++gi) {
+          const double x = (double(gi) + 0.5) * dp, y = (double(gj) + 0.5) * dp;
+          if (x < lo0[0] || x > hi0[0] || y < lo0[1] || y > hi0[1]) continue;
+          std::optional<size_t> c;
+          const int64_t i = gi - i0, j = gj - j0;
+          const bool in_grid = i >= 0 && j >= 0 && i < nxc && j < nyc;
+          const double zsurf = in_grid ? zs[size_t(j * nxc + i)] : nan;
+          if (std::isnan(zsurf)) {  // outside the modelled terrain: an error if the boulder reaches here
+            for (double z = zlo; z <= zhi; z += dp)
+              if (mesh.contains({x, y, z})) column(gi, gj, x, y, rep.label, "boulder");
+            continue;
+          }
+          const int32_t k0 = std::max<int32_t>(1, int32_t(std::ceil((zlo - zsurf) / dp)));
+          const int32_t k1 = int32_t(std::floor((zhi - zsurf) / dp));
+          for (int32_t k = k0; k <= k1; ++k) {
+            if (!mesh.contains({x, y, zsurf + k * dp})) continue;
+            if (!c) c = column(gi, gj, x, y, rep.label, "boulder");
+            if (st_owner[*c])
+              throw InputError(rep.label + ": the boulder overlaps " + m.structures[size_t(st_owner[*c] - 1)].label + " at " + at(x, y));
+            const uint64_t key = (uint64_t(*c) << 20) ^ uint64_t(k);
+            if (const auto [it, fresh] = owner.emplace(key, bi); !fresh)
+              throw InputError(rep.label + ": the boulder overlaps " + boulders[it->second].label + " at " + at(x, y) + ", z = " +
+                               num(zsurf + k * dp));
+            bpoints[bi].push_back({*c, k});
+            boulder_col[*c] = 1;
+          }
+        }
+      if (bpoints[bi].empty())
+        throw InputError(rep.label + ": the boulder (" + num(rep.mesh_volume) + " m3) holds no lattice point at dp = " + num(dp) + " m");
+      rep.particles = bpoints[bi].size();
+      rep.particle_volume = double(rep.particles) * dp * dp * dp;
+      m.boulder += rep.particles;
+      m.boulders.push_back(rep);
+    }
+  }
+
   // Erosion zones: bed particles per column, z = surface - k dp (k = 0 .. n-1), the volume
   // matched per zone as for sources, the count spread in proportion to each column's depth.
   std::vector<int32_t> nbed(ncols, 0);
@@ -339,6 +411,8 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
       if (st_owner[c])
         throw InputError(rep.label + ": the source overlaps " + m.structures[size_t(st_owner[c] - 1)].label + " at " +
                          at(x, y) + "; a source must lie beside dams and buildings");
+      if (!boulder_col.empty() && boulder_col[c])
+        throw InputError(rep.label + ": the source overlaps a boulder at " + at(x, y) + "; place boulders beside sources");
       if (claimed[c]) return;  // overlapping sources: the first one keeps the column
       claimed[c] = 1;
       cols.push_back(c);
@@ -390,7 +464,7 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
     }
   if (nb == 0) throw InputError(dtm.file + ": no lattice column at dp = " + num(dp) + " m holds valid terrain inside the computation area");
 
-  const size_t total = nb + m.structure + m.bed + nf;
+  const size_t total = nb + m.structure + m.boulder + m.bed + nf;
   if (total > o.max_particles) throw InputError(too_many(total, o, dtm.file));
   if (total > size_t(UINT32_MAX)) throw InputError(too_many(total, o, dtm.file + " (ids are 32-bit)"));
 
@@ -441,6 +515,13 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
     const int32_t k0 = roof_only[c] ? st_n[c] - o.layers + 1 : 1;
     for (int32_t k = k0; k <= st_n[c]; ++k) put(cx(i), cy(j), zs[c] + k * dp, Kind::boundary_fixed, float(o.rho0), -1, 0);
   }
+  for (size_t bi = 0; bi < boulders.size(); ++bi) {
+    m.boulders[bi].first = n_at;
+    for (const BPoint& q : bpoints[bi]) {
+      const int64_t i = int64_t(q.c) % nxc, j = int64_t(q.c) / nxc;
+      put(cx(i), cy(j), zs[q.c] + q.k * dp, Kind::boundary_fixed, float(o.rho0), -1, 0);
+    }
+  }
   // Bed densities carry the weight of the source above them; the bed's free surface lies
   // half a spacing above its top particle, as for the fluid.
   for (size_t c = 0; c < ncols; ++c) {
@@ -465,7 +546,7 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
       m.fluid_zmax = std::max(m.fluid_zmax, z);
     }
   }
-  m.boundary = nb + m.structure;
+  m.boundary = nb + m.structure + m.boulder;
   m.fluid = nf;
   return m;
 }

@@ -264,4 +264,30 @@ std::vector<Polyline> read_polylines(const std::string& path, const std::string&
   return out;
 }
 
+std::string Point::label() const {
+  std::string s = file + " feature " + std::to_string(fid);
+  if (!name.empty()) s += " (" + name + ")";
+  return s;
+}
+
+std::vector<Point> read_points(const std::string& path, const std::string& target_crs_wkt) {
+  std::vector<Point> out;
+  for_each_feature(path, target_crs_wkt, [&](RawFeature& r, const std::string& label) {
+    if (wkbFlatten(r.geom->getGeometryType()) != wkbPoint)
+      throw InputError(label + ": is a " + OGRGeometryTypeToName(wkbFlatten(r.geom->getGeometryType())) +
+                       "; a point (the boulder's position) is needed");
+    Point p;
+    p.file = path;
+    p.fid = r.fid;
+    p.name = r.name;
+    p.x = r.geom->toPoint()->getX();
+    p.y = r.geom->toPoint()->getY();
+    p.numbers = std::move(r.numbers);
+    p.texts = std::move(r.texts);
+    out.push_back(std::move(p));
+  });
+  if (out.empty()) throw InputError(path + ": holds no point");
+  return out;
+}
+
 }  // namespace sekiryu::terrain

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "scene_writer.h"
@@ -12,6 +13,7 @@
 #include "sekiryu/sim/snapshot_io.h"
 #include "sekiryu/terrain/dtm.h"
 #include "sekiryu/terrain/generate.h"
+#include "sekiryu/terrain/mesh.h"
 #include "sekiryu/terrain/polygons.h"
 #include "text_util.h"
 
@@ -152,6 +154,30 @@ std::vector<Structure> read_structures(const PrepareOptions& o, const std::strin
   return out;
 }
 
+std::vector<Boulder> read_boulders(const PrepareOptions& o, const std::string& crs_wkt) {
+  std::vector<Boulder> out;
+  std::map<std::string, TriMesh> meshes;  // one read per file
+  for (const std::string& file : o.boulders)
+    for (const Point& pt : read_points(file, crs_wkt)) {
+      std::string mesh = o.boulder_mesh;
+      if (const auto it = pt.texts.find("mesh"); it != pt.texts.end())
+        mesh = (fs::path(file).parent_path() / it->second).lexically_normal().string();
+      if (mesh.empty()) throw InputError(pt.label() + ": no mesh: give the attribute `mesh` (OBJ/STL) or --boulder-mesh");
+      if (!meshes.count(mesh)) meshes.emplace(mesh, read_mesh(mesh));
+      const double scale = number(pt, "scale", 1.0).value_or(1.0);
+      if (!(scale > 0)) throw InputError(cat(pt.label(), ": scale = ", shortest(scale), ": must be > 0"));
+      Boulder b;
+      b.label = pt.label();
+      b.mesh = placed(meshes.at(mesh), scale, number(pt, "yaw", 0.0).value_or(0), number(pt, "pitch", 0.0).value_or(0),
+                      number(pt, "roll", 0.0).value_or(0), {pt.x, pt.y, 0.0});
+      b.z = number(pt, "z", std::nullopt);
+      b.density = number(pt, "density", 2650.0).value_or(2650);
+      if (!(b.density > 0)) throw InputError(cat(pt.label(), ": density = ", shortest(b.density), " kg/m3: must be > 0"));
+      out.push_back(std::move(b));
+    }
+  return out;
+}
+
 nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, const GenerateOptions& g, double seconds) {
   using nlohmann::json;
   json s;
@@ -213,6 +239,13 @@ nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, 
     st.push_back(e);
   }
   s["structures"] = st;
+  json bo = json::array();
+  for (const BoulderReport& r : m.boulders)
+    bo.push_back({{"feature", r.label}, {"mesh", r.mesh}, {"particles", r.particles}, {"first_id", r.first},
+                  {"mesh_volume_m3", r.mesh_volume}, {"particle_volume_m3", r.particle_volume}, {"mass_kg", r.mass},
+                  {"centre_m", r.centre}, {"inertia_kg_m2", r.inertia}});
+  s["boulders"] = bo;
+  s["counts"]["boulders"] = m.boulder;
   s["bbox"] = {{"min", {m.xmin, m.ymin, m.terrain_zmin}}, {"max", {m.xmax, m.ymax, std::max(m.terrain_zmax, m.fluid_zmax)}}};
   s["c0_m_per_s"] = m.c0;
   s["memory_estimate_bytes"] = double(total) * kBytesPerParticle;
@@ -263,6 +296,7 @@ PrepareResult prepare(const PrepareOptions& o) {
   if (!o.bed_depth_raster.empty()) bed_raster = load_aligned_raster(o.bed_depth_raster, dtm, "--bed-depth-raster");
   const std::vector<ErosionZone> zones = read_zones(o, dtm, bed_raster ? &*bed_raster : nullptr, mp);
   const std::vector<Structure> structures = read_structures(o, dtm.crs_wkt);
+  const std::vector<Boulder> boulders = read_boulders(o, dtm.crs_wkt);
 
   GenerateOptions g;
   g.dp = o.dp;
@@ -274,7 +308,7 @@ PrepareResult prepare(const PrepareOptions& o) {
     for (const Material& mt : mp->materials) g.materials.push_back({mt.name, mt.rho0, mt.erodible});
   // Boundaries take the first source's density, so wall and flow particles weigh alike.
   g.rho0 = mp ? g.materials[size_t(sources.front().material)].rho0 : kRho0;
-  const Model m = generate(dtm, area ? &*area : nullptr, sources, g, zones, structures);
+  const Model m = generate(dtm, area ? &*area : nullptr, sources, g, zones, structures, boulders);
   const std::string name = o.name.empty() ? out.filename().string() : o.name;
 
   detail::SceneText t;
@@ -310,6 +344,7 @@ PrepareResult prepare(const PrepareOptions& o) {
   r.fluid = m.fluid;
   r.bed = m.bed;
   r.structure = m.structure;
+  r.boulder = m.boulder;
   for (const SourceReport& s : m.sources) r.source_volume += s.volume;
   for (const BedReport& s : m.beds) r.bed_volume += s.volume;
   return r;

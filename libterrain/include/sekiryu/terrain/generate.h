@@ -10,6 +10,7 @@
 
 #include "sekiryu/sim/particles.h"
 #include "sekiryu/terrain/dtm.h"
+#include "sekiryu/terrain/mesh.h"
 #include "sekiryu/terrain/polygons.h"
 
 namespace sekiryu::terrain {
@@ -39,6 +40,17 @@ struct Structure {
   std::optional<double> crest_z; // m, absolute crest elevation of a dam (wins over height)
   double thickness = 0;          // m, dam thickness across its axis
   std::string label() const { return type == Type::building ? footprint.label() : axis.label(); }
+};
+
+// A boulder: a closed mesh placed (scaled, rotated) with its centroid over (x, y); it rests on
+// the terrain (its lowest vertex half a spacing above the ground under it) unless `z` gives the
+// centroid's elevation. Until the solver has rigid bodies its particles are fixed boundary;
+// the summary carries mass, centre and inertia for the coupling to come.
+struct Boulder {
+  TriMesh mesh;                  // placed: centroid at (x, y, 0)
+  std::optional<double> z;       // m, centroid elevation
+  double density = 2650;         // kg/m3
+  std::string label;
 };
 
 struct MaterialInfo {
@@ -93,15 +105,26 @@ struct StructureReport {
   double top_z = 0;             // m, highest particle
 };
 
+struct BoulderReport {
+  std::string label, mesh;
+  size_t particles = 0, first = 0;  // particle ids [first, first + particles)
+  double mesh_volume = 0, particle_volume = 0;  // m3
+  double mass = 0;              // kg, density x mesh volume
+  std::array<double, 3> centre{};       // m, of the placed mesh
+  std::array<double, 9> inertia{};      // kg m2, about the centre (row-major)
+};
+
 struct Model {
   ParticleSet particles;        // id order: terrain boundary, structures, bed, sources
   std::vector<int16_t> layer;   // per particle: terrain layer (0 = top of the terrain boundary), -1 otherwise
   std::vector<SourceReport> sources;
   std::vector<BedReport> beds;
   std::vector<StructureReport> structures;
+  std::vector<BoulderReport> boulders;
   double dp = 0, c0 = 0;
   size_t boundary = 0, fluid = 0, bed = 0, moving = 0;  // boundary: fixed, structures included
   size_t structure = 0;         // of `boundary`: dam and building particles
+  size_t boulder = 0;           // of `boundary`: boulder particles
   double terrain_zmin = 0, terrain_zmax = 0;   // m, of the boundary particles (structures included)
   double fluid_zmax = 0;
   double xmin = 0, ymin = 0, xmax = 0, ymax = 0;  // all particles
@@ -110,11 +133,12 @@ struct Model {
 
 // Throws InputError: no source, a negative or missing depth, a source or zone that leaves the
 // DTM or the computation area or covers nodata (naming the polygon), a source on a structure,
-// an erosion zone whose material is not erodible, or more particles than max_particles (count
+// an erosion zone whose material is not erodible, overlapping boulders or a boulder on a source
+// or structure, or more particles than max_particles (count
 // and memory in the message, before anything is allocated). `area` null: the DTM's valid extent.
 Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources,
                const GenerateOptions& opt, const std::vector<ErosionZone>& zones = {},
-               const std::vector<Structure>& structures = {});
+               const std::vector<Structure>& structures = {}, const std::vector<Boulder>& boulders = {});
 
 // Particles a lattice at dp would need, estimated from areas alone (no sampling).
 size_t estimate_particles(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources,

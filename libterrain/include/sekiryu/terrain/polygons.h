@@ -53,4 +53,18 @@ struct Polyline {
 // read_polygons). Throws InputError naming file and feature on a non-line geometry.
 std::vector<Polyline> read_polylines(const std::string& path, const std::string& target_crs_wkt);
 
+// A point feature (a boulder's position) with its attributes.
+struct Point {
+  std::string file;
+  long fid = -1;
+  std::string name;
+  double x = 0, y = 0;
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> texts;
+  std::string label() const;
+};
+
+// Reads every point feature of the first layer of `path` (same CRS rules as read_polygons).
+std::vector<Point> read_points(const std::string& path, const std::string& target_crs_wkt);
+
 }  // namespace sekiryu::terrain

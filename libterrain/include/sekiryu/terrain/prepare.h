@@ -40,12 +40,17 @@ struct PrepareOptions {
   // Buildings (footprint polygons): attribute `height` (m above ground), else the option.
   std::vector<std::string> buildings;
   std::optional<double> building_height;
+  // Boulders (points): attributes `mesh` (OBJ/STL, relative to the points file), `scale`,
+  // `yaw`, `pitch`, `roll` (degrees), `z` (centroid elevation; default: resting on the
+  // ground), `density` (kg/m3, default 2650); `boulder_mesh` for points without `mesh`.
+  std::vector<std::string> boulders;
+  std::string boulder_mesh;
 };
 
 struct PrepareResult {
   std::string scene_file, particles_file, summary_file;
   std::string summary_json;            // the text written to summary.json
-  size_t boundary = 0, fluid = 0, bed = 0, moving = 0, structure = 0;
+  size_t boundary = 0, fluid = 0, bed = 0, moving = 0, structure = 0, boulder = 0;
   double source_volume = 0;            // m3
   double bed_volume = 0;               // m3
 };

@@ -1,0 +1,198 @@
+// Boulders from closed meshes: OBJ/STL reading, mass properties against the cube's and the
+// tetrahedron's formulas, placement resting on the terrain, no overlaps, and the refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sekiryu/sim/engine.h"
+#include "sekiryu/sim/scene.h"
+#include "sekiryu/terrain/mesh.h"
+#include "sekiryu/terrain/prepare.h"
+#include "terrain_fixtures.h"
+
+namespace sekiryu::terrain {
+namespace {
+using namespace test;
+
+// A cube of side a centred on the origin, faces as quads (fanned into triangles by the reader).
+std::string write_cube_obj(const fs::path& p, double a, bool open = false) {
+  std::ofstream f(p);
+  const double h = a / 2;
+  for (int k = 0; k < 8; ++k) f << "v " << (k & 1 ? h : -h) << " " << (k & 2 ? h : -h) << " " << (k & 4 ? h : -h) << "\n";
+  // outward quads (1-based)
+  f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\n";
+  if (!open) f << "f 2 4 8 6\n";
+  return p.string();
+}
+
+// The tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1) as ASCII STL, written inward (the reader
+// turns it outward).
+std::string write_tetra_stl(const fs::path& p) {
+  std::ofstream f(p);
+  const double v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const int t[4][3] = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};  // inward
+  f << "solid t\n";
+  for (const auto& tri : t) {
+    f << " facet normal 0 0 0\n  outer loop\n";
+    for (int k : tri) f << "   vertex " << v[k][0] << " " << v[k][1] << " " << v[k][2] << "\n";
+    f << "  endloop\n endfacet\n";
+  }
+  f << "endsolid t\n";
+  return p.string();
+}
+
+TEST(Mesh, MassPropertiesOfACubeAndATetrahedron) {
+  const auto dir = fresh_dir("mesh_props");
+  const TriMesh cube = read_mesh(write_cube_obj(dir / "cube.obj", 2.0));
+  EXPECT_NEAR(cube.volume(), 8.0, 1e-12);
+  const auto I = cube.inertia();  // a^5 / 6 for unit density: m a^2 / 6
+  EXPECT_NEAR(I[0], 8.0 * 4 / 6, 1e-12);
+  EXPECT_NEAR(I[4], 8.0 * 4 / 6, 1e-12);
+  EXPECT_NEAR(I[1], 0.0, 1e-12);
+  EXPECT_TRUE(cube.contains({0.9, -0.9, 0.9}));
+  EXPECT_FALSE(cube.contains({1.1, 0, 0}));
+  const TriMesh tet = read_mesh(write_tetra_stl(dir / "t.stl"));
+  EXPECT_NEAR(tet.volume(), 1.0 / 6, 1e-12);
+  const V3 g = tet.centroid();
+  EXPECT_NEAR(g[0], 0.25, 1e-12);
+  // Unit tetrahedron: int x^2 dV = 1/60, int x y dV = 1/120; about the centroid (1/4)^3:
+  // Ixx = 2 (1/60 - V/16) = 1/80, Ixy = -(1/120 - V/16) = 1/480.
+  EXPECT_NEAR(tet.inertia()[0], 1.0 / 80, 1e-12);
+  EXPECT_NEAR(tet.inertia()[1], 1.0 / 480, 1e-12);
+  // Rotation keeps volume and the trace of the inertia.
+  const TriMesh r = placed(cube, 1.0, 30, 20, 10, {5, 6, 7});
+  EXPECT_NEAR(r.volume(), 8.0, 1e-9);
+  const auto Ir = r.inertia();
+  EXPECT_NEAR(Ir[0] + Ir[4] + Ir[8], 3 * 8.0 * 4 / 6, 1e-9);
+  EXPECT_NEAR(r.centroid()[2], 7.0, 1e-12);
+}
+
+TEST(Mesh, OpenAndUnknownMeshesAreRefused) {
+  const auto dir = fresh_dir("mesh_bad");
+  try {
+    read_mesh(write_cube_obj(dir / "open.obj", 1.0, true));
+    ADD_FAILURE() << "open mesh accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("open.obj: the mesh is open: 4 edges"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "b.ply") << "ply\n";
+  EXPECT_THROW(read_mesh((dir / "b.ply").string()), InputError);
+  EXPECT_THROW(read_mesh((dir / "none.obj").string()), InputError);
+}
+
+struct Inputs {
+  fs::path dir;
+  FauxDtmSpec spec;
+  PrepareOptions opt;
+};
+
+Inputs boulder_case(const std::string& name) {
+  Inputs in;
+  in.dir = fresh_dir(name);
+  in.spec = faux(FauxShape::tilted_plane, 24, 16);
+  in.spec.slope = 0.2;
+  in.opt.dtm = write_faux_dtm(in.spec, (in.dir / "dtm.tif").string());
+  in.opt.sources = {write_polygons(in.dir / "src.geojson", {{rect(in.spec, 3, 5, 7, 9), {{"depth", 1.0}}}})};
+  write_cube_obj(in.dir / "cube.obj", 2.0);
+  in.opt.dp = 0.25;
+  in.opt.out = (in.dir / "out").string();
+  return in;
+}
+
+std::string write_points(const fs::path& path, const std::vector<std::pair<std::array<double, 2>, std::map<std::string, double>>>& pts) {
+  GDALAllRegister();
+  fs::remove(path);
+  GDALDatasetUniquePtr ds(GetGDALDriverManager()->GetDriverByName("GeoJSON")->Create(path.string().c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+  OGRSpatialReference srs;
+  srs.SetFromUserInput("EPSG:32633");
+  OGRLayer* layer = ds->CreateLayer("boulders", &srs, wkbPoint, nullptr);
+  OGRFieldDefn mesh("mesh", OFTString);
+  layer->CreateField(&mesh);
+  for (const char* n : {"scale", "yaw", "density"}) {
+    OGRFieldDefn fd(n, OFTReal);
+    layer->CreateField(&fd);
+  }
+  for (const auto& [xy, num] : pts) {
+    OGRFeature f(layer->GetLayerDefn());
+    f.SetField("mesh", "cube.obj");
+    for (const auto& [k, v] : num) f.SetField(k.c_str(), v);
+    OGRPoint p(xy[0], xy[1]);
+    f.SetGeometry(&p);
+    if (layer->CreateFeature(&f) != OGRERR_NONE) throw std::runtime_error("cannot write a point");
+  }
+  return path.string();
+}
+
+TEST(Boulders, RestOnTheTerrainWithTheirMassAndNoOverlap) {
+  Inputs in = boulder_case("boulders_ok");
+  const auto& s = in.spec;
+  // Two 2 m cubes, one turned by 45 degrees, 5 m apart, downhill of the source.
+  in.opt.boulders = {write_points(in.dir / "b.geojson", {{{s.x0 + 12, s.y0 - 7}, {}}, {{s.x0 + 18, s.y0 - 7}, {{"yaw", 45.0}, {"density", 2000.0}}}})};
+  const PrepareResult r = prepare(in.opt);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(r.summary_file));
+  ASSERT_EQ(j["boulders"].size(), 2u);
+  for (int b = 0; b < 2; ++b) {
+    const auto& e = j["boulders"][b];
+    EXPECT_NEAR(e["mesh_volume_m3"].get<double>(), 8.0, 1e-9);
+    // Lattice sampling of a 2 m cube at 0.25 m: 8 x 8 x 8 points when aligned.
+    EXPECT_LT(std::abs(e["particle_volume_m3"].get<double>() / 8.0 - 1), 0.15);
+    const double rho = b == 0 ? 2650 : 2000;
+    EXPECT_NEAR(e["mass_kg"].get<double>(), rho * 8, 1e-6);
+    EXPECT_NEAR(e["inertia_kg_m2"][0].get<double>(), rho * 8 * 4 / 6, 1e-6);
+  }
+  EXPECT_EQ(j["boulders"][0]["particles"], 8 * 8 * 8);
+  EXPECT_EQ(j["counts"]["boulders"], j["boulders"][0]["particles"].get<int>() + j["boulders"][1]["particles"].get<int>());
+  // Resting: the lowest vertex dp/2 above the ground under it (the downhill edge of the cube
+  // on the plane falling towards +x: ground at x = 13 is the lowest, 0.2 lower than at 12).
+  const double ground_low = faux_elevation(s, s.x0 + 13, 0), ground_high = faux_elevation(s, s.x0 + 11, 0);
+  EXPECT_NEAR(j["boulders"][0]["centre_m"][2].get<double>(), std::max(ground_low, ground_high) + 0.125 + 1.0, 1e-4);
+  const ParticleSet p = build_particles(load_scene(r.scene_file));
+  EXPECT_GE(min_distance(p, in.opt.dp, is_mass, is_wall), 0.5 * in.opt.dp);
+  // Boulder particles keep dp to the terrain and to each other (ids from first_id).
+  const size_t first = j["boulders"][0]["first_id"];
+  const size_t n = j["counts"]["boulders"];
+  auto in_boulder = [&](size_t i) { return i >= first && i < first + n; };
+  double closest = 1e300;
+  for (size_t a = first; a < first + n; ++a)
+    for (size_t b = 0; b < p.size(); ++b)
+      if (b != a && !in_boulder(b) && std::abs(p.pos[b].x - p.pos[a].x) < 0.6 && std::abs(p.pos[b].y - p.pos[a].y) < 0.6)
+        closest = std::min(closest, std::sqrt(norm2(p.pos[a] - p.pos[b])));
+  EXPECT_GE(closest, 0.5 * in.opt.dp);
+  std::printf("[ boulders ] %d + %d particles, closest other particle %.3f dp\n", j["boulders"][0]["particles"].get<int>(),
+              j["boulders"][1]["particles"].get<int>(), closest / in.opt.dp);
+}
+
+TEST(Boulders, OverlapsOpenMeshesAndSourcesAreRefused) {
+  {
+    Inputs in = boulder_case("boulders_overlap");
+    in.opt.boulders = {write_points(in.dir / "b.geojson", {{{in.spec.x0 + 12, in.spec.y0 - 7}, {}}, {{in.spec.x0 + 13, in.spec.y0 - 7}, {}}})};
+    try {
+      prepare(in.opt);
+      ADD_FAILURE();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("b.geojson feature 1: the boulder overlaps"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("b.geojson feature 0"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(in.opt.out));
+  }
+  {
+    Inputs in = boulder_case("boulders_on_source");
+    in.opt.boulders = {write_points(in.dir / "b.geojson", {{{in.spec.x0 + 5, in.spec.y0 - 7}, {}}})};
+    EXPECT_THROW(prepare(in.opt), InputError);
+    EXPECT_FALSE(fs::exists(in.opt.out));
+  }
+  {
+    Inputs in = boulder_case("boulders_open");
+    write_cube_obj(in.dir / "cube.obj", 2.0, true);
+    in.opt.boulders = {write_points(in.dir / "b.geojson", {{{in.spec.x0 + 12, in.spec.y0 - 7}, {}}})};
+    EXPECT_THROW(prepare(in.opt), InputError);
+    EXPECT_FALSE(fs::exists(in.opt.out));
+  }
+}
+
+}  // namespace
+}  // namespace sekiryu::terrain
