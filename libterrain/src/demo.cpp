@@ -120,7 +120,7 @@ void write_demo_catchment(const DemoCatchment& d, const std::string& dir) {
   write("source.geojson", geojson(d, {{"landslide", box(8, c - 6, 32, c + 6), "\"depth\": 3.0, \"material\": \"debris\""}}, false));
   write("erosion.geojson",
         geojson(d, {{"channel bed", box(40, c - 4, 100, c + 4), "\"bed_depth\": 1.0, \"material\": \"channel-bed\""}}, false));
-  write("check_dam.geojson", geojson(d, {{"check dam", {{106, c - 11}, {106, c + 11}}, "\"height\": 2.0, \"thickness\": 2.0"}}, true));
+  write("check_dam.geojson", geojson(d, {{"check dam", {{106, c - 11}, {106, c + 11}}, "\"height\": 1.5, \"thickness\": 2.0"}}, true));
   write("buildings.geojson", geojson(d, {{"house A", box(150, c + 7, 160, c + 15), "\"height\": 6.0"},
                                          {"house B", box(166, c - 15, 174, c - 6), "\"height\": 6.0"}},
                                      false));

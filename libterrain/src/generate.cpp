@@ -241,8 +241,21 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
           if (!st_owner[c]) band.push_back(c);
         }
       if (band.empty()) throw InputError(rep.label + ": covers no lattice column at dp = " + num(dp) + " m");
+      // Height is measured on the axis (the thalweg where it crosses the channel), so on a
+      // slope the dam's upstream face is lower and its downstream face taller, crest level.
       double ground = 1e300;
-      for (size_t c : band) ground = std::min(ground, zs[c]);
+      for (const Ring& part : s.axis.parts)
+        for (size_t k = 0; k + 1 < part.size(); ++k) {
+          const double len = std::hypot(part[k + 1][0] - part[k][0], part[k + 1][1] - part[k][1]);
+          const int n = std::max(1, int(std::ceil(len / (0.25 * dp))));
+          for (int q = 0; q <= n; ++q) {
+            const double t = double(q) / n;
+            if (const auto z = dtm.elevation(part[k][0] + t * (part[k + 1][0] - part[k][0]),
+                                             part[k][1] + t * (part[k + 1][1] - part[k][1])))
+              ground = std::min(ground, *z);
+          }
+        }
+      if (!(ground < 1e300)) throw InputError(rep.label + ": the DTM " + dtm.file + " has no ground along the dam's axis");
       rep.crest_z = s.crest_z ? *s.crest_z : ground + s.height;
       for (size_t c : band) {
         const int32_t n = int32_t(std::floor((rep.crest_z - zs[c]) / dp + 1e-9));

@@ -95,10 +95,10 @@ TEST(PrepareMaterials, DamsAndBuildingsStandOnTheTerrain) {
   EXPECT_EQ(dam["type"], "check_dam");
   // Axis x = 13 m, band |x - 13| <= 0.5: columns 12.75 and 13.25 (2 across) x 12 along y
   // (y = 4 .. 10 m plus the band's round ends reach 3.75 and 10.25 -> 14 rows); crest 1.5 m
-  // above the lowest ground. The plane falls towards +x: the column at 13.25 is 0.1 m lower.
+  // above the lowest ground on the axis. The plane falls towards +x by 0.2 m/m.
   EXPECT_EQ(dam["columns"], 2 * 14);
-  EXPECT_NEAR(dam["crest_z_m"].get<double>(), faux_elevation(s, s.x0 + 13.25, 0) + 1.5, 1e-4);
-  // floor((crest - z) / dp): 3 at x = 13.25 (1.5 m), 3 at x = 12.75 (1.4 m)
+  EXPECT_NEAR(dam["crest_z_m"].get<double>(), faux_elevation(s, s.x0 + 13, 0) + 1.5, 1e-4);
+  // floor((crest - z) / dp): 3 at x = 13.25 (1.55 m), 2 at x = 12.75 (1.45 m)
   EXPECT_EQ(dam["particles"], 14 * (3 + 2));
   // The building: 8 x 6 columns, all within 3 of its outside (walls): 48 x 4 particles.
   EXPECT_EQ(house["type"], "building");
