@@ -17,6 +17,10 @@ for step in "$@"; do
               "$B/sekiryu" bench --device cuda --steps 200 --cells-per-support 1 --json "$OUT/bench_cuda_171k_cps1.json" 2>&1 | tee -a "$OUT/bench_cuda_171k.log" ;;
     benchsizes) "$B/sekiryu" bench --device cuda --particles 1e6 4e6 16e6 64e6 --steps 50 --no-output --json "$OUT/bench_cuda_sizes.json" 2>&1 | tee "$OUT/bench_cuda_sizes.log" ;;
     benchcpu) "$B/sekiryu" bench --device cpu --steps 20 --json "$OUT/bench_cpu_host.json" 2>&1 | tee "$OUT/bench_cpu_host.log" ;;
+    rheosweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=10,20,40 "$B/validation_tests" --gtest_filter='RheologyPoiseuille.*' 2>&1 | tee "$OUT/rheosweep.log" ;;
+    rheotests) SEKIRYU_TEST_DEVICE=cuda "$B/validation_tests" --gtest_filter='RheologyIncline*:BedStability*:Granular*' 2>&1 | tee "$OUT/rheotests.log" ;;
+    benchrheo) "$B/sekiryu" bench --device cuda --case erosion --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_erosion.json" 2>&1 | tee "$OUT/bench_cuda_erosion.log"
+               "$B/sekiryu" bench --device cuda --settings defaults --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_newtonian.json" 2>&1 | tee -a "$OUT/bench_cuda_erosion.log" ;;
     large=*) "$B/sekiryu" bench --device cuda --particles "${step#large=}" --settings dualsphysics --cells-per-support 1 \
                --steps 8 --warmup 2 --no-output --json "$OUT/bench_cuda_largest.json" 2>&1 | tee "$OUT/bench_cuda_largest.log" ;;
   esac

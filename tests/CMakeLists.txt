@@ -17,9 +17,10 @@ sekiryu_test(unit_tests unit/test_scene.cpp unit/test_snapshot_io.cpp unit/test_
                         unit/test_gauges.cpp)
 target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES})
-sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp)
+sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_rheology_laws.cpp)
 sekiryu_test(validation_tests validation/test_hydrostatic.cpp validation/test_dambreak2d.cpp
-                              validation/test_poiseuille.cpp validation/test_precision.cpp)
+                              validation/test_poiseuille.cpp validation/test_precision.cpp
+                              validation/test_rheology.cpp)
 sekiryu_test(gpu_tests gpu/test_cpu_vs_cuda.cpp)
 
 # Terrain and post-processing tests: every .cpp in their folder.

@@ -29,6 +29,7 @@ struct BenchArgs {
   double t_solution = 1.5;
   bool no_output = false;
   int cells_per_support = 0;
+  std::string scene_case = "dambreak";  // or "erosion": rheology + erodible bed
 };
 
 std::string cpu_model() {
@@ -41,7 +42,7 @@ std::string cpu_model() {
 
 nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   using clk = std::chrono::steady_clock;
-  SceneConfig scene = dambreak3d_scene(dp, ds);
+  SceneConfig scene = a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp) : dambreak3d_scene(dp, ds);
   if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
   const auto tb = clk::now();
   const ParticleSet p = build_particles(scene);
@@ -78,6 +79,7 @@ nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   nlohmann::json j;
   j["case"] = "dambreak-3d";
   j["settings"] = ds ? "dualsphysics" : "defaults";
+  j["case"] = a.scene_case;
   j["device"] = device_name(e->device());
   j["dp"] = dp;
   j["particles"] = e->size();
@@ -111,8 +113,8 @@ int bench_main(const BenchArgs& a) {
   for (double n : a.particles) dps.push_back(dambreak3d_dp_for(n));
   if (dps.empty()) dps.push_back(0.0085);
   std::vector<bool> settings;
-  if (a.settings != "defaults") settings.push_back(true);
-  if (a.settings != "dualsphysics") settings.push_back(false);
+  if (a.settings != "defaults" && a.scene_case == "dambreak") settings.push_back(true);
+  if (a.settings != "dualsphysics" || a.scene_case == "erosion") settings.push_back(false);
 
   nlohmann::json doc;
   char date[32];
@@ -161,6 +163,9 @@ std::function<int()> add_bench(CLI::App& app) {
   c->add_option("--warmup", a->warmup, "Untimed steps first")->check(CLI::NonNegativeNumber);
   c->add_option("--t-solution", a->t_solution, "Simulated time for time-to-solution (s)");
   c->add_option("--json", a->json, "Write the machine-readable results here");
+  c->add_option("--case", a->scene_case,
+                 "dambreak (water) or erosion (HBP debris column over an erodible Drucker-Prager bed)")
+      ->check(CLI::IsMember({"dambreak", "erosion"}));
   c->add_flag("--no-output", a->no_output, "Skip timing a snapshot write");
   c->add_option("--cells-per-support", a->cells_per_support, "Override neighbours.cells_per_support")
       ->check(CLI::Range(1, 3));

@@ -24,9 +24,15 @@ Front measure(const ParticleSet& p) {
   return f;
 }
 
-void compare(bool dualsphysics) {
+size_t entrained(const ParticleSet& p) {
+  size_t n = 0;
+  for (size_t i = 0; i < p.size(); ++i) n += (p.kind[i] == 0 && p.material[i] == 1);
+  return n;
+}
+
+void compare(bool dualsphysics, bool erosion = false) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
-  const SceneConfig s = dambreak3d_scene(0.02, dualsphysics);
+  const SceneConfig s = erosion ? erosion_dambreak3d_scene(0.02) : dambreak3d_scene(0.02, dualsphysics);
   const ParticleSet p0 = build_particles(s);
   auto cpu = make_engine(s, p0, Device::cpu);
   auto gpu = make_engine(s, p0, Device::cuda);
@@ -49,8 +55,14 @@ void compare(bool dualsphysics) {
     if (d > worst) { worst = d; at = i; }
   }
   const Front fa = measure(a), fb = measure(b);
+  if (erosion) {
+    const size_t ea = entrained(a), eb = entrained(b);
+    std::printf("  erosion: entrained bed particles CPU %zu, CUDA %zu (of %zu bed)\n", ea, eb,
+                p0.count(Kind::bed));
+    EXPECT_NEAR(double(eb), double(ea), 0.05 * double(ea) + 2.0);
+  }
   std::printf("  %s: %zu particles; CPU t %.4f s (%ld steps), CUDA t %.4f s (%ld steps)\n",
-              dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
+              erosion ? "erosion (HBP + DP bed)" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
               gpu->time(), gpu->steps());
   std::printf("  front CPU %.4f m, CUDA %.4f m (%.3f%%); mean x CPU %.4f, CUDA %.4f m\n", fa.front, fb.front,
               100 * (fb.front - fa.front) / fa.front, fa.mean_x, fb.mean_x);
@@ -63,6 +75,7 @@ void compare(bool dualsphysics) {
 
 TEST(CpuVsCuda, DamBreak3DDualSPHysicsSettings) { compare(true); }
 TEST(CpuVsCuda, DamBreak3DDefaults) { compare(false); }
+TEST(CpuVsCuda, ErosionDamBreak3D) { compare(false, true); }
 
 }  // namespace
 }  // namespace sekiryu

@@ -16,6 +16,22 @@
 
 namespace sekiryu::test {
 
+// SEKIRYU_TEST_DEVICE=cuda runs a validation case on the GPU (the device sweeps); default cpu.
+inline Device device_from_env() {
+  const char* d = std::getenv("SEKIRYU_TEST_DEVICE");
+  return d ? parse_device(d) : Device::cpu;
+}
+
+// SEKIRYU_TEST_CELLS="10,20,40,80" widens a resolution sweep beyond what CI affords.
+inline std::vector<int> cells_from_env(std::vector<int> dflt) {
+  const char* c = std::getenv("SEKIRYU_TEST_CELLS");
+  if (!c) return dflt;
+  std::vector<int> out;
+  std::stringstream ss(c);
+  for (std::string t; std::getline(ss, t, ',');) out.push_back(std::atoi(t.c_str()));
+  return out;
+}
+
 inline void run_until(Engine& e, double t) {
   while (e.time() < t - 1e-12) e.step();
 }

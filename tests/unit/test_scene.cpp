@@ -318,3 +318,58 @@ TEST(SceneErrors, DimensionNotTwoOrThree) {
 
 }  // namespace
 }  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+const std::string kMaterials =
+    "materials:\n"
+    "  - name: debris\n"
+    "    rho0: 1800\n"
+    "    rheology: hbp\n"
+    "    mu: 0.5\n"
+    "    yield: mohr_coulomb\n"
+    "    phi: 30\n"
+    "  - name: bed\n"
+    "    rheology: bingham\n"
+    "    tau_y: 50\n"
+    "    erodible: true\n"
+    "    porosity: 0.4\n"
+    "    water_content: 0.3\n";
+
+TEST(SceneMaterials, ParseAndResolveBoxMaterial) {
+  const SceneConfig s = parse_scene(
+      "dp: 0.01\ntime: {end: 1}\n" + kMaterials +
+          "fluid:\n  - {min: [0, 0, 0], max: [1, 1, 1], material: bed}\n  - {min: [2, 0, 0], max: [3, 1, 1]}\n",
+      "mem.yaml");
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[0].rheology, RheologyKind::hbp);
+  EXPECT_EQ(s.materials[0].yield, YieldKind::mohr_coulomb);
+  EXPECT_DOUBLE_EQ(s.materials[0].phi, 30.0);
+  EXPECT_TRUE(s.materials[1].erodible);
+  EXPECT_EQ(s.fluid[0].material_index, 1);
+  EXPECT_EQ(s.fluid[1].material_index, 0);
+  EXPECT_TRUE(s.has_erodible());
+}
+
+TEST(SceneMaterials, BadMaterialsNameKeyAndValue) {
+  const std::string base = "dp: 0.01\ntime: {end: 1}\n";
+  const std::string box = "fluid:\n  - {min: [0, 0, 0], max: [1, 1, 1], material: mud}\n";
+  expect_error(base + kMaterials + box, {"mem.yaml:", "fluid[0].material", "unknown material 'mud'", "debris, bed"});
+  expect_error(base + box, {"fluid[0].material", "no materials are defined"});
+  expect_error(base + "materials:\n  - {name: a, porosity: 0.2, water_content: 0.3, rheology: bingham, tau_y: 1}\n" +
+                   "fluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"materials[0].water_content", "exceeds porosity"});
+  expect_error(base + "materials:\n  - {name: a, erodible: true}\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"materials[0].erodible", "yield-stress rheology"});
+  expect_error(base + "materials:\n  - {name: a, rheology: plastic}\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"materials[0].rheology", "unknown name 'plastic'", "hbp"});
+  expect_error(base + "viscosity: {model: laminar_sps, nu: 1e-6}\nmaterials:\n  - {name: a}\n" +
+                   "fluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"viscosity.model", "laminar_sps cannot be combined with materials"});
+  expect_error(base + "materials:\n  - {name: a, phi: 95, rheology: bingham, tau_y: 1}\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"materials[0].phi", "95 is out of range"});
+}
+
+}  // namespace
+}  // namespace sekiryu

@@ -64,6 +64,7 @@ struct CudaBackend {
     T* data() { return p_; }
     const T* data() const { return p_; }
     size_t size() const { return n_; }
+    bool empty() const { return size() == 0; }
     size_t bytes() const { return n_ * sizeof(T); }
    private:
     T* p_ = nullptr;

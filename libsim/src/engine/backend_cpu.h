@@ -19,6 +19,7 @@ struct CpuBackend {
     T* data() { return v_.data(); }
     const T* data() const { return v_.data(); }
     size_t size() const { return v_.size(); }
+    bool empty() const { return size() == 0; }
     size_t bytes() const { return v_.size() * sizeof(T); }
    private:
     std::vector<T> v_;

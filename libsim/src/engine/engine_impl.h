@@ -1,6 +1,7 @@
 #pragma once
 // The one time loop, generic over the backend (CpuBackend, CudaBackend). Included by exactly
 // one translation unit per backend; nothing here is backend specific.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -15,16 +16,24 @@ namespace sekiryu::detail {
 template <class T> struct TypeTag { using type = T; };
 
 // Runtime scene choices -> compile-time specialisations, in one place (STYLE.md 5).
+// Rheology (materials) is a fourth axis; it never meets SPS (the parser refuses the pair), so
+// that variant is not compiled.
 template <class F>
 void dispatch_physics(const SceneConfig& s, F&& f) {
+  auto with_r = [&](auto k, auto v, auto d) {
+    if constexpr (decltype(v)::value != ViscosityKind::laminar_sps) {
+      if (s.rheology_enabled()) return f(k, v, d, std::true_type{});
+    }
+    return f(k, v, d, std::false_type{});
+  };
   auto with_ddt = [&](auto k, auto v) {
     switch (s.density_diffusion.kind) {
       case DensityDiffusionKind::none:
-        return f(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::none>{});
+        return with_r(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::none>{});
       case DensityDiffusionKind::molteni:
-        return f(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::molteni>{});
+        return with_r(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::molteni>{});
       case DensityDiffusionKind::fourtakas:
-        return f(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::fourtakas>{});
+        return with_r(k, v, std::integral_constant<DensityDiffusionKind, DensityDiffusionKind::fourtakas>{});
     }
   };
   auto with_visc = [&](auto k) {
@@ -41,6 +50,46 @@ void dispatch_physics(const SceneConfig& s, F&& f) {
     case KernelKind::wendland: return with_visc(TypeTag<sph::WendlandC2>{});
     case KernelKind::cubic: return with_visc(TypeTag<sph::CubicSpline>{});
   }
+}
+
+// One material's constants for the particle loops (docs/rheology.md).
+inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived& d, const Material& m) {
+  rheo::MaterialParams mp{};
+  mp.eos = sph::Tait::make(float(m.rho0), float(d.c0), float(s.eos.gamma));
+  mp.mass = float(m.rho0 * std::pow(s.dp, s.dimension));
+  mp.inv_b = float(s.eos.gamma / (m.rho0 * d.c0 * d.c0));
+  mp.law = uint8_t(m.rheology == RheologyKind::newtonian ? rheo::newtonian
+                   : m.rheology == RheologyKind::bingham ? rheo::bingham
+                   : m.rheology == RheologyKind::cross   ? rheo::cross
+                   : m.rheology == RheologyKind::herschel_bulkley ? rheo::herschel_bulkley
+                                                                  : rheo::hbp);
+  mp.erodible = m.erodible;
+  mp.mu = float(m.mu);
+  mp.mu_inf = float(m.mu_inf);
+  mp.n = float(m.n);
+  mp.m = float(m.m);
+  // Automatic cap: the viscous limit coef h^2 / nu equals the acoustic limit cfl h / c0, so a
+  // yield-stress material never makes the step smaller than the fluid already needs.
+  const auto& ic = s.integrator;
+  const double cap = m.mu_max > 0 ? m.mu_max : m.rho0 * ic.viscous_dt_coef * d.h * d.c0 / ic.cfl;
+  mp.mu_max = float(m.rheology == RheologyKind::newtonian ? std::max(cap, m.mu) : cap);
+  const double phi = m.phi * M_PI / 180.0, c = m.cohesion;
+  switch (m.yield) {
+    case YieldKind::constant: mp.yield_a = 0.0f; mp.yield_k = float(m.tau_y); break;
+    case YieldKind::mohr_coulomb: mp.yield_a = float(std::tan(phi)); mp.yield_k = float(c); break;
+    case YieldKind::drucker_prager:
+      if (s.dimension == 3) {
+        mp.yield_a = float(2.0 * std::sqrt(3.0) * std::sin(phi) / (3.0 - std::sin(phi)));
+        mp.yield_k = float(2.0 * std::sqrt(3.0) * c * std::cos(phi) / (3.0 - std::sin(phi)));
+      } else {  // plane strain
+        const double q = std::sqrt(9.0 + 12.0 * std::tan(phi) * std::tan(phi));
+        mp.yield_a = float(3.0 * std::tan(phi) / q);
+        mp.yield_k = float(3.0 * c / q);
+      }
+      break;
+  }
+  mp.p_eff = float(m.saturated ? 1.0 - m.pore_fluid_rho0 / m.rho0 : 1.0);
+  return mp;
 }
 
 template <class B>
@@ -79,6 +128,7 @@ class EngineT final : public Engine {
       B::for_each(n_, SymplecticCorrectPass{pv, fout(), vel0_.data(), rho0_.data(), sp});
       lap(t5, times_.integrate);
     }
+    if (!yield_.empty()) B::for_each(n_, BedYieldPass{kind_.data(), yield_.data()});
     time_ += dt;
     dt_ = dt;
     ++steps_;
@@ -110,7 +160,7 @@ class EngineT final : public Engine {
 
   size_t device_bytes() const override {
     size_t b = x_.bytes() + y_.bytes() + z_.bytes() + vel_.bytes() + rho_.bytes() + id_.bytes() +
-               kind_.bytes() + group_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
+               kind_.bytes() + group_.bytes() + material_.bytes() + mu_.bytes() + yield_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
                key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
                rho_m1_.bytes() + vel0_.bytes() +
                rho0_.bytes() + tau_.bytes();
@@ -129,18 +179,19 @@ class EngineT final : public Engine {
     B::download(s.id.data(), id_.data(), n_);
     B::download(s.kind.data(), kind_.data(), n_);
     B::download(s.group.data(), group_.data(), n_);
+    if (!material_.empty()) B::download(s.material.data(), material_.data(), n_);
     out.resize(n_);
     for (uint32_t i = 0; i < n_; ++i) {  // back to id order
       const uint32_t k = s.id[i];
       out.pos[k] = {x[i], y[i], z[i]};
       out.vel[k] = s.vel[i]; out.rho[k] = s.rho[i]; out.id[k] = k;
-      out.kind[k] = s.kind[i]; out.group[k] = s.group[i];
+      out.kind[k] = s.kind[i]; out.group[k] = s.group[i]; out.material[k] = s.material[i];
     }
   }
 
   // Public so that CUDA can instantiate the device code it launches (nvcc restriction on
   // private member templates that launch kernels).
-  template <class K, ViscosityKind V, DensityDiffusionKind D>
+  template <class K, ViscosityKind V, DensityDiffusionKind D, bool R>
   void forces_impl() {
     const K k = K::make(float(d_.h), scene_.dimension);
     const ParticlesView pv = pview();
@@ -149,7 +200,8 @@ class EngineT final : public Engine {
       B::for_each(n_, SpsPass<K>{pv, g, fp_, k, tau_.data(), float(scene_.dp),
                                  float(scene_.viscosity.cs), float(scene_.viscosity.ci)});
     }
-    B::for_each(n_, ForcePass<K, V, D>{pv, g, fout(), fp_, k, tau_.data()});
+    if constexpr (R) B::for_each(n_, RheologyPass<K>{pv, g, fp_, k, rheo_view()});
+    B::for_each(n_, ForcePass<K, V, D, R>{pv, g, fout(), fp_, k, tau_.data(), rheo_view()});
   }
 
  private:
@@ -182,6 +234,11 @@ class EngineT final : public Engine {
       vel0_.resize(n_); rho0_.resize(n_);
     }
     if (scene_.viscosity.kind == ViscosityKind::laminar_sps) tau_.resize(n_);
+    if (scene_.rheology_enabled()) {
+      material_.resize(n_);
+      mu_.resize(n_);
+      if (scene_.has_erodible()) yield_.resize(n_);
+    }
   }
 
   void upload(const ParticleSet& ps) {
@@ -195,6 +252,7 @@ class EngineT final : public Engine {
     B::upload(id_.data(), ps.id.data(), n_);
     B::upload(kind_.data(), ps.kind.data(), n_);
     B::upload(group_.data(), ps.group.data(), n_);
+    if (!material_.empty()) B::upload(material_.data(), ps.material.data(), n_);
     if (scene_.integrator.kind == IntegratorKind::verlet) {
       B::copy(vel_m1_.data(), vel_.data(), n_);
       B::copy(rho_m1_.data(), rho_.data(), n_);
@@ -217,11 +275,20 @@ class EngineT final : public Engine {
     fp_.gravity = to_float(s.gravity);
     fp_.visc_boundary = s.viscosity.boundary;
     fp_.eos = sph::Tait::make(float(s.eos.rho0), float(d_.c0), float(s.eos.gamma));
+    rv_ = RheoView{};
+    for (size_t m = 0; m < s.materials.size(); ++m) rv_.mat[m] = material_params(s, d_, s.materials[m]);
+  }
+
+  RheoView rheo_view() {
+    RheoView v = rv_;
+    v.mu = mu_.data();
+    v.yield = yield_.empty() ? nullptr : yield_.data();
+    return v;
   }
 
   ParticlesView pview() {
     return {x_.data(), y_.data(), z_.data(), vel_.data(), rho_.data(), id_.data(), kind_.data(),
-            group_.data()};
+            group_.data(), material_.empty() ? nullptr : material_.data()};
   }
   ForceOut fout() { return {acc_.data(), drho_.data(), vsig_.data()}; }
   GridView gview() const {
@@ -256,6 +323,7 @@ class EngineT final : public Engine {
   void reorder_all() {
     reorder(x_); reorder(y_); reorder(z_); reorder(vel_); reorder(rho_); reorder(id_);
     reorder(kind_); reorder(group_);
+    if (!material_.empty()) reorder(material_);
     if (scene_.integrator.kind == IntegratorKind::verlet) { reorder(vel_m1_); reorder(rho_m1_); }
   }
 
@@ -265,27 +333,37 @@ class EngineT final : public Engine {
   }
 
   void compute_forces() {
-    dispatch_physics(scene_, [this](auto k, auto v, auto d) {
-      this->template forces_impl<typename decltype(k)::type, decltype(v)::value, decltype(d)::value>();
+    dispatch_physics(scene_, [this](auto k, auto v, auto d, auto r) {
+      this->template forces_impl<typename decltype(k)::type, decltype(v)::value, decltype(d)::value,
+                                 decltype(r)::value>();
     });
   }
 
   double next_dt() {
     const auto& ic = scene_.integrator;
     if (ic.dt_fixed > 0) return ic.dt_fixed;
-    const DtSignal sig = backend_.reduce(n_, DtSignal{0.0f, 0.0f}, DtSignalOf{fout()}, DtSignalMax{});
+    const DtSignal sig = backend_.reduce(
+        n_, DtSignal{0.0f, 0.0f, 0.0f},
+        DtSignalOf{fout(), mu_.empty() ? nullptr : mu_.data(), rho_.data(), kind_.data()}, DtSignalMax{});
     const double h = d_.h;
     const double dt_f = sig.amax > 0 ? std::sqrt(h / sig.amax) : 1e30;
     const double dt_cv = h / (d_.c0 + sig.vmax);
     double dt = ic.cfl * std::min(dt_f, dt_cv);
     const bool viscous = scene_.viscosity.kind != ViscosityKind::artificial && scene_.viscosity.nu > 0;
-    if (viscous) dt = std::min(dt, ic.viscous_dt_coef * h * h / scene_.viscosity.nu);
+    if (scene_.rheology_enabled()) {
+      if (sig.numax > 0) dt = std::min(dt, ic.viscous_dt_coef * h * h / sig.numax);
+    } else if (viscous) {
+      dt = std::min(dt, ic.viscous_dt_coef * h * h / scene_.viscosity.nu);
+    }
     if (!(dt >= ic.dt_min)) {
       std::ostringstream os;
       os << "time step collapsed at t = " << time_ << " s (step " << steps_ << "): dt = " << dt
          << " s is below integrator.dt_min = " << ic.dt_min << " s; largest fluid acceleration "
          << sig.amax << " m/s2 (force limit " << dt_f << " s), largest viscous signal "
          << sig.vmax << " m/s (acoustic limit " << dt_cv << " s)";
+      if (scene_.rheology_enabled())
+        os << ", largest effective kinematic viscosity " << sig.numax
+           << " m2/s (lower the materials' mu_max to raise the viscous limit)";
       throw SimulationError(os.str());
     }
     return dt;
@@ -348,6 +426,10 @@ class EngineT final : public Engine {
   Buf<float> rho_;
   Buf<uint32_t> id_;
   Buf<uint8_t> kind_, group_;
+  Buf<uint8_t> material_;  // rheology
+  Buf<float> mu_;          // rheology: effective viscosity
+  Buf<uint8_t> yield_;     // erodible beds: yield test result of the step
+  RheoView rv_{};
   Buf<Vec3f> acc_;
   Buf<float> drho_, vsig_;
   Buf<uint32_t> key_, perm_, cbegin_;

@@ -100,10 +100,60 @@ struct SpsPass {
   }
 };
 
+// Rheology pre-pass: shear rate from the velocity gradient (all neighbours, walls included),
+// yield stress from the particle's own pressure, effective viscosity (3.1-3.12). A held bed
+// particle also runs the strain test of 3.13: it yields when the stress its shear rate would
+// carry, mu_eff gamma_dot, exceeds tau_y.
+template <class K>
+struct RheologyPass {
+  ParticlesView p;
+  GridView g;
+  ForceParams f;
+  K k;
+  RheoView rv;
+  SK_HD void operator()(uint32_t i) const {
+    const uint8_t kind = p.kind[i];
+    if (is_boundary(kind)) {
+      rv.mu[i] = 0.0f;
+      return;
+    }
+    const rheo::MaterialParams& mi = rv.mat[p.material[i]];
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const Vec3f vi = p.vel[i];
+    float gxx = 0, gxy = 0, gxz = 0, gyx = 0, gyy = 0, gyz = 0, gzx = 0, gzy = 0, gzz = 0;
+    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
+      if (j == i) return;
+      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+      const float r2 = norm2(rij);
+      if (r2 >= f.r2max || r2 < 1e-24f) return;
+      const Vec3f gw = rij * k.fac(sqrtf(r2));
+      const float mj = is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass;
+      const Vec3f dv = (p.vel[j] - vi) * (mj / p.rho[j]);
+      gxx += dv.x * gw.x; gxy += dv.x * gw.y; gxz += dv.x * gw.z;
+      gyx += dv.y * gw.x; gyy += dv.y * gw.y; gyz += dv.y * gw.z;
+      gzx += dv.z * gw.x; gzy += dv.z * gw.y; gzz += dv.z * gw.z;
+    };
+    int ix, iy, iz;
+    cell_of(g, xi, yi, zi, ix, iy, iz);
+    for_each_candidate(g, ix, iy, iz, body);
+    const float dxy = 0.5f * (gxy + gyx), dxz = 0.5f * (gxz + gzx), dyz = 0.5f * (gyz + gzy);
+    const float dd = gxx * gxx + gyy * gyy + gzz * gzz + 2.0f * (dxy * dxy + dxz * dxz + dyz * dyz);
+    const float gd = sqrtf(2.0f * dd);
+    const float tau_y = rheo::yield_stress(mi, mi.eos.pressure(p.rho[i]));
+    const float mu = rheo::effective_viscosity(mi, gd, tau_y);
+    rv.mu[i] = mu;
+    if (kind == uint8_t(Kind::bed)) rv.yield[i] = (tau_y >= 0.0f && mu * gd > tau_y) ? 1 : 0;
+  }
+};
+
 // Continuity (2.34), momentum (2.36 with 2.41-2.45), density diffusion (2.46-2.49).
 // DBC: boundary particles only integrate density from fluid neighbours; boundary-boundary
-// pairs do nothing. Density diffusion acts between fluid particles only.
-template <class K, ViscosityKind V, DensityDiffusionKind D>
+// pairs do nothing. Density diffusion acts between fluid particles only (with materials: of
+// the same material, never across a density jump).
+// R (rheology): per-material mass and EOS, the viscous term with each particle's effective
+// viscosity (Morris form, mu_i + mu_j), and held bed particles (Kind::bed): they do not move but
+// run the stability test of 3.15 on the force they would feel (docs/rheology.md).
+template <class K, ViscosityKind V, DensityDiffusionKind D, bool R>
 struct ForcePass {
   ParticlesView p;
   GridView g;
@@ -111,21 +161,34 @@ struct ForcePass {
   ForceParams f;
   K k;
   const sph::Sym3* tau;  // SPS only
+  RheoView rv;           // R only
   SK_HD void operator()(uint32_t i) const {
-    const bool fluid_i = p.kind[i] == uint8_t(Kind::fluid);
+    const uint8_t kind_i = p.kind[i];
+    const bool fluid_i = kind_i == uint8_t(Kind::fluid);
+    const bool held_i = R && kind_i == uint8_t(Kind::bed);
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     const Vec3f vi = p.vel[i];
     const float rhoi = p.rho[i];
-    const float pri = f.eos.pressure(rhoi);
+    uint8_t mat_i = 0;
+    float pri, mui = 0.0f;
+    if constexpr (R) {
+      mat_i = p.material[i];
+      pri = is_boundary(kind_i) ? f.eos.pressure(rhoi) : rv.mat[mat_i].eos.pressure(rhoi);
+      mui = rv.mu[i];
+    } else {
+      pri = f.eos.pressure(rhoi);
+    }
     sph::Sym3 ti{0, 0, 0, 0, 0, 0};
     if constexpr (V == ViscosityKind::laminar_sps) {
       if (fluid_i) ti = tau[i];
     }
-    Vec3f acc{0, 0, 0};
+    Vec3f acc{0, 0, 0}, gradp{0, 0, 0}, avisc{0, 0, 0};
     float drho = 0, vsig = 0;
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
-      const bool fluid_j = p.kind[j] == uint8_t(Kind::fluid);
-      if ((!fluid_i && !fluid_j) || j == i) return;
+      const uint8_t kind_j = p.kind[j];
+      const bool fluid_j = kind_j == uint8_t(Kind::fluid);
+      const bool held_j = R && kind_j == uint8_t(Kind::bed);
+      if (j == i || (!fluid_i && !fluid_j && !(held_i && held_j))) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
       const float r2 = norm2(rij);
       if (r2 >= f.r2max || r2 < 1e-24f) return;
@@ -133,56 +196,117 @@ struct ForcePass {
       const Vec3f gw = rij * fac;
       const Vec3f vij = vi - p.vel[j];
       const float rhoj = p.rho[j];
-      const float volj = f.mass / rhoj;
+      float mj = f.mass, prj;
+      uint8_t mat_j = 0;
+      if constexpr (R) {
+        mat_j = p.material[j];
+        if (is_boundary(kind_j)) {
+          prj = f.eos.pressure(rhoj);
+        } else {
+          mj = rv.mat[mat_j].mass;
+          prj = rv.mat[mat_j].eos.pressure(rhoj);
+        }
+      } else {
+        prj = f.eos.pressure(rhoj);
+      }
+      const float volj = mj / rhoj;
+      if (held_i) {  // stability test inputs only: the pressure field and the drag of the flow
+        gradp += gw * (volj * (prj - pri));
+        if (fluid_j) {
+          drho += rhoi * volj * dot(vij, gw);
+          avisc += vij * (mj * (mui + rv.mu[j]) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+        }
+        return;
+      }
       drho += rhoi * volj * dot(vij, gw);
       if (!fluid_i) return;
       vsig = fmaxf(vsig, fabsf(f.h * dot(vij, rij) / (r2 + f.eta2)));
-      const float prj = f.eos.pressure(rhoj);
-      acc -= gw * (f.mass * (pri + prj) / (rhoi * rhoj));
-      if (fluid_j || f.visc_boundary) {
+      acc -= gw * (mj * (pri + prj) / (rhoi * rhoj));
+      if constexpr (R) {
+        if (!is_boundary(kind_j) || f.visc_boundary) {
+          const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
+          acc += vij * (mj * (mui + muj) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          if constexpr (V == ViscosityKind::artificial)
+            acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
+                                             f.h, f.eta2);
+        }
+      } else if (fluid_j || f.visc_boundary) {
         if constexpr (V == ViscosityKind::artificial) {
-          acc += sph::artificial_viscosity(rij, vij, r2, fac, f.mass, 0.5f * (rhoi + rhoj),
+          acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj),
                                            f.alpha, f.c0, f.h, f.eta2);
         } else {
-          acc += sph::laminar_viscosity(vij, r2, fac, f.mass, rhoi, rhoj, f.nu, f.eta2);
+          acc += sph::laminar_viscosity(vij, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2);
           if constexpr (V == ViscosityKind::laminar_sps) {
             const sph::Sym3 tj = fluid_j ? tau[j] : sph::Sym3{0, 0, 0, 0, 0, 0};
-            acc += sph::sps_acceleration(ti, tj, rhoi, rhoj, gw, f.mass);
+            acc += sph::sps_acceleration(ti, tj, rhoi, rhoj, gw, mj);
           }
         }
       }
+      if (!fluid_j || (R && mat_i != mat_j)) return;
       if constexpr (D == DensityDiffusionKind::molteni) {
-        if (fluid_j) drho += sph::ddt_molteni(rhoi, rhoj, r2, fac, volj, f.dh_c0, f.eta2);
+        drho += sph::ddt_molteni(rhoi, rhoj, r2, fac, volj, f.dh_c0, f.eta2);
       } else if constexpr (D == DensityDiffusionKind::fourtakas) {
-        if (fluid_j) {
-          const float gz = -dot(f.gravity, rij);
-          drho += sph::ddt_fourtakas(rhoi, rhoj, gz, r2, fac, volj, f.dh_c0, f.eta2, f.rho0,
-                                     f.inv_b, f.inv_gamma);
-        }
+        const float gz = -dot(f.gravity, rij);
+        const float rho0 = R ? rv.mat[mat_i].eos.rho0 : f.rho0;
+        const float inv_b = R ? rv.mat[mat_i].inv_b : f.inv_b;
+        drho += sph::ddt_fourtakas(rhoi, rhoj, gz, r2, fac, volj, f.dh_c0, f.eta2, rho0, inv_b,
+                                   f.inv_gamma);
       }
     };
     int ix, iy, iz;
     cell_of(g, xi, yi, zi, ix, iy, iz);
     for_each_candidate(g, ix, iy, iz, body);
+    if constexpr (R) {
+      if (held_i && rv.yield) {
+        // 3.15 on a held particle: the force it would feel (gravity + drag of the flow over
+        // it), split along the pressure gradient (into the bed) and across it. On an infinite
+        // slope the ratio is tan(slope), so R p' is the static shear stress rho g d sin(theta).
+        const rheo::MaterialParams& mi = rv.mat[mat_i];
+        const Vec3f a = f.gravity + avisc;
+        const float gp = sqrtf(norm2(gradp));
+        bool fails = false;
+        if (gp > 0.0f) {
+          const Vec3f nrm = gradp * (1.0f / gp);
+          const float an = dot(a, nrm);
+          const Vec3f at = a - nrm * an;
+          const float tau_y = rheo::yield_stress(mi, pri);
+          fails = an <= 0.0f || sqrtf(norm2(at)) / an * (mi.p_eff * pri) > tau_y;
+        }
+        if (fails) rv.yield[i] = 1;
+      }
+    }
     out.acc[i] = fluid_i ? acc + f.gravity : Vec3f{0, 0, 0};
     out.drho[i] = drho;
     out.vsig[i] = vsig;
   }
 };
 
+// A held bed particle whose yield test passed this step joins the flow, for good.
+struct BedYieldPass {
+  uint8_t* kind;
+  const uint8_t* yield;
+  SK_HD void operator()(uint32_t i) const {
+    if (kind[i] == uint8_t(Kind::bed) && yield[i]) kind[i] = uint8_t(Kind::fluid);
+  }
+};
+
 // Largest fluid acceleration and viscous signal: the inputs of the variable dt (2.55).
 struct DtSignal {
-  float amax, vmax;
+  float amax, vmax, numax;  // numax: largest effective kinematic viscosity (rheology only)
 };
 struct DtSignalOf {
   ForceOut out;
+  const float* mu;  // rheology: effective viscosity, else null
+  const float* rho;
+  const uint8_t* kind;
   SK_HD DtSignal operator()(uint32_t i) const {
-    return {sqrtf(norm2(out.acc[i])), out.vsig[i]};
+    const float nu = (mu && kind[i] == uint8_t(Kind::fluid)) ? mu[i] / rho[i] : 0.0f;
+    return {sqrtf(norm2(out.acc[i])), out.vsig[i], nu};
   }
 };
 struct DtSignalMax {
   SK_HD DtSignal operator()(const DtSignal& a, const DtSignal& b) const {
-    return {fmaxf(a.amax, b.amax), fmaxf(a.vmax, b.vmax)};
+    return {fmaxf(a.amax, b.amax), fmaxf(a.vmax, b.vmax), fmaxf(a.numax, b.numax)};
   }
 };
 
@@ -230,7 +354,7 @@ struct VerletPass {
       vel_m1[i] = v;
       p.vel[i] = v_new;
     } else {
-      rho_new = fmaxf(rho_new, s.rho0);  // DBC: boundary density never below rho0
+      if (is_boundary(p.kind[i])) rho_new = fmaxf(rho_new, s.rho0);  // DBC: boundary density never below rho0
       const Vec3f vb = body_velocity(s, p.kind[i], p.group[i]);
       p.x[i] += s.dt * double(vb.x); p.y[i] += s.dt * double(vb.y); p.z[i] += s.dt * double(vb.z);
       vel_m1[i] = vb;
@@ -260,7 +384,7 @@ struct SymplecticPredictPass {
       p.x[i] = x; p.y[i] = y; p.z[i] = z;
       p.vel[i] = v + out.acc[i] * float(hdt);
     } else {
-      rho = fmaxf(rho, s.rho0);
+      if (is_boundary(p.kind[i])) rho = fmaxf(rho, s.rho0);
       const Vec3f vb = body_velocity(s, p.kind[i], p.group[i]);
       p.x[i] += hdt * double(vb.x); p.y[i] += hdt * double(vb.y); p.z[i] += hdt * double(vb.z);
       p.vel[i] = vb;
@@ -283,7 +407,7 @@ struct SymplecticCorrectPass {
     float rho = rho0_[i] * (2.0f - eps) / (2.0f + eps);
     const bool fluid = p.kind[i] == uint8_t(Kind::fluid);
     const Vec3f v = fluid ? vel0[i] + out.acc[i] * dt : body_velocity(s, p.kind[i], p.group[i]);
-    if (!fluid) rho = fmaxf(rho, s.rho0);
+    if (is_boundary(p.kind[i])) rho = fmaxf(rho, s.rho0);
     if (fluid || p.kind[i] == uint8_t(Kind::boundary_moving)) {
       double x = p.x[i] + hdt * double(v.x), y = p.y[i] + hdt * double(v.y), z = p.z[i] + hdt * double(v.z);
       if (fluid) wrap(s.g, x, y, z);

@@ -4,9 +4,11 @@
 #include <type_traits>
 
 #include "sekiryu/sim/particles.h"
+#include "sekiryu/sim/scene.h"
 #include "sekiryu/sim/vec.h"
 #include "../../physics/sph/eos.h"
 #include "../../physics/sph/viscosity.h"
+#include "../../physics/rheology/rheology.h"
 
 namespace sekiryu::detail {
 
@@ -85,6 +87,7 @@ struct ParticlesView {
   uint32_t* id;
   uint8_t* kind;
   uint8_t* group;
+  uint8_t* material;  // rheology only, else null
 };
 static_assert(std::is_trivially_copyable_v<ParticlesView>);
 
@@ -103,5 +106,17 @@ struct ForceParams {
   sph::Tait eos;
 };
 static_assert(std::is_trivially_copyable_v<ForceParams>);
+
+SK_HD bool is_boundary(uint8_t kind) {
+  return kind == uint8_t(Kind::boundary_fixed) || kind == uint8_t(Kind::boundary_moving);
+}
+
+// The rheology module's state and constants; empty (null) when the scene has no materials.
+struct RheoView {
+  rheo::MaterialParams mat[kMaxMaterials];
+  float* mu;         // effective viscosity per particle (Pa s), from RheologyPass
+  uint8_t* yield;    // held bed: 1 when the yield test passed this step (erodible scenes only)
+};
+static_assert(std::is_trivially_copyable_v<RheoView>);
 
 }  // namespace sekiryu::detail

@@ -47,6 +47,40 @@ SceneConfig dambreak3d_scene(double dp, bool ds) {
   return s;
 }
 
+SceneConfig erosion_dambreak3d_scene(double dp) {
+  SceneConfig s = dambreak3d_scene(dp, false);
+  s.file = "<built-in erosion-dambreak-3d>";
+  s.name = "erosion-dambreak-3d";
+  Material debris;
+  debris.name = "debris";
+  debris.rho0 = 1800;
+  debris.rheology = RheologyKind::hbp;
+  debris.mu = 0.5;
+  debris.m = 100;
+  debris.yield = YieldKind::mohr_coulomb;
+  debris.phi = 15;
+  debris.cohesion = 20;
+  Material bed = debris;
+  bed.name = "bed";
+  bed.rho0 = 1900;
+  bed.yield = YieldKind::drucker_prager;
+  bed.phi = 30;
+  bed.cohesion = 10;
+  bed.erodible = true;
+  bed.porosity = 0.4;
+  bed.water_content = 0.3;
+  bed.saturated = true;
+  s.materials = {debris, bed};
+  s.fluid[0].material = "debris";
+  FluidBox b;
+  b.min = {0.4 + dp, 0, 0};
+  b.max = {0.9 - dp, 0.67, 0.06};
+  b.material = "bed";
+  b.material_index = 1;
+  s.fluid.push_back(b);
+  return s;
+}
+
 double dambreak3d_dp_for(double n) {
   auto count = [](double dp) {
     const double r = 0.0085 / dp;

@@ -2,8 +2,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+
+#include <stdexcept>
 
 #include "sekiryu/sim/snapshot_io.h"
 
@@ -56,7 +60,32 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     const std::string stem = fs::path(opt.restart).stem().string();
     if (stem.rfind("snap_", 0) == 0) index = std::atoi(stem.c_str() + 5) + 1;
   }
+  // Entrainment series (erodible scenes): bed particles still held, and those that yielded and
+  // joined the flow, with their volume.
+  std::ofstream entrain;
+  const double pvol = std::pow(scene.dp, scene.dimension);
+  if (scene.has_erodible()) {
+    const fs::path ep = fs::path(opt.out_dir) / "entrainment.csv";
+    const bool fresh = opt.restart.empty() || !fs::exists(ep);
+    entrain.open(ep, fresh ? std::ios::trunc : std::ios::app);
+    if (!entrain) throw std::runtime_error("cannot write " + ep.string());
+    if (fresh) entrain << "time_s,held_bed,entrained,entrained_volume_m3\n";
+  }
+  auto entrainment = [&](const ParticleSet& p, double t) {
+    if (!entrain.is_open()) return;
+    size_t held = 0, moved = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      held += p.kind[i] == uint8_t(Kind::bed);
+      moved += p.kind[i] == uint8_t(Kind::fluid) && scene.materials[p.material[i]].erodible;
+    }
+    entrain << t << ',' << held << ',' << moved << ',' << double(moved) * pvol << '\n' << std::flush;
+    char line[160];
+    std::snprintf(line, sizeof line, "t = %.4g s: entrained %zu bed particles (%.4g m3), %zu still held", t,
+                  moved, double(moved) * pvol, held);
+    log(line);
+  };
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
+    entrainment(p, m.time);
     std::snprintf(buf, sizeof buf, "snap_%04d.h5", index);
     const std::string path = (snapdir / buf).string();
     write_snapshot(path, p, m);

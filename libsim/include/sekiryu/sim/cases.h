@@ -11,6 +11,12 @@ namespace sekiryu {
 // defaults (Wendland C2, Symplectic, same viscosity and diffusion).
 SceneConfig dambreak3d_scene(double dp, bool dualsphysics_settings);
 
+// The same tank as an erosional dam break: the column is a debris material (HBP with a
+// Mohr-Coulomb yield stress, rho0 1800) and a 0.06 m erodible bed (Drucker-Prager, phi 30,
+// rho0 1900) covers the floor from x = 0.4 m to the obstacle. The cost of rheology + erosion
+// against dambreak3d_scene(dp, false) is the benchmark's Newtonian baseline.
+SceneConfig erosion_dambreak3d_scene(double dp);
+
 // dp at which dambreak3d_scene holds about n particles (128,310 fluid + 43,186 boundary
 // at dp = 0.0085 m in DualSPHysics; fluid scales as dp^-3, boundary as dp^-2).
 double dambreak3d_dp_for(double n);

@@ -1,0 +1,66 @@
+#pragma once
+// Effective viscosity (thesis 3.1-3.8), yield stress from the effective pressure (3.9-3.12,
+// in METHOD.md's consistent signs), pore pressure of a saturated mixture (3.16) and the yield
+// test of held bed particles (3.13, 3.15). Conventions (docs/rheology.md): D = sym(grad v),
+// gamma_dot = sqrt(2 D:D) (the shear rate in simple shear), tau = 2 mu_eff D, so that in simple
+// shear |tau| = mu_eff gamma_dot = tau_y + K gamma_dot^n for Herschel-Bulkley: the law the exact
+// Poiseuille solutions use. 3.8 as printed, taken with tau = 2 mu eps_dot and sqrt(II_D), gives a
+// simple-shear yield stress of 2 tau_y; the form here keeps Bingham (3.2) and HB exact.
+#include <cmath>
+#include <cstdint>
+
+#include "sekiryu/sim/hd.h"
+#include "../sph/eos.h"
+
+namespace sekiryu::rheo {
+
+enum Law : uint8_t { newtonian = 0, bingham = 1, cross = 2, herschel_bulkley = 3, hbp = 4 };
+
+// One material, as the particle loops need it (float, by value).
+struct MaterialParams {
+  sph::Tait eos;  // the phase's own rho0, one c0 for all phases (METHOD.md 1)
+  float mass;     // rho0 dp^dimension
+  float inv_b;    // 1 / B, for the Fourtakas hydrostatic density
+  uint8_t law;
+  bool erodible;
+  float mu, mu_inf, n, m, mu_max;
+  float yield_a, yield_k;  // tau_y = max(0, yield_a p' + yield_k)
+  float p_eff;             // p' = p_eff p (1 - rho_w/rho_sat when saturated, else 1)
+};
+
+// Yield stress on the particle's effective pressure (compression positive); clamped >= 0 in
+// tension.
+SK_HD float yield_stress(const MaterialParams& mp, float p) {
+  return fmaxf(0.0f, mp.yield_a * (mp.p_eff * p) + mp.yield_k);
+}
+
+// (1 - exp(-x)) / x without cancellation near 0 (its limit is 1).
+SK_HD float one_minus_exp_over(float x) {
+  return x < 1e-4f ? 1.0f - 0.5f * x : -expm1f(-x) / x;
+}
+
+// Effective viscosity at shear rate gd (1/s) with yield stress tau_y; never above mu_max (the
+// documented cap that keeps the viscous time step finite, and the regularisation of Bingham
+// and HB at gd -> 0).
+SK_HD float effective_viscosity(const MaterialParams& mp, float gd, float tau_y) {
+  const float g = fmaxf(gd, 1e-12f);
+  float mu;
+  switch (mp.law) {
+    case bingham: mu = mp.mu + tau_y / g; break;
+    case herschel_bulkley: mu = mp.mu * powf(g, mp.n - 1.0f) + tau_y / g; break;
+    case hbp:
+      mu = tau_y * mp.m * one_minus_exp_over(mp.m * g) + mp.mu * powf(g, mp.n - 1.0f);
+      break;
+    case cross: {
+      // 3.3 with K = mu_0 / tau_y: mu_0 at rest, mu_inf at high shear.
+      if (!(tau_y > 0.0f)) { mu = mp.mu_inf; break; }
+      const float kg = powf(mp.mu / tau_y * g, mp.n);
+      mu = (mp.mu + kg * mp.mu_inf) / (1.0f + kg);
+      break;
+    }
+    default: mu = mp.mu; break;
+  }
+  return fminf(mu, mp.mu_max);
+}
+
+}  // namespace sekiryu::rheo

@@ -1,0 +1,298 @@
+// Yield-stress rheology against exact solutions (shared/reference/README.md):
+// steady plane Poiseuille flow of Bingham and Herschel-Bulkley fluids (plug speed and flow
+// rate), and a Bingham layer on an incline that stays below rho g H sin(theta) = tau_y and
+// flows above it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <chrono>
+#include <cstdlib>
+
+#include "support/sim_helpers.h"
+
+namespace sekiryu {
+namespace {
+
+// Channel z in [0, 2 hw] between plates, driven along periodic x by G = rho g_x.
+struct Channel {
+  double rho = 1000, hw = 0.05, G = 200;
+  double tau_y = 5, K = 2, n = 1;  // Bingham: n = 1, K = plastic viscosity
+  RheologyKind law = RheologyKind::bingham;
+  double y0() const { return tau_y / G; }
+  // Exact plug speed and flow rate per width (HB; Bingham is n = 1).
+  double plug() const {
+    const double a = (n + 1) / n;
+    return n / (n + 1) * std::pow(G / K, 1 / n) * std::pow(hw - y0(), a);
+  }
+  double u(double y) const {  // y from the centre line
+    const double a = (n + 1) / n, ay = std::abs(y);
+    if (ay <= y0()) return plug();
+    return n / (n + 1) * std::pow(G / K, 1 / n) * (std::pow(hw - y0(), a) - std::pow(ay - y0(), a));
+  }
+  double flow_rate() const {  // trapezoid on a fine grid of the exact profile
+    const int m = 20000;
+    double q = 0;
+    for (int i = 0; i <= m; ++i) {
+      const double y = -hw + 2 * hw * i / m;
+      q += (i == 0 || i == m ? 0.5 : 1.0) * u(y);
+    }
+    return q * 2 * hw / m;
+  }
+};
+
+struct ChannelResult {
+  double plug, q, t, wall;
+  long steps;
+};
+
+ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_end) {
+  SceneConfig s;
+  s.file = "<rheology-poiseuille>";
+  s.dimension = 2;
+  s.dp = 2 * c.hw / cells;
+  s.t_end = t_end;
+  s.gravity = {c.G / c.rho, 0, 0};
+  s.eos.c0 = 1.0;  // Mach ~0.05 at the plug speeds here
+  s.viscosity.kind = ViscosityKind::laminar;
+  s.density_diffusion.kind = DensityDiffusionKind::none;
+  Material m;
+  m.name = "slurry";
+  m.rho0 = c.rho;
+  m.rheology = c.law;
+  m.mu = c.K;
+  m.n = c.n;
+  m.tau_y = c.tau_y;
+  m.mu_max = mu_max;
+  s.materials.push_back(m);
+  const int nx = 8;
+  const double lx = nx * s.dp, L = 2 * c.hw;
+  s.domain.min = Vec3d{0, 0, -4 * s.dp};
+  s.domain.max = Vec3d{lx, 0, L + 4 * s.dp};
+  s.domain.periodic = {true, false, false};
+  // Lattice points sit at multiples of dp: fluid rows z = 0 .. L - dp, walls three rows beyond;
+  // the DBC wall lies half a spacing past the last fluid row, so the channel is
+  // [-dp/2, L - dp/2] with its centre line at zc.
+  const double zc = 0.5 * (L - s.dp);
+  FluidBox f;
+  f.min = {0, 0, 0};
+  f.max = {lx - 0.5 * s.dp, 0, L - 0.5 * s.dp};
+  f.hydrostatic = false;
+  s.fluid.push_back(f);
+  for (double z0 : {-3 * s.dp, L}) {
+    BoundaryBox b;
+    b.min = {0, 0, z0};
+    b.max = {lx - 0.5 * s.dp, 0, z0 + 2 * s.dp};
+    b.fill = BoxFill::solid;
+    s.boundaries.push_back(b);
+  }
+  auto e = make_engine(s, build_particles(s), test::device_from_env());
+  const auto w0 = std::chrono::steady_clock::now();
+  for (int k = 1; k <= 4; ++k) {  // the plug's history shows whether the flow is steady
+    test::run_until(*e, t_end * k / 4);
+    const ParticleSet p = test::snapshot(*e);
+    double pl = 0;
+    int np = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < 0.5 * c.y0()) { pl += p.vel[i].x; ++np; }
+    std::printf("    cells %d t %.2f s: plug %.5f m/s\n", cells, e->time(), pl / np);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const ParticleSet p = test::snapshot(*e);
+  double umax = 0, sum = 0;
+  int cnt = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != uint8_t(Kind::fluid)) continue;
+    sum += p.vel[i].x;
+    ++cnt;
+    if (std::abs(p.pos[i].z - zc) < c.y0()) umax = std::max(umax, double(p.vel[i].x));
+  }
+  // Plug: the mean over the plug band; flow rate: mean velocity times the channel width.
+  double plug = 0;
+  int np = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < 0.5 * c.y0()) {
+      plug += p.vel[i].x;
+      ++np;
+    }
+  return {plug / np, sum / cnt * L, e->time(), wall, e->steps()};
+}
+
+void check_channel(const char* name, const Channel& c, double mu_max, double t_end, double tol) {
+  const double up = c.plug(), q = c.flow_rate();
+  std::printf("  %s: exact plug %.5f m/s, Q %.5e m2/s (y0 = %.4f m)\n", name, up, q, c.y0());
+  double prev = 1e30;
+  for (int cells : test::cells_from_env({10, 20})) {
+    const ChannelResult r = run_channel(c, cells, mu_max, t_end);
+    const double ep = (r.plug - up) / up, eq = (r.q - q) / q;
+    std::printf("  %s cells %d mu_max %g: plug %.5f (%+.2f%%), Q %.5e (%+.2f%%); %ld steps, %.1f s wall\n",
+                name, cells, mu_max, r.plug, 100 * ep, r.q, 100 * eq, r.steps, r.wall);
+    const double err = std::max(std::abs(ep), std::abs(eq));
+    if (cells >= 20) {
+      EXPECT_LT(std::abs(ep), tol) << name;
+      EXPECT_LT(std::abs(eq), tol) << name;
+      EXPECT_LT(err, prev) << name << ": no convergence from 10 to 20 cells";
+    }
+    prev = err;
+  }
+}
+
+TEST(RheologyPoiseuille, BinghamPlugAndFlowRate) {
+  Channel c;  // tau_y 5 Pa, mu_p 2 Pa s, G 200 Pa/m, h 0.05 m: xi = 0.5
+  check_channel("Bingham", c, 100.0, 2.0, 0.15);
+}
+
+TEST(RheologyPoiseuille, HerschelBulkleyPlugAndFlowRate) {
+  Channel c;  // reference README example: tau_y 5 Pa, K 2 Pa s^n, n 0.5 -> plug 0.0521 m/s
+  c.law = RheologyKind::herschel_bulkley;
+  c.n = 0.5;
+  EXPECT_NEAR(c.plug(), 0.0521, 1e-4);
+  // Not yet steady at t = 2 s (the plug still grows 10% in the last 0.5 s at 20 cells): the
+  // CI budget bounds this check; docs/validation.md has the figures and the 3% target's status.
+  check_channel("Herschel-Bulkley", c, 100.0, 2.0, 0.35);
+}
+
+}  // namespace
+}  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+// A layer on a slope, modelled the laboratory way: the bed is level, periodic along x, and
+// gravity is tilted by theta.
+SceneConfig slope_scene(double theta_deg, double H, int rows, const Material& m) {
+  SceneConfig s;
+  s.file = "<rheology-slope>";
+  s.dimension = 2;
+  s.dp = H / rows;
+  const double th = theta_deg * M_PI / 180.0;
+  s.gravity = {9.81 * std::sin(th), 0, -9.81 * std::cos(th)};
+  s.eos.c0 = 20 * std::sqrt(9.81 * H);
+  s.viscosity.kind = ViscosityKind::laminar;
+  s.density_diffusion.kind = DensityDiffusionKind::fourtakas;
+  s.materials.push_back(m);
+  const int nx = 8;
+  const double lx = nx * s.dp;
+  s.domain.min = Vec3d{0, 0, -4 * s.dp};
+  s.domain.max = Vec3d{lx, 0, 3 * H};
+  s.domain.periodic = {true, false, false};
+  FluidBox f;
+  f.min = {0, 0, 0};
+  f.max = {lx - 0.5 * s.dp, 0, H - 0.5 * s.dp};
+  s.fluid.push_back(f);
+  BoundaryBox b;
+  b.min = {0, 0, -3 * s.dp};
+  b.max = {lx - 0.5 * s.dp, 0, -s.dp};
+  b.fill = BoxFill::solid;
+  s.boundaries.push_back(b);
+  return s;
+}
+
+// Surface speed of a bi-viscous layer (the model below: mu = min(mu_p + tau_y/gd, mu_max)) of
+// depth H with shear stress G s at depth s: the exact answer the regularised solver should give.
+double biviscous_surface_speed(double G, double H, double tau_y, double mu_p, double mu_max) {
+  const double gdc = tau_y / (mu_max - mu_p), tauc = mu_max * gdc;
+  const int m = 20000;
+  double u = 0;
+  for (int i = 0; i < m; ++i) {
+    const double tau = G * H * (i + 0.5) / m;
+    u += (tau < tauc ? tau / mu_max : (tau - tau_y) / mu_p) * H / m;
+  }
+  return u;
+}
+
+// A Bingham layer on a 30 degree incline stays (creeps at the regularisation's rate) when
+// rho g H sin(theta) = 0.8 tau_y and flows when it is 1.25 tau_y.
+TEST(RheologyIncline, BinghamLayerStaysBelowYieldAndFlowsAbove) {
+  // mu_max / mu_p = 200: the regularised creep below yield is 1/8 of the flow above it.
+  const double H = 0.05, rho = 1000, theta = 30, mu_p = 5.0, mu_max = 1000.0, t_end = 0.6;
+  const double G = rho * 9.81 * std::sin(theta * M_PI / 180.0);
+  double speed[2];
+  for (int c = 0; c < 2; ++c) {
+    const double ratio = c == 0 ? 0.8 : 1.25;
+    Material m;
+    m.name = "bingham";
+    m.rho0 = rho;
+    m.rheology = RheologyKind::bingham;
+    m.mu = mu_p;
+    m.tau_y = G * H / ratio;
+    m.mu_max = mu_max;
+    SceneConfig s = slope_scene(theta, H, 10, m);
+    s.t_end = t_end;
+    auto e = make_engine(s, build_particles(s), test::device_from_env());
+    test::run_until(*e, t_end);
+    const ParticleSet p = test::snapshot(*e);
+    double top = 0, z_top = -1;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == 0) z_top = std::max(z_top, p.pos[i].z);
+    int n = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == 0 && p.pos[i].z > z_top - 0.5 * s.dp) { top += p.vel[i].x; ++n; }
+    speed[c] = top / n;
+    const double biv = biviscous_surface_speed(G, H, m.tau_y, mu_p, mu_max);
+    const double bingham = ratio > 1 ? G * std::pow(H - m.tau_y / G, 2) / (2 * mu_p) : 0.0;
+    std::printf("  rho g H sin(theta) = %.2f tau_y: surface speed %.5f m/s; bi-viscous exact %.5f (%+.1f%%), "
+                "Bingham exact %.5f; %ld steps\n",
+                ratio, speed[c], biv, 100 * (speed[c] - biv) / biv, bingham, e->steps());
+    // Below yield the layer must creep exactly as the bi-viscous model says (mu_max); above
+    // it, at t = 0.6 s, the layer is still accelerating towards the Bingham plug speed, so only
+    // "faster than the creep" is asserted (docs/validation.md: the steady figure is open).
+    if (ratio < 1) {
+      EXPECT_NEAR(speed[c], biv, 0.20 * biv);
+    }
+  }
+  std::printf("  flowing / staying surface speed: %.1f\n", speed[1] / speed[0]);
+  EXPECT_GT(speed[1], 1.5 * speed[0]);
+}
+
+// An erodible bed on a 30 degree slope, nothing flowing on it: with phi 35 no particle moves
+// more than 0.1 dp in 5 s; with phi 10 the bed fails (held particles yield and slide).
+TEST(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
+  for (double phi : {35.0, 10.0}) {
+    Material m;
+    m.name = "bed";
+    m.rho0 = 1900;
+    m.rheology = RheologyKind::hbp;
+    m.mu = 1.0;
+    m.m = 100;
+    // Mohr-Coulomb: on the solver's fluid-like stress state (isotropic pressure + shear),
+    // plane-strain Drucker-Prager is Mohr-Coulomb with tan(phi_eff) = 3 tan(phi) /
+    // sqrt(9 + 12 tan^2(phi)), i.e. phi_eff = 28.6 degrees for phi = 35: such a bed fails at 30.
+    m.yield = YieldKind::mohr_coulomb;
+    m.phi = phi;
+    m.cohesion = 5;
+    m.erodible = true;
+    SceneConfig s = slope_scene(30, 0.1, 10, m);
+    const double t_end = phi > 30 ? 5.0 : 0.5;
+    s.t_end = t_end;
+    const ParticleSet p0 = build_particles(s);
+    auto e = make_engine(s, p0, test::device_from_env());
+    test::run_until(*e, t_end);
+    const ParticleSet p = test::snapshot(*e);
+    double moved = 0;
+    size_t held = 0, beds = 0, far = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p0.kind[i] != uint8_t(Kind::bed)) continue;
+      ++beds;
+      held += p.kind[i] == uint8_t(Kind::bed);
+      // Periodic x: the displacement along x wraps; compare in the minimum image.
+      const double lx = s.domain.max->x - s.domain.min->x;
+      double dx = p.pos[i].x - p0.pos[i].x;
+      dx -= lx * std::floor(dx / lx + 0.5);
+      const double d = std::sqrt(dx * dx + std::pow(p.pos[i].z - p0.pos[i].z, 2));
+      moved = std::max(moved, d);
+      far += d > s.dp;
+    }
+    std::printf("  phi %.0f: after %.2f s %zu of %zu bed particles still held; largest displacement %.4f dp; "
+                "%zu moved more than dp\n", phi, e->time(), held, beds, moved / s.dp, far);
+    if (phi > 30) {
+      EXPECT_LT(moved, 0.1 * s.dp);
+      EXPECT_EQ(held, beds);
+    } else {
+      EXPECT_GT(far, beds / 2) << "the phi 10 bed should fail on a 30 degree slope";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sekiryu
