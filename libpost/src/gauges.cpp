@@ -116,6 +116,49 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
   return out;
 }
 
+namespace {
+
+// Wendland C2 gradient factor (1/r) dW/dr, so that grad_a W_ab = (x_a - x_b) * factor.
+double wendland_fac(double r, double h, int dim) {
+  const double q = r / h;
+  if (q >= 2.0) return 0.0;
+  const double aw = dim == 2 ? 7.0 / (4.0 * kPi * h * h) : 21.0 / (16.0 * kPi * h * h * h);
+  const double t = 1.0 - 0.5 * q;
+  return -5.0 * aw * t * t * t / (h * h);
+}
+
+double pair_force(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m, const GaugeEos& eos) {
+  const int dim = m.dimension;
+  const double s = 2 * m.h;
+  const Vec3d n = g.normal * (1.0 / std::sqrt(norm2(g.normal)));
+  auto in_box = [&](const Vec3d& x, double pad) {
+    return x.x >= g.min.x - pad && x.x <= g.max.x + pad && x.z >= g.min.z - pad && x.z <= g.max.z + pad &&
+           (dim == 2 || (x.y >= g.min.y - pad && x.y <= g.max.y + pad));
+  };
+  // Only fluid within 2h of the box can push on it: one pass picks them, then all pairs.
+  std::vector<size_t> fluid, wall;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == uint8_t(Kind::fluid) && in_box(p.pos[i], s)) fluid.push_back(i);
+    else if (is_boundary(p.kind[i]) && in_box(p.pos[i], 0)) wall.push_back(i);
+  }
+  double f = 0;
+  for (const size_t b : wall) {
+    const double pb = tait_pressure(p.rho[b], m.rho0, eos);
+    for (const size_t a : fluid) {
+      Vec3d r = p.pos[a] - p.pos[b];
+      if (dim == 2) r.y = 0;
+      const double r2 = norm2(r);
+      if (r2 >= s * s || r2 <= 0) continue;
+      const double pa = tait_pressure(p.rho[a], m.rho0, eos);
+      const double c = m.mass * m.mass * (pa + pb) / (double(p.rho[a]) * p.rho[b]) * wendland_fac(std::sqrt(r2), m.h, dim);
+      f += c * (r.x * n.x + r.y * n.y + r.z * n.z);
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
 WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m,
                      const GaugeEos& eos) {
   const int dim = m.dimension;
@@ -132,6 +175,7 @@ WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const Snapsh
   }
   // The normal only sets the sign convention of the input; the force is along it.
   out.force = psum * area;
+  out.pair_force = pair_force(g, p, m, eos);
   out.mean_pressure = out.particles ? psum / out.particles : 0.0;
   return out;
 }
@@ -223,7 +267,7 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
   for (const auto& g : gauges.points)
     tables.push_back({g.name, {"time_s", "pressure_Pa", "vx_m_s", "vy_m_s", "vz_m_s", "depth_m", "neighbours"}, {}});
   for (const auto& g : gauges.walls)
-    tables.push_back({g.name, {"time_s", "force_N_or_N_per_m", "mean_pressure_Pa", "particles"}, {}});
+    tables.push_back({g.name, {"time_s", "force_N_or_N_per_m", "mean_pressure_Pa", "particles", "pair_force_N_or_N_per_m"}, {}});
   for (const auto& g : gauges.sections)
     tables.push_back({g.name, {"time_s", "discharge_flux_m3_s", "discharge_crossing_m3_s", "mass_flux_kg_s",
                                "particles_in_slab", "particles_crossed"}, {}});
@@ -242,7 +286,7 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
     }
     for (const auto& g : gauges.walls) {
       const WallReading r = evaluate(g, p, m, eos);
-      tables[t++].rows.push_back({m.time, r.force, r.mean_pressure, double(r.particles)});
+      tables[t++].rows.push_back({m.time, r.force, r.mean_pressure, double(r.particles), r.pair_force});
     }
     for (const auto& g : gauges.sections) {
       const SectionReading r = evaluate(g, p, m, k ? &prev : nullptr, prev_time);

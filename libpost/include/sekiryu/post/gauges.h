@@ -48,6 +48,10 @@ struct PointReading {
 
 struct WallReading {
   double force = 0;          // N (3-D) or N/m (2-D, per unit width) along the normal
+  // The same from the solver's pressure pair force: the sum over the box's boundary particles b
+  // and the fluid a within 2h of m_a m_b (p_a + p_b) / (rho_a rho_b) grad_a W_ab, along the
+  // normal: the force the fluid's momentum equation puts on these particles (viscosity left out).
+  double pair_force = 0;
   double mean_pressure = 0;  // Pa, over the boundary particles in the box
   int particles = 0;         // boundary particles in the box
 };
