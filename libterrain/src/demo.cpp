@@ -78,7 +78,12 @@ double DemoCatchment::elevation(double u, double v) const {
   if (u > banks_fade_start) fade = std::max(0.0, 1 - (u - banks_fade_start) / (banks_fade_end - banks_fade_start));
   // On the fan a gentle convexity (0.5% per metre off the axis) spreads the flow.
   const double fan = (1 - fade) * 0.005 * std::abs(v - thalweg_v);
-  return z_top - drop(*this, u) + fade * bank_slope * off - fan;
+  // The foot of the fan meets the opposite valley side, a parabola steepening to 45 degrees,
+  // which stops the flow on the terrain (the solver has no outflow yet).
+  const double rise = u > counter_slope_start
+                          ? 0.5 * (u - counter_slope_start) * (u - counter_slope_start) / (length - counter_slope_start)
+                          : 0.0;
+  return z_top - drop(*this, u) + fade * bank_slope * off - fan + rise;
 }
 
 void write_demo_catchment(const DemoCatchment& d, const std::string& dir) {
