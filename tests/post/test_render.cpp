@@ -59,8 +59,10 @@ TEST(Render, MapOfSlabHasFlowColourOnlyOverTheFlow) {
   });
   EXPECT_EQ(flow_points, 49);
   // Dry terrain around the slab (strips between the flow's edge and the terrain's): grey.
-  for (const auto& [x0, x1, y0, y1] : {std::array<double, 4>{0.1, 0.4, 0.1, 1.9}, {2.6, 2.9, 0.1, 1.9},
-                                       {0.1, 2.9, 0.1, 0.4}, {0.1, 2.9, 1.6, 1.9}})
+  // Cloud-in-cell spreads the edge particles' volume into the next cell: keep two cells away.
+  const double e = 2 * fi.cell;
+  for (const auto& [x0, x1, y0, y1] : {std::array<double, 4>{0.05, 0.5 - e, 0.05, 1.95}, {2.5 + e, 2.95, 0.05, 1.95},
+                                       {0.05, 2.95, 0.05, 0.5 - e}, {0.05, 2.95, 1.5 + e, 1.95}})
     for_points(fi, x0, x1, y0, y1, [&](double x, double y, int c, int r) {
       const uint8_t* px = img.at(c, r);
       EXPECT_LE(chroma(px), 2) << "terrain at " << x << ", " << y;
@@ -79,9 +81,11 @@ TEST(Render, MapOfSlabHasFlowColourOnlyOverTheFlow) {
       if (chroma(img.at(c, r)) > 30) (near_flow ? coloured_inside : coloured_outside)++;
     }
   EXPECT_EQ(coloured_outside, 0);
-  // The slab's footprint in pixels: 2 m x 1 m at the map scale.
+  // The slab's footprint grown by one cell all round (cloud-in-cell puts the edge particles'
+  // volume partly into the next cell, above the default threshold dp/2), in pixels.
   const double px_per_m = fi.viewport[2] / (fi.world[1] - fi.world[0]);
-  EXPECT_NEAR(coloured_inside / (2.0 * px_per_m * px_per_m), 1.0, 0.05);
+  const double drawn = (2.0 + 2 * fi.cell) * (1.0 + 2 * fi.cell);
+  EXPECT_NEAR(coloured_inside / (drawn * px_per_m * px_per_m), 1.0, 0.03);
 }
 
 TEST(Render, MaterialsGetTheirCategoryColours) {

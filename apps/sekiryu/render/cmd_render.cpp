@@ -14,7 +14,7 @@ std::function<int()> add_render(CLI::App& app) {
   struct Args {
     std::string run, out, colour = "depth", view = "map", size = "1280x960", range;
     std::vector<std::string> snapshots;
-    double threshold = 0.1;
+    double threshold = -1;
     int fps = 10;
     bool all = false, no_movie = false, quiet = false;
   };
@@ -31,8 +31,7 @@ std::function<int()> add_render(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--size", a->size, "Image size WxH in pixels")->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder (default: RUN/images)");
-  cmd->add_option("--threshold", a->threshold, "Column depth in m above which a cell is drawn as flow")
-      ->capture_default_str();
+  cmd->add_option("--threshold", a->threshold, "Column depth in m above which a cell is drawn as flow (default: dp/2)");
   cmd->add_option("--range", a->range, "Colour-bar range LO:HI (default: 0 to the maximum over the frames)");
   cmd->add_option("--fps", a->fps, "Frames per second of the MP4")->capture_default_str();
   cmd->add_flag("--no-movie", a->no_movie, "No MP4 for a series");

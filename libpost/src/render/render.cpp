@@ -100,7 +100,8 @@ Grid render_grid(const ParticleSet& p, const SnapshotMeta& m, int vw, int vh) {
     y0 = std::min(y0, p.pos[i].y); y1 = std::max(y1, p.pos[i].y);
   }
   if (x0 > x1) throw InputError("the snapshot has no boundary particles: no terrain to draw");
-  const double cell = std::max({m.dp, (x1 - x0 + m.dp) / std::max(vw, 1), (y1 - y0 + m.dp) / std::max(vh, 1)});
+  // At least 2 dp: counting noise of a thin layer on a dp grid shows as stripes (products.md).
+  const double cell = std::max({2 * m.dp, (x1 - x0 + m.dp) / std::max(vw, 1), (y1 - y0 + m.dp) / std::max(vh, 1)});
   return make_grid(p, m.dp, cell, nullptr, "");
 }
 
@@ -495,8 +496,14 @@ void check(const ParticleSet& p, const SnapshotMeta& m, const RenderOptions& o, 
   if (!(m.dp > 0)) throw InputError(what + ": snapshot without dp");
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
     throw InputError("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) + ": 16..8192 each");
-  if (!(o.threshold >= 0)) throw InputError("render threshold " + std::to_string(o.threshold) + " m: expected >= 0");
+  if (!std::isfinite(o.threshold)) throw InputError("render threshold: not a number");
   (void)p;
+}
+
+// Half a particle layer: any cell the flow covers, without the empty cells between particles.
+RenderOptions resolved(RenderOptions o, const SnapshotMeta& m) {
+  if (o.threshold < 0) o.threshold = 0.5 * m.dp;
+  return o;
 }
 
 int materials_in(const ParticleSet& p) {
@@ -508,8 +515,9 @@ int materials_in(const ParticleSet& p) {
 
 }  // namespace
 
-Image render_state(const ParticleSet& p, const SnapshotMeta& meta, const RenderOptions& o, FrameInfo* info) {
-  check(p, meta, o, "render");
+Image render_state(const ParticleSet& p, const SnapshotMeta& meta, const RenderOptions& ro, FrameInfo* info) {
+  check(p, meta, ro, "render");
+  const RenderOptions o = resolved(ro, meta);
   const Layout l = layout(o.width, o.height);
   const Frame f = bin(p, meta, render_grid(p, meta, l.map[2], l.map[3]), o);
   const double hi = o.range_hi > o.range_lo ? o.range_hi : std::max(f.max_value, o.range_lo + 1e-6);
@@ -638,6 +646,7 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
     if (k == 0) {
       grid = render_grid(p, m, l.map[2], l.map[3]);
       first = m;
+      o = resolved(o, m);
     }
     mats = std::max(mats, materials_in(p));
     if (o.range_hi <= o.range_lo && o.colour != RenderColour::material) hi = std::max(hi, bin(p, m, grid, o).max_value);

@@ -26,7 +26,7 @@ struct RenderOptions {
   RenderColour colour = RenderColour::depth;
   RenderView view = RenderView::map;
   int width = 1280, height = 960;       // px
-  double threshold = 0.1;               // m; cells with column depth above it are drawn as flow
+  double threshold = -1;                // m; cells with column depth above it are drawn as flow; < 0: dp / 2
   double range_lo = 0, range_hi = 0;    // colour-bar range; lo == hi: 0 .. the maximum over the frames
   std::vector<std::string> material_names;  // colour-bar labels for `material` (else "material k")
 };
