@@ -253,12 +253,10 @@ TEST(Export, GeoreferencedRunGivesEveryProduct) {
   EXPECT_EQ(r.snapshots, 3);
   EXPECT_EQ(r.grid.geotransform, gt);
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
-  std::vector<std::string> every = {"arrival.tif", "deposit.tif", "erosion_depth.tif", "extent.geojson", "extent.gpkg",
+  // Every product but the level set (asked for by name).
+  const std::vector<std::string> every = {"arrival.tif", "deposit.tif", "erosion_depth.tif", "extent.geojson", "extent.gpkg",
                                     "max_depth.tif", "max_impact.tif", "max_speed.tif", "terrain.vtp", "volumes.csv",
                                     "volumes.h5"};
-#ifdef SEKIRYU_HAVE_VDB
-  every.insert(every.begin() + 5, "flow_0002.vdb");
-#endif
   EXPECT_EQ(files_in(out), every);
   for (const char* f : {"deposit.tif", "max_depth.tif", "max_speed.tif", "max_impact.tif", "arrival.tif"})
     expect_raster(out / f, gt, crs);

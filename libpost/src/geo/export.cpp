@@ -63,8 +63,11 @@ std::vector<std::string> parse_products(const std::string& csv) {
     if (!known) throw InputError("unknown product '" + item + "'; valid: " + valid());
     if (std::find(out.begin(), out.end(), item) == out.end()) out.push_back(item);
   }
+  // The default set leaves out the level set: ~8 us per fluid particle on a 2-core CPU
+  // (70 s at 10 M particles), so it is asked for by name.
   if (out.empty())
-    for (const auto& p : products()) out.emplace_back(p.name);
+    for (const auto& p : products())
+      if (std::string(p.name) != "level-set") out.emplace_back(p.name);
   return out;
 }
 

@@ -596,7 +596,7 @@ std::vector<std::string> select(const std::vector<std::string>& snaps, const Ren
       }
     }
     if (!found)
-      throw InputError("--snapshot " + s + ": no snap_" + s + ".h5 among the run's " + std::to_string(snaps.size()) +
+      throw InputError("--snapshot " + s + ": no snapshot numbered " + s + " among the run's " + std::to_string(snaps.size()) +
                        " snapshots (" + fs::path(snaps.front()).filename().string() + " .. " +
                        fs::path(snaps.back()).filename().string() + ")");
   }

@@ -22,12 +22,12 @@ struct ProductInfo {
   const char* meaning;
 };
 const std::vector<ProductInfo>& products();
-// Splits "a,b,c" (spaces ignored, duplicates dropped). Empty: all products. Throws InputError
+// Splits "a,b,c" (spaces ignored, duplicates dropped). Empty: all products but level-set. Throws InputError
 // naming the unknown product and listing the valid ones.
 std::vector<std::string> parse_products(const std::string& csv);
 
 struct ExportOptions {
-  std::vector<std::string> what;  // product names; empty: all
+  std::vector<std::string> what;  // product names; empty: all but level-set
   std::string out_dir;            // empty: RUN/products
   double cell = 0;                // m; 0: the georef grid, or dp
   double threshold = 0.1;         // m; flow depth that counts as "reached" (arrival, extent, speed)
