@@ -70,16 +70,15 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   s.domain.min = Vec3d{0, 0, -4 * s.dp};
   s.domain.max = Vec3d{lx, 0, L + 4 * s.dp};
   s.domain.periodic = {true, false, false};
-  // Lattice points sit at multiples of dp: fluid rows z = 0 .. L - dp, walls three rows beyond;
-  // the DBC wall lies half a spacing past the last fluid row, so the channel is
-  // [-dp/2, L - dp/2] with its centre line at zc.
-  const double zc = 0.5 * (L - s.dp);
+  // Lattice points sit at multiples of dp. As in the Morris start-up test, the plates are the
+  // first wall rows, z = 0 and L (the DBC no-slip wall sits on them), fluid rows dp .. L - dp.
+  const double zc = 0.5 * L;
   FluidBox f;
   f.min = {0, 0, 0};
-  f.max = {lx - 0.5 * s.dp, 0, L - 0.5 * s.dp};
+  f.max = {lx - 0.5 * s.dp, 0, L};
   f.hydrostatic = false;
   s.fluid.push_back(f);
-  for (double z0 : {-3 * s.dp, L}) {
+  for (double z0 : {-2 * s.dp, L}) {  // three rows per wall; boundaries win where they meet fluid
     BoundaryBox b;
     b.min = {0, 0, z0};
     b.max = {lx - 0.5 * s.dp, 0, z0 + 2 * s.dp};
@@ -99,15 +98,11 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   const ParticleSet p = test::snapshot(*e);
-  double umax = 0, sum = 0;
-  int cnt = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != uint8_t(Kind::fluid)) continue;
-    sum += p.vel[i].x;
-    ++cnt;
-    if (std::abs(p.pos[i].z - zc) < c.y0()) umax = std::max(umax, double(p.vel[i].x));
-  }
-  // Plug: the mean over the plug band; flow rate: mean velocity times the channel width.
+  double sum = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == uint8_t(Kind::fluid)) sum += p.vel[i].x;
+  // Plug: the mean over the inner half of the plug; flow rate: the rows' sum times dp per column
+  // (the trapezoid rule with u = 0 on the plates).
   double plug = 0;
   int np = 0;
   for (size_t i = 0; i < p.size(); ++i)
@@ -115,7 +110,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
       plug += p.vel[i].x;
       ++np;
     }
-  return {plug / np, sum / cnt * L, e->time(), wall, e->steps()};
+  return {plug / np, sum * s.dp / nx, e->time(), wall, e->steps()};
 }
 
 void check_channel(const char* name, const Channel& c, double mu_max, double t_end, double tol) {
@@ -139,7 +134,7 @@ void check_channel(const char* name, const Channel& c, double mu_max, double t_e
 
 TEST(RheologyPoiseuille, BinghamPlugAndFlowRate) {
   Channel c;  // tau_y 5 Pa, mu_p 2 Pa s, G 200 Pa/m, h 0.05 m: xi = 0.5
-  check_channel("Bingham", c, 100.0, 2.0, 0.15);
+  check_channel("Bingham", c, 100.0, 3.0, 0.06);
 }
 
 TEST(RheologyPoiseuille, HerschelBulkleyPlugAndFlowRate) {
@@ -147,9 +142,9 @@ TEST(RheologyPoiseuille, HerschelBulkleyPlugAndFlowRate) {
   c.law = RheologyKind::herschel_bulkley;
   c.n = 0.5;
   EXPECT_NEAR(c.plug(), 0.0521, 1e-4);
-  // Not yet steady at t = 2 s (the plug still grows 10% in the last 0.5 s at 20 cells): the
-  // CI budget bounds this check; docs/validation.md has the figures and the 3% target's status.
-  check_channel("Herschel-Bulkley", c, 100.0, 2.0, 0.35);
+  // 20 cells are too coarse for the 3% target (docs/validation.md has the 40-cell figure): the CI
+  // check is the convergence and a 30% band.
+  check_channel("Herschel-Bulkley", c, 100.0, 3.0, 0.30);
 }
 
 }  // namespace
@@ -292,6 +287,92 @@ TEST(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
       EXPECT_GT(far, beds / 2) << "the phi 10 bed should fail on a 30 degree slope";
     }
   }
+}
+
+}  // namespace
+}  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+struct Collapse {
+  double runout;   // (L_inf - L0) / L0
+  double height;   // H_inf / H0
+  double t;
+};
+
+// Dry granular column (Mohr-Coulomb, phi 30, no water) of height H0 and aspect ratio a against
+// a wall at x = 0 on a rigid floor, released at t = 0; measured at t = 3 sqrt(H0/g), after the
+// published stop time 2.5 sqrt(H0/g). The column is an erodible material: it stands held until
+// the stability test fails it (its free face first), then flows with the capped MC viscosity.
+Collapse collapse(double a, double H0, int rows) {
+  const double L0 = H0 / a, dp = H0 / rows, g = 9.81;
+  SceneConfig s;
+  s.file = "<granular-collapse>";
+  s.dimension = 2;
+  s.dp = dp;
+  s.t_end = 3 * std::sqrt(H0 / g);
+  s.eos.c0 = 20 * std::sqrt(g * H0);
+  s.viscosity.kind = ViscosityKind::laminar;
+  s.density_diffusion.kind = DensityDiffusionKind::fourtakas;
+  Material m;
+  m.name = "sand";
+  m.rho0 = 2600;
+  m.rheology = RheologyKind::bingham;  // mu_eff = mu + tau_y / gamma_dot, tau_y = p' tan(phi)
+  m.mu = 0.01;
+  m.yield = YieldKind::mohr_coulomb;
+  m.phi = 30;
+  m.erodible = true;
+  s.materials.push_back(m);
+  const double len = L0 * (2 + 4 * a) + 0.1;  // room for the run-out band's top
+  FluidBox f;
+  f.min = {dp, 0, dp};
+  f.max = {L0, 0, H0};
+  s.fluid.push_back(f);
+  BoundaryBox floor;
+  floor.min = {-2 * dp, 0, -2 * dp};
+  floor.max = {len, 0, 0};
+  floor.fill = BoxFill::solid;
+  s.boundaries.push_back(floor);
+  BoundaryBox wall;
+  wall.min = {-2 * dp, 0, 0};
+  wall.max = {0, 0, 1.5 * H0};
+  wall.fill = BoxFill::solid;
+  s.boundaries.push_back(wall);
+  s.domain.min = Vec3d{-4 * dp, 0, -4 * dp};
+  s.domain.max = Vec3d{len + 4 * dp, 0, 2 * H0};
+  const ParticleSet p0 = build_particles(s);
+  double x0 = 0, z0 = 0;
+  for (size_t i = 0; i < p0.size(); ++i)
+    if (p0.kind[i] == uint8_t(Kind::bed)) { x0 = std::max(x0, p0.pos[i].x); z0 = std::max(z0, p0.pos[i].z); }
+  auto e = make_engine(s, p0, test::device_from_env());
+  test::run_until(*e, s.t_end);
+  const ParticleSet p = test::snapshot(*e);
+  // Front and top: the extreme particles (plus half a spacing, as for the initial column).
+  double xf = 0, zt = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == uint8_t(Kind::bed) || p.kind[i] == uint8_t(Kind::fluid)) {
+      xf = std::max(xf, p.pos[i].x);
+      zt = std::max(zt, p.pos[i].z);
+    }
+  const double L0m = x0 + 0.5 * dp, H0m = z0 + 0.5 * dp;
+  return {(xf + 0.5 * dp - L0m) / L0m, (zt + 0.5 * dp) / H0m, e->time()};
+}
+
+// Published band (reference README: Lajeunesse 2005, Lube 2005): a = 0.5 -> dL/L0 0.6 to 0.8 with
+// the top undisturbed; a = 2 -> 2.4 to 3.5.
+TEST(GranularCollapse, RunoutWithinPublishedBand) {
+  const int rows = test::cells_from_env({20})[0];
+  const Collapse c05 = collapse(0.5, 0.1, rows);
+  const Collapse c2 = collapse(2.0, 0.1, rows);
+  std::printf("  a = 0.5 (%d rows): dL/L0 %.3f (band 0.6-0.8), H_inf/H0 %.3f at t %.3f s\n", rows, c05.runout,
+              c05.height, c05.t);
+  std::printf("  a = 2   (%d rows): dL/L0 %.3f (band 2.4-3.5), H_inf/H0 %.3f\n", rows, c2.runout, c2.height);
+  EXPECT_GT(c05.runout, 0.6);
+  EXPECT_LT(c05.runout, 0.8);
+  EXPECT_GT(c05.height, 0.97);
+  EXPECT_GT(c2.runout, 2.4);
+  EXPECT_LT(c2.runout, 3.5);
 }
 
 }  // namespace

@@ -63,4 +63,12 @@ SK_HD float effective_viscosity(const MaterialParams& mp, float gd, float tau_y)
   return fminf(mu, mp.mu_max);
 }
 
+// Pair viscosity of the Morris term, standing for mu_i + mu_j: twice the harmonic mean, so
+// that across a jump (plug edge: mu_max next to mu_p) the stress carried is set by the softer
+// side, as in a series of viscous layers; with equal viscosities it is mu_i + mu_j.
+SK_HD float pair_viscosity(float mui, float muj) {
+  const float s = mui + muj;
+  return s > 0.0f ? 4.0f * mui * muj / s : 0.0f;
+}
+
 }  // namespace sekiryu::rheo

@@ -151,7 +151,7 @@ struct RheologyPass {
 // pairs do nothing. Density diffusion acts between fluid particles only (with materials: of
 // the same material, never across a density jump).
 // R (rheology): per-material mass and EOS, the viscous term with each particle's effective
-// viscosity (Morris form, mu_i + mu_j), and held bed particles (Kind::bed): they do not move but
+// viscosity (Morris form with the pair viscosity of rheology.h), and held bed particles (Kind::bed): they do not move but
 // run the stability test of 3.15 on the force they would feel (docs/rheology.md).
 template <class K, ViscosityKind V, DensityDiffusionKind D, bool R>
 struct ForcePass {
@@ -214,7 +214,7 @@ struct ForcePass {
         gradp += gw * (volj * (prj - pri));
         if (fluid_j) {
           drho += rhoi * volj * dot(vij, gw);
-          avisc += vij * (mj * (mui + rv.mu[j]) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          avisc += vij * (mj * rheo::pair_viscosity(mui, rv.mu[j]) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
         }
         return;
       }
@@ -225,7 +225,7 @@ struct ForcePass {
       if constexpr (R) {
         if (!is_boundary(kind_j) || f.visc_boundary) {
           const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
-          acc += vij * (mj * (mui + muj) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          acc += vij * (mj * rheo::pair_viscosity(mui, muj) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
           if constexpr (V == ViscosityKind::artificial)
             acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
                                              f.h, f.eta2);
