@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -85,6 +86,9 @@ TEST(Render, MapOfSlabHasFlowColourOnlyOverTheFlow) {
   // volume partly into the next cell, above the default threshold dp/2), in pixels.
   const double px_per_m = fi.viewport[2] / (fi.world[1] - fi.world[0]);
   const double drawn = (2.0 + 2 * fi.cell) * (1.0 + 2 * fi.cell);
+  std::printf("  map %dx%d, cell %.3f m: flow-coloured area %.4f m2 for %.4f m2 (footprint + 1 cell), %+.2f%%; "
+              "outside: %d px\n", img.width, img.height, fi.cell, coloured_inside / (px_per_m * px_per_m), drawn,
+              100 * (coloured_inside / (drawn * px_per_m * px_per_m) - 1), coloured_outside);
   EXPECT_NEAR(coloured_inside / (drawn * px_per_m * px_per_m), 1.0, 0.03);
 }
 
