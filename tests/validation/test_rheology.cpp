@@ -370,7 +370,7 @@ TEST(GranularCollapse, RunoutWithinPublishedBand) {
   std::printf("  a = 2   (%d rows): dL/L0 %.3f (band 2.4-3.5), H_inf/H0 %.3f\n", rows, c2.runout, c2.height);
   EXPECT_GT(c05.runout, 0.6);
   EXPECT_LT(c05.runout, 0.8);
-  EXPECT_GT(c05.height, 0.97);
+  EXPECT_GT(c05.height, 1.0 - 1.0 / rows);  // the top undisturbed to one particle spacing
   EXPECT_GT(c2.runout, 2.4);
   EXPECT_LT(c2.runout, 3.5);
 }

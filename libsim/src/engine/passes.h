@@ -182,13 +182,12 @@ struct ForcePass {
     if constexpr (V == ViscosityKind::laminar_sps) {
       if (fluid_i) ti = tau[i];
     }
-    Vec3f acc{0, 0, 0}, gradp{0, 0, 0}, avisc{0, 0, 0};
+    Vec3f acc{0, 0, 0}, gradp{0, 0, 0}, avisc{0, 0, 0}, apress{0, 0, 0};
     float drho = 0, vsig = 0;
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       const uint8_t kind_j = p.kind[j];
       const bool fluid_j = kind_j == uint8_t(Kind::fluid);
-      const bool held_j = R && kind_j == uint8_t(Kind::bed);
-      if (j == i || (!fluid_i && !fluid_j && !(held_i && held_j))) return;
+      if (j == i || (!fluid_i && !fluid_j && !held_i)) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
       const float r2 = norm2(rij);
       if (r2 >= f.r2max || r2 < 1e-24f) return;
@@ -211,7 +210,15 @@ struct ForcePass {
       }
       const float volj = mj / rhoj;
       if (held_i) {  // stability test inputs only: the pressure field and the drag of the flow
+        if (is_boundary(kind_j)) {
+          // The terrain supports the bed: a wall neighbour stands for bed material continuing
+          // hydrostatically, so only free faces leave the pressure force unbalanced.
+          const float pm = pri - rhoi * dot(f.gravity, rij);
+          apress -= gw * (rv.mat[mat_i].mass * (pri + pm) / (rhoi * rhoi));
+          return;
+        }
         gradp += gw * (volj * (prj - pri));
+        apress -= gw * (mj * (pri + prj) / (rhoi * rhoj));
         if (fluid_j) {
           drho += rhoi * volj * dot(vij, gw);
           avisc += vij * (mj * rheo::pair_viscosity(mui, rv.mu[j]) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
@@ -258,19 +265,22 @@ struct ForcePass {
     for_each_candidate(g, ix, iy, iz, body);
     if constexpr (R) {
       if (held_i && rv.yield) {
-        // 3.15 on a held particle: the force it would feel (gravity + drag of the flow over
-        // it), split along the pressure gradient (into the bed) and across it. On an infinite
-        // slope the ratio is tan(slope), so R p' is the static shear stress rho g d sin(theta).
+        // 3.15 on a held particle: the force it would feel as a fluid (pressure, gravity, drag
+        // of the flow over it), A. Along the pressure gradient n (into the bed) the pressure
+        // carries it; the part of A across n must be carried by friction. The static shear
+        // stress estimate is |A_t| / s p', s = the pressure support along n: on an infinite
+        // slope |A_t| / s = tan(slope) and the estimate is rho g d sin(theta); at a free face
+        // the unbalanced outward pressure makes |A_t| large.
         const rheo::MaterialParams& mi = rv.mat[mat_i];
-        const Vec3f a = f.gravity + avisc;
+        const Vec3f a = apress + f.gravity + avisc;
         const float gp = sqrtf(norm2(gradp));
         bool fails = false;
         if (gp > 0.0f) {
           const Vec3f nrm = gradp * (1.0f / gp);
-          const float an = dot(a, nrm);
-          const Vec3f at = a - nrm * an;
+          const float support = -dot(apress, nrm);
+          const Vec3f at = a - nrm * dot(a, nrm);
           const float tau_y = rheo::yield_stress(mi, pri);
-          fails = an <= 0.0f || sqrtf(norm2(at)) / an * (mi.p_eff * pri) > tau_y;
+          fails = support <= 0.0f || sqrtf(norm2(at)) / support * (mi.p_eff * pri) > tau_y;
         }
         if (fails) rv.yield[i] = 1;
       }
