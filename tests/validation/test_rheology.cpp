@@ -377,3 +377,80 @@ TEST(GranularCollapse, RunoutWithinPublishedBand) {
 
 }  // namespace
 }  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+// Stability at the extremes: a 2-D HBP block (0.1 x 0.05 m, dp 5 mm) released on a floor under
+// gravity tilted by the slope; one parameter at a time over the ranges. Each case runs
+// 300 steps and must finish with a finite state; the dt and cost table goes to validation.md.
+TEST(RheologyExtremes, MatrixOfShortRunsStaysFinite) {
+  struct Case {
+    const char* what;
+    double tau_y, nu, m, n, slope;
+  };
+  const Case base{"base", 100, 1e-3, 100, 1.0, 30};
+  std::vector<Case> cases;
+  for (double v : {0.0, 1e2, 1e4, 1e5}) { Case c = base; c.what = "tau_y"; c.tau_y = v; cases.push_back(c); }
+  for (double v : {1e-6, 1e-2, 10.0}) { Case c = base; c.what = "nu"; c.nu = v; cases.push_back(c); }
+  for (double v : {10.0, 1000.0}) { Case c = base; c.what = "m"; c.m = v; cases.push_back(c); }
+  for (double v : {0.5, 1.5}) { Case c = base; c.what = "n"; c.n = v; cases.push_back(c); }
+  for (double v : {0.0, 60.0}) { Case c = base; c.what = "slope"; c.slope = v; cases.push_back(c); }
+  std::printf("  %-6s %8s %8s %6s %4s %5s | %10s %10s %9s %6s\n", "vary", "tau_y", "nu", "m", "n", "slope",
+              "dt min", "dt last", "us/step", "vmax");
+  for (const Case& c : cases) {
+    const double dp = 0.005, H = 0.05, th = c.slope * M_PI / 180.0, rho = 1800;
+    SceneConfig s;
+    s.file = "<rheology-extremes>";
+    s.dimension = 2;
+    s.dp = dp;
+    s.t_end = 1;
+    s.gravity = {9.81 * std::sin(th), 0, -9.81 * std::cos(th)};
+    s.eos.c0 = 20 * std::sqrt(9.81 * H);
+    s.viscosity.kind = ViscosityKind::laminar;
+    Material m;
+    m.name = "mud";
+    m.rho0 = rho;
+    m.rheology = RheologyKind::hbp;
+    m.mu = c.nu * rho;
+    m.m = c.m;
+    m.n = c.n;
+    m.tau_y = c.tau_y;
+    s.materials.push_back(m);
+    FluidBox f;
+    f.min = {0.1, 0, dp};
+    f.max = {0.2, 0, H};
+    s.fluid.push_back(f);
+    BoundaryBox floor;
+    floor.min = {0, 0, -2 * dp};
+    floor.max = {0.6, 0, 0};
+    floor.fill = BoxFill::solid;
+    s.boundaries.push_back(floor);
+    s.domain.min = Vec3d{-0.5, 0, -0.05};
+    s.domain.max = Vec3d{1.2, 0, 0.3};
+    auto e = make_engine(s, build_particles(s), test::device_from_env());
+    double dt_min = 1e30;
+    const auto w0 = std::chrono::steady_clock::now();
+    ASSERT_NO_THROW({
+      for (int k = 0; k < 300; ++k) {
+        e->step();
+        dt_min = std::min(dt_min, e->dt());
+      }
+    }) << c.what;
+    const double us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / 300;
+    const ParticleSet p = test::snapshot(*e);
+    double vmax = 0;
+    bool finite = true;
+    for (size_t i = 0; i < p.size(); ++i) {
+      finite = finite && std::isfinite(p.rho[i]) && std::isfinite(norm2(to_double(p.vel[i])));
+      if (p.kind[i] == 0) vmax = std::max(vmax, std::sqrt(norm2(to_double(p.vel[i]))));
+    }
+    std::printf("  %-6s %8.0e %8.0e %6.0f %4.1f %5.0f | %10.3e %10.3e %9.1f %6.3f\n", c.what, c.tau_y, c.nu, c.m,
+                c.n, c.slope, dt_min, e->dt(), us, vmax);
+    EXPECT_TRUE(finite) << c.what;
+    EXPECT_LT(vmax, 10.0) << c.what << ": blow-up (a 5 cm block cannot reach 10 m/s in 300 steps)";
+  }
+}
+
+}  // namespace
+}  // namespace sekiryu
