@@ -78,12 +78,16 @@ double DemoCatchment::elevation(double u, double v) const {
   if (u > banks_fade_start) fade = std::max(0.0, 1 - (u - banks_fade_start) / (banks_fade_end - banks_fade_start));
   // On the fan a gentle convexity (0.5% per metre off the axis) spreads the flow.
   const double fan = (1 - fade) * 0.005 * std::abs(v - thalweg_v);
-  // The foot of the fan meets the opposite valley side, a parabola steepening to 45 degrees,
-  // which stops the flow on the terrain (the solver has no outflow yet).
-  const double rise = u > counter_slope_start
-                          ? 0.5 * (u - counter_slope_start) * (u - counter_slope_start) / (length - counter_slope_start)
-                          : 0.0;
-  return z_top - drop(*this, u) + fade * bank_slope * off - fan + rise;
+  // The foot of the fan meets the opposite valley side, a parabola steepening to 60 degrees
+  // (22 m high), which keeps the flow on the terrain (the solver has no outflow yet).
+  const double rise = u > counter_slope_start ? 0.5 * counter_slope_end_tan * (u - counter_slope_start) *
+                                                    (u - counter_slope_start) / (length - counter_slope_start)
+                                              : 0.0;
+  // Valley sides: where the channel's banks have faded the fan is held between slopes that
+  // steepen to 60 degrees at the computation area's edge (27 m off the axis), 8.7 m high.
+  const double side_off = std::max(0.0, std::abs(v - thalweg_v) - 17.0);
+  const double sides = (1 - fade) * 0.5 * counter_slope_end_tan * side_off * side_off / 10.0;
+  return z_top - drop(*this, u) + fade * bank_slope * off - fan + rise + sides;
 }
 
 void write_demo_catchment(const DemoCatchment& d, const std::string& dir) {

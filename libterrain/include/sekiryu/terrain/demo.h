@@ -17,7 +17,8 @@ struct DemoCatchment {
   double bottom_width = 6;           // m, flat channel bottom
   double bank_slope = 0.6;           // dz / d(distance from the bottom's edge), upper channel
   double banks_fade_start = 110, banks_fade_end = 150;  // m in u: banks fade onto the fan
-  double counter_slope_start = 180;  // m in u: the opposite valley side rises to 45 degrees at the east edge
+  double counter_slope_start = 175;  // m in u: the opposite valley side, steepening to 60 degrees at the east edge
+  double counter_slope_end_tan = 1.7320508075688772;
   double elevation(double u, double v) const;  // m
 };
 
