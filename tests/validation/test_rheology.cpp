@@ -237,7 +237,7 @@ TEST(RheologyIncline, BinghamLayerStaysBelowYieldAndFlowsAbove) {
     }
   }
   std::printf("  flowing / staying surface speed: %.1f\n", speed[1] / speed[0]);
-  EXPECT_GT(speed[1], 1.5 * speed[0]);
+  EXPECT_GT(speed[1], 3 * speed[0]);
 }
 
 // An erodible bed on a 30 degree slope, nothing flowing on it: with phi 35 no particle moves
