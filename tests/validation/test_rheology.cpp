@@ -454,3 +454,80 @@ TEST(RheologyExtremes, MatrixOfShortRunsStaysFinite) {
 
 }  // namespace
 }  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+// Granular step collapse (thesis 3.4.2, Table 3.2, in the spirit of its set-up): a dry column
+// (phi 30) collapses onto an erodible granular bed; the bed's friction angle decides how much
+// of it the collapse entrains. Reported: the volume of bed particles moved more than dp.
+double step_collapse_bed_moved(double phi_bed, int rows, double* t_out) {
+  const double H0 = 0.1, L0 = 0.1, hb = 0.02, dp = H0 / rows, g = 9.81;
+  SceneConfig s;
+  s.file = "<granular-step-collapse>";
+  s.dimension = 2;
+  s.dp = dp;
+  s.t_end = 3 * std::sqrt(H0 / g);
+  s.eos.c0 = 20 * std::sqrt(g * (H0 + hb));
+  s.viscosity.kind = ViscosityKind::laminar;
+  Material col;
+  col.name = "column";
+  col.rho0 = 2600;
+  col.rheology = RheologyKind::bingham;
+  col.mu = 0.01;
+  col.yield = YieldKind::mohr_coulomb;
+  col.phi = 30;
+  col.erodible = true;
+  Material bed = col;
+  bed.name = "bed";
+  bed.phi = phi_bed;
+  s.materials = {col, bed};
+  const double len = 0.5;
+  FluidBox b;
+  b.min = {dp, 0, dp};
+  b.max = {len, 0, hb};
+  b.material = "bed";
+  b.material_index = 1;
+  FluidBox c;
+  c.min = {dp, 0, hb + 0.5 * dp};
+  c.max = {L0, 0, hb + H0};
+  c.material = "column";
+  s.fluid = {c, b};
+  BoundaryBox floor;
+  floor.min = {-2 * dp, 0, -2 * dp};
+  floor.max = {len + 3 * dp, 0, 0};
+  floor.fill = BoxFill::solid;
+  BoundaryBox wall;
+  wall.min = {-2 * dp, 0, 0};
+  wall.max = {0, 0, 1.5 * (H0 + hb)};
+  wall.fill = BoxFill::solid;
+  BoundaryBox end = wall;  // the bed's far end: a wall, so only the collapse can move the bed
+  end.min = {len + dp, 0, 0};
+  end.max = {len + 3 * dp, 0, 2 * hb};
+  s.boundaries = {floor, wall, end};
+  s.domain.min = Vec3d{-4 * dp, 0, -4 * dp};
+  s.domain.max = Vec3d{len + 6 * dp, 0, 2 * (H0 + hb)};
+  const ParticleSet p0 = build_particles(s);
+  auto e = make_engine(s, p0, test::device_from_env());
+  test::run_until(*e, s.t_end);
+  *t_out = e->time();
+  const ParticleSet p = test::snapshot(*e);
+  size_t moved = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p0.material[i] == 1 && p0.kind[i] == uint8_t(Kind::bed) && std::sqrt(norm2(p.pos[i] - p0.pos[i])) > dp) ++moved;
+  return double(moved) * dp * dp;  // m2 per metre of width
+}
+
+TEST(GranularStepCollapse, WeakBedEntrainsSeveralTimesMore) {
+  const int rows = test::cells_from_env({20})[0];
+  double t30 = 0, t10 = 0;
+  const double v30 = step_collapse_bed_moved(30, rows, &t30);
+  const double v10 = step_collapse_bed_moved(10, rows, &t10);
+  std::printf("  bed area moved more than dp at t = %.3f s: phi_bed 30: %.3e m2/m, phi_bed 10: %.3e m2/m "
+              "(ratio %.1f)\n", t30, v30, v10, v30 > 0 ? v10 / v30 : 0.0);
+  EXPECT_GT(v10, 1.5 * v30);  // measured 2.1x at 20 rows (docs/validation.md)
+  EXPECT_GT(v10, 0.0);
+}
+
+}  // namespace
+}  // namespace sekiryu
