@@ -46,13 +46,14 @@ struct ChannelResult {
   long steps;
 };
 
-ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_end) {
+ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_end, double h_over_dp = 0) {
   SceneConfig s;
   s.file = "<rheology-poiseuille>";
   s.dimension = 2;
   s.dp = 2 * c.hw / cells;
   s.t_end = t_end;
   s.gravity = {c.G / c.rho, 0, 0};
+  s.kernel.h_over_dp = h_over_dp;
   s.eos.c0 = 1.0;  // Mach ~0.05 at the plug speeds here
   s.viscosity.kind = ViscosityKind::laminar;
   s.density_diffusion.kind = DensityDiffusionKind::none;
@@ -135,6 +136,22 @@ void check_channel(const char* name, const Channel& c, double mu_max, double t_e
 TEST(RheologyPoiseuille, BinghamPlugAndFlowRate) {
   Channel c;  // tau_y 5 Pa, mu_p 2 Pa s, G 200 Pa/m, h 0.05 m: xi = 0.5
   check_channel("Bingham", c, 100.0, 3.0, 0.06);
+}
+
+// Speed for accuracy (a benchmark, not a CI test): the Bingham channel at 20 cells over the
+// viscosity cap and h/dp. Run with
+//   build/cpu/tests/validation_tests --gtest_also_run_disabled_tests --gtest_filter='*SpeedForAccuracy*'
+TEST(RheologyPoiseuille, DISABLED_BinghamSpeedForAccuracy) {
+  Channel c;
+  const double up = c.plug(), q = c.flow_rate();
+  std::printf("  %-6s %-8s %-8s | %8s %8s %8s %8s\n", "cells", "h/dp", "mu_max", "plug", "Q", "steps", "wall s");
+  struct Row { int cells; double hdp, mu_max; };
+  for (const Row r : {Row{20, 0, 50}, Row{20, 0, 100}, Row{20, 0, 200}, Row{20, 0, 400}, Row{20, 1.2, 100},
+                      Row{20, 2.0, 100}}) {
+    const ChannelResult res = run_channel(c, r.cells, r.mu_max, 3.0, r.hdp);
+    std::printf("  %-6d %-8.3f %-8.0f | %+7.2f%% %+7.2f%% %8ld %8.1f\n", r.cells, r.hdp > 0 ? r.hdp : std::sqrt(2.0),
+                r.mu_max, 100 * (res.plug - up) / up, 100 * (res.q - q) / q, res.steps, res.wall);
+  }
 }
 
 TEST(RheologyPoiseuille, HerschelBulkleyPlugAndFlowRate) {
@@ -527,6 +544,96 @@ TEST(GranularStepCollapse, WeakBedEntrainsSeveralTimesMore) {
               "(ratio %.1f)\n", t30, v30, v10, v30 > 0 ? v10 / v30 : 0.0);
   EXPECT_GT(v10, 1.5 * v30);  // measured 2.1x at 20 rows (docs/validation.md)
   EXPECT_GT(v10, 0.0);
+}
+
+}  // namespace
+}  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+// Louvain erosional dam break (thesis 3.4.1, Table 3.1; Spinewine & Zech 2007), 2-D: 0.1 m of
+// water over a 0.06 m saturated PVC-pellet bed (HBP m 10, n 1.2, DP phi 31, c 0, rho 1560),
+// released at once. Long (minutes on a CPU): run by hand with
+//   build/cpu/tests/validation_tests --gtest_also_run_disabled_tests --gtest_filter='*Louvain*'
+// (SEKIRYU_TEST_CELLS = bed rows, default 6 = dp 0.01 m; the thesis uses dp 0.002 m = 30 rows).
+// It must run 1 s stably; it prints the surface and interface profiles at 0.25 .. 1.0 s.
+TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
+  const int rows = test::cells_from_env({6})[0];
+  const double hb = 0.06, hw = 0.1, dp = hb / rows, xg = 0.5, len = 1.5;
+  SceneConfig s;
+  s.file = "<louvain>";
+  s.dimension = 2;
+  s.dp = dp;
+  s.t_end = 1.0;
+  s.eos.zeta = 20;
+  s.integrator.cfl = 0.1;
+  s.viscosity.kind = ViscosityKind::laminar;
+  Material w;
+  w.name = "water";
+  w.rho0 = 1000;
+  w.mu = 1.0;  // Table 3.1: nu_w = 0.001 m2/s
+  Material b;
+  b.name = "pellets";
+  b.rho0 = 1560;
+  b.rheology = RheologyKind::hbp;
+  b.mu = 0.002 * 1560;  // Table 3.1: nu_s = 0.002 m2/s
+  b.n = 1.2;
+  b.m = 10;
+  b.yield = YieldKind::drucker_prager;
+  b.phi = 31;
+  b.erodible = true;
+  b.saturated = true;
+  b.porosity = 0.4;
+  b.water_content = 0.4;
+  s.materials = {w, b};
+  FluidBox bed;
+  bed.min = {dp, 0, dp};
+  bed.max = {len, 0, hb};
+  bed.material = "pellets";
+  bed.material_index = 1;
+  FluidBox water;
+  water.min = {dp, 0, hb + 0.5 * dp};
+  water.max = {xg, 0, hb + hw};
+  water.material = "water";
+  s.fluid = {water, bed};
+  BoundaryBox tank;
+  tank.min = {0, 0, 0};
+  tank.max = {len + dp, 0, 0.35};
+  tank.faces.zmax = false;
+  tank.layers = 3;
+  s.boundaries = {tank};
+  s.domain.min = Vec3d{-0.05, 0, -0.05};
+  s.domain.max = Vec3d{len + 0.1, 0, 0.5};
+  const ParticleSet p0 = build_particles(s);
+  auto e = make_engine(s, p0, test::device_from_env());
+  std::printf("  %zu particles (%zu water, %zu bed), dp %.4f m\n", p0.size(), p0.count(Kind::fluid),
+              p0.count(Kind::bed), dp);
+  const int nb = 15;
+  for (double t : {0.25, 0.5, 0.75, 1.0}) {
+    test::run_until(*e, t);
+    const ParticleSet p = test::snapshot(*e);
+    std::vector<double> surf(nb, 0), inter(nb, 0);
+    size_t entrained = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] == 1 || p.kind[i] == 2) continue;
+      ASSERT_TRUE(std::isfinite(p.pos[i].z) && std::isfinite(p.rho[i]));
+      const int k = int(p.pos[i].x / (len / nb));
+      if (k < 0 || k >= nb) continue;
+      surf[k] = std::max(surf[k], p.pos[i].z + 0.5 * dp);
+      if (p.material[i] == 1) inter[k] = std::max(inter[k], p.pos[i].z + 0.5 * dp);
+      entrained += p.material[i] == 1 && p.kind[i] == 0;
+    }
+    std::printf("  t %.2f s (%ld steps), %zu bed particles entrained\n    x (m)      :", e->time(), e->steps(),
+                entrained);
+    for (int k = 0; k < nb; ++k) std::printf(" %5.2f", (k + 0.5) * len / nb);
+    std::printf("\n    surface (m):");
+    for (int k = 0; k < nb; ++k) std::printf(" %5.3f", surf[k]);
+    std::printf("\n    bed top (m):");
+    for (int k = 0; k < nb; ++k) std::printf(" %5.3f", inter[k]);
+    std::printf("\n");
+  }
+  EXPECT_NEAR(e->time(), 1.0, 1e-3);
 }
 
 }  // namespace
