@@ -15,6 +15,10 @@
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/sim/snapshot_io.h"
 
+// Cairo's text goes through fontconfig, which keeps its pattern cache to the end of the
+// process; LeakSanitizer (the asan preset) would report it. Read by LSan only.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig\n"; }
+
 namespace sekiryu::post {
 namespace {
 
