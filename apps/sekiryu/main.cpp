@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   auto bench = sekiryu::app::add_bench(app);
   app.get_subcommand("run")->callback([&] { action = run; });
   app.get_subcommand("bench")->callback([&] { action = bench; });
+  auto gauges = sekiryu::app::add_gauges(app);
+  app.get_subcommand("gauges")->callback([&] { action = gauges; });
 #ifdef SEKIRYU_HAVE_GEO
   auto prepare = sekiryu::app::add_prepare(app);
   auto exporter = sekiryu::app::add_export(app);
