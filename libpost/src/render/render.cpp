@@ -490,14 +490,13 @@ Image render_frame(const Frame& f, const SnapshotMeta& meta, const RenderOptions
   return img;
 }
 
-void check(const ParticleSet& p, const SnapshotMeta& m, const RenderOptions& o, const std::string& what) {
+void check(const SnapshotMeta& m, const RenderOptions& o, const std::string& what) {
   if (m.dimension != 3)
     throw InputError(what + ": a " + std::to_string(m.dimension) + "-D run has no map images (3-D only)");
   if (!(m.dp > 0)) throw InputError(what + ": snapshot without dp");
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
     throw InputError("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) + ": 16..8192 each");
   if (!std::isfinite(o.threshold)) throw InputError("render threshold: not a number");
-  (void)p;
 }
 
 // Half a particle layer: any cell the flow covers, without the empty cells between particles.
@@ -516,7 +515,7 @@ int materials_in(const ParticleSet& p) {
 }  // namespace
 
 Image render_state(const ParticleSet& p, const SnapshotMeta& meta, const RenderOptions& ro, FrameInfo* info) {
-  check(p, meta, ro, "render");
+  check(meta, ro, "render");
   const RenderOptions o = resolved(ro, meta);
   const Layout l = layout(o.width, o.height);
   const Frame f = bin(p, meta, render_grid(p, meta, l.map[2], l.map[3]), o);
@@ -527,8 +526,7 @@ Image render_state(const ParticleSet& p, const SnapshotMeta& meta, const RenderO
 void write_png(const std::string& path, const Image& img) {
   const fs::path p(path);
   const std::string tmp = (p.parent_path() / (p.stem().string() + ".tmp.png")).string();
-  std::vector<uint8_t> copy = img.rgba;  // to_cairo wants a vector
-  cairo_surface_t* s = to_cairo(copy, img.width, img.height);
+  cairo_surface_t* s = to_cairo(img.rgba, img.width, img.height);
   const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
   cairo_surface_destroy(s);
   std::error_code ec;
@@ -642,7 +640,7 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
   for (size_t k = 0; k < chosen.size(); ++k) {
     SnapshotMeta m;
     ParticleSet p = read_checked(chosen[k], &m);
-    check(p, m, o, chosen[k]);
+    check(m, o, chosen[k]);
     if (k == 0) {
       grid = render_grid(p, m, l.map[2], l.map[3]);
       first = m;
