@@ -214,24 +214,45 @@ Scene3 build_meshes(const Frame& f, const RenderOptions& o, double range_hi) {
   render::Mesh& w = s.flow;
   w.shade_floor = 0.6f;  // the colour carries the value: light only modulates it
   const double span = range_hi > o.range_lo ? range_hi - o.range_lo : 1.0;
+  auto flowing = [&](size_t k) { return valid(f.terrain[k]) && valid(f.depth[k]) && f.depth[k] > o.threshold; };
+  // Depth and speed shade smoothly: each corner takes the mean value of the flowing cells
+  // around it (materials stay flat: a mean of two categories means nothing).
+  std::vector<float> cv;
+  if (o.colour != RenderColour::material) {
+    cv.assign(size_t(nx1) * ny1, 0.f);
+    for (int r = 0; r < ny1; ++r)
+      for (int c = 0; c < nx1; ++c) {
+        double sum = 0;
+        int n = 0;
+        for (int dr = -1; dr <= 0; ++dr)
+          for (int dc = -1; dc <= 0; ++dc) {
+            const int rr = r + dr, cc = c + dc;
+            if (rr < 0 || cc < 0 || rr >= g.ny || cc >= g.nx) continue;
+            const size_t k = size_t(rr) * g.nx + cc;
+            if (!flowing(k)) continue;
+            sum += f.value[k];
+            ++n;
+          }
+        cv[size_t(r) * nx1 + c] = n ? float(sum / n) : 0.f;
+      }
+  }
   for (int r = 0; r < g.ny; ++r)
     for (int c = 0; c < g.nx; ++c) {
       const size_t k = size_t(r) * g.nx + c;
       if (!valid(f.terrain[k])) continue;
       const uint32_t a = uint32_t(r * nx1 + c), b = a + 1, d = a + uint32_t(nx1), e = d + 1;
       t.index.insert(t.index.end(), {a, d, b, b, d, e});
-      if (!(valid(f.depth[k]) && f.depth[k] > o.threshold)) continue;
-      Rgb col;
-      if (o.colour == RenderColour::material)
-        col = kCategories[size_t(f.value[k]) % kCategories.size()];
-      else
-        col = ramp(o.colour == RenderColour::depth ? kViridis : kPlasma, (f.value[k] - o.range_lo) / span);
-      // Own vertices per cell: the cell's colour is flat, its normals are the surface's.
+      if (!flowing(k)) continue;
+      // Own vertices per cell: a material cell is flat; the flow's edge ends at its cells.
       const uint32_t base = uint32_t(w.xyz.size() / 3);
       for (const auto& [cc, rr] : {std::pair{c, r}, {c + 1, r}, {c, r + 1}, {c + 1, r + 1}}) {
         corner_xyz(cc, rr, hf[size_t(rr) * nx1 + cc], w.xyz);
         const auto n = corner_normal(hf, nx1, ny1, cc, rr, dx, dy);
         w.normal.insert(w.normal.end(), n.begin(), n.end());
+        const Rgb col = o.colour == RenderColour::material
+                            ? kCategories[size_t(f.value[k]) % kCategories.size()]
+                            : ramp(o.colour == RenderColour::depth ? kViridis : kPlasma,
+                                   (cv[size_t(rr) * nx1 + cc] - o.range_lo) / span);
         w.rgb.insert(w.rgb.end(), col.begin(), col.end());
       }
       w.index.insert(w.index.end(), {base, base + 2, base + 1, base + 1, base + 2, base + 3});
