@@ -146,8 +146,7 @@ TEST(RheologyPoiseuille, DISABLED_BinghamSpeedForAccuracy) {
   const double up = c.plug(), q = c.flow_rate();
   std::printf("  %-6s %-8s %-8s | %8s %8s %8s %8s\n", "cells", "h/dp", "mu_max", "plug", "Q", "steps", "wall s");
   struct Row { int cells; double hdp, mu_max; };
-  for (const Row r : {Row{20, 0, 50}, Row{20, 0, 100}, Row{20, 0, 200}, Row{20, 0, 400}, Row{20, 1.2, 100},
-                      Row{20, 2.0, 100}}) {
+  for (const Row r : {Row{20, 0, 50}, Row{20, 0, 100}, Row{20, 0, 200}, Row{20, 0, 400}, Row{20, 1.2, 100}}) {
     const ChannelResult res = run_channel(c, r.cells, r.mu_max, 3.0, r.hdp);
     std::printf("  %-6d %-8.3f %-8.0f | %+7.2f%% %+7.2f%% %8ld %8.1f\n", r.cells, r.hdp > 0 ? r.hdp : std::sqrt(2.0),
                 r.mu_max, 100 * (res.plug - up) / up, 100 * (res.q - q) / q, res.steps, res.wall);
