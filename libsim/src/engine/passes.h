@@ -183,6 +183,7 @@ struct ForcePass {
       if (fluid_i) ti = tau[i];
     }
     Vec3f acc{0, 0, 0}, gradp{0, 0, 0}, avisc{0, 0, 0}, apress{0, 0, 0};
+    bool touched = false;  // held bed: a moving neighbour within the support
     float drho = 0, vsig = 0;
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       const uint8_t kind_j = p.kind[j];
@@ -220,6 +221,7 @@ struct ForcePass {
         gradp += gw * (volj * (prj - pri));
         apress -= gw * (mj * (pri + prj) / (rhoi * rhoj));
         if (fluid_j) {
+          touched = true;
           drho += rhoi * volj * dot(vij, gw);
           avisc += vij * (mj * rheo::pair_viscosity(mui, rv.mu[j]) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
         }
@@ -264,9 +266,12 @@ struct ForcePass {
     cell_of(g, xi, yi, zi, ix, iy, iz);
     for_each_candidate(g, ix, iy, iz, body);
     if constexpr (R) {
-      if (held_i && rv.yield) {
-        // 3.15 on a held particle: the force it would feel as a fluid (pressure, gravity, drag
-        // of the flow over it), A. Along the pressure gradient n (into the bed) the pressure
+      // A held particle in contact with the flow yields by the strain test (3.13) alone; the
+      // stability test is for the static skeleton (slopes, free faces), where the flow's
+      // pressure noise cannot trip it.
+      if (held_i && rv.yield && !touched) {
+        // 3.15 on a held particle: the force it would feel as a fluid (pressure of the held
+        // skeleton and the walls, gravity, drag of the flow over it), A. Along the pressure gradient n (into the bed) the pressure
         // carries it; the part of A across n must be carried by friction. The static shear
         // stress estimate is |A_t| / s p', s = the pressure support along n: on an infinite
         // slope |A_t| / s = tan(slope) and the estimate is rho g d sin(theta); at a free face

@@ -175,16 +175,34 @@ ParticleSet build_particles(const SceneConfig& s) {
                      " m (or all coincide with boundary points)");
   const double c0 = sound_speed(s, fz_lo, fz_hi);
   const double gz = -s.gravity.z;
+  // Vertical extent of each box's particles (half a spacing beyond the outer rows), so that a
+  // box under another (a bed under a source, water over a bed) starts with the overburden.
+  std::vector<double> top(s.fluid.size(), -1e300), bottom(s.fluid.size(), 1e300);
   for (size_t b = 0; b < s.fluid.size(); ++b) {
-    const double rho0 = s.rheology_enabled() ? s.materials[size_t(s.fluid[b].material_index)].rho0 : s.eos.rho0;
+    for (size_t n = ranges[b].first; n < ranges[b].second; ++n) {
+      top[b] = std::max(top[b], p.pos[n].z + 0.5 * dp);
+      bottom[b] = std::min(bottom[b], p.pos[n].z - 0.5 * dp);
+    }
+  }
+  auto rho0_of = [&](size_t b) {
+    return s.rheology_enabled() ? s.materials[size_t(s.fluid[b].material_index)].rho0 : s.eos.rho0;
+  };
+  for (size_t b = 0; b < s.fluid.size(); ++b) {
+    const double rho0 = rho0_of(b);
     const sph::Tait eos = sph::Tait::make(float(rho0), float(c0), float(s.eos.gamma));
     for (size_t n = ranges[b].first; n < ranges[b].second; ++n) p.rho[n] = float(rho0);
-    if (!s.fluid[b].hydrostatic || gz <= 0) continue;
-    double top = -1e300;
-    for (size_t n = ranges[b].first; n < ranges[b].second; ++n) top = std::max(top, p.pos[n].z);
-    top += 0.5 * dp;  // the free surface lies half a spacing above the top particles
-    for (size_t n = ranges[b].first; n < ranges[b].second; ++n)
-      p.rho[n] = float(eos.density(rho0 * gz * (top - p.pos[n].z)));
+    if (!s.fluid[b].hydrostatic || gz <= 0 || ranges[b].first == ranges[b].second) continue;
+    for (size_t n = ranges[b].first; n < ranges[b].second; ++n) {
+      double pr = rho0 * gz * (top[b] - p.pos[n].z);
+      for (size_t o = 0; o < s.fluid.size(); ++o) {
+        const FluidBox& ob = s.fluid[o];
+        const bool above = o != b && bottom[o] >= top[b] - 1e-9 * dp && ranges[o].first != ranges[o].second;
+        const bool over = p.pos[n].x >= ob.min.x - 0.5 * dp && p.pos[n].x <= ob.max.x + 0.5 * dp &&
+                          (dim == 2 || (p.pos[n].y >= ob.min.y - 0.5 * dp && p.pos[n].y <= ob.max.y + 0.5 * dp));
+        if (above && over) pr += rho0_of(o) * gz * (top[o] - bottom[o]);
+      }
+      p.rho[n] = float(eos.density(pr));
+    }
   }
   return p;
 }
