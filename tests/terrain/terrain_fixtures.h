@@ -4,10 +4,12 @@
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <unordered_map>
 #include <stdexcept>
@@ -22,10 +24,26 @@ namespace sekiryu::terrain::test {
 
 namespace fs = std::filesystem;
 
+// Folders made by fresh_dir, removed when the test program exits.
+inline std::vector<fs::path>& made_dirs() {
+  static std::vector<fs::path> dirs;
+  static const bool registered = [] {
+    std::atexit([] {
+      std::error_code ec;
+      for (const fs::path& d : made_dirs()) fs::remove_all(d, ec);
+    });
+    return true;
+  }();
+  (void)registered;
+  return dirs;
+}
+
+// Per process, so that two builds' test runs (CI runs Release and ASan) never share a folder.
 inline fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sekiryu_terrain_" + name);
+  const fs::path d = fs::temp_directory_path() / ("sekiryu_terrain_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
+  made_dirs().push_back(d);
   return d;
 }
 
