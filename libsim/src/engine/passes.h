@@ -63,6 +63,31 @@ SK_HD void cell_of(const GridView& g, double x, double y, double z, int& ix, int
   iz = iz >= g.nz ? g.nz - 1 : iz;
 }
 
+// Strain-rate tensor D = sym(grad v) at particle i, from all neighbours (walls included, with
+// their velocity); mass_of(j) is the neighbour's mass (uniform, or per material).
+template <class K, class M>
+SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
+                            uint32_t i, const M& mass_of) {
+  const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+  const Vec3f vi = p.vel[i];
+  float gxx = 0, gxy = 0, gxz = 0, gyx = 0, gyy = 0, gyz = 0, gzx = 0, gzy = 0, gzz = 0;
+  auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
+    if (j == i) return;
+    const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+    const float r2 = norm2(rij);
+    if (r2 >= f.r2max || r2 < 1e-24f) return;
+    const Vec3f gw = rij * k.fac(sqrtf(r2));
+    const Vec3f dv = (p.vel[j] - vi) * (mass_of(j) / p.rho[j]);
+    gxx += dv.x * gw.x; gxy += dv.x * gw.y; gxz += dv.x * gw.z;
+    gyx += dv.y * gw.x; gyy += dv.y * gw.y; gyz += dv.y * gw.z;
+    gzx += dv.z * gw.x; gzy += dv.z * gw.y; gzz += dv.z * gw.z;
+  };
+  int ix, iy, iz;
+  cell_of(g, xi, yi, zi, ix, iy, iz);
+  for_each_candidate(g, ix, iy, iz, body);
+  return {gxx, 0.5f * (gxy + gyx), 0.5f * (gxz + gzx), gyy, 0.5f * (gyz + gzy), gzz};
+}
+
 // SPS pre-pass: strain rate from the velocity gradient, then tau/rho (2.44-2.45).
 template <class K>
 struct SpsPass {
@@ -78,24 +103,7 @@ struct SpsPass {
       tau[i] = sph::Sym3{0, 0, 0, 0, 0, 0};
       return;
     }
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
-    const Vec3f vi = p.vel[i];
-    float gxx = 0, gxy = 0, gxz = 0, gyx = 0, gyy = 0, gyz = 0, gzx = 0, gzy = 0, gzz = 0;
-    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
-      if (j == i) return;
-      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
-      const float r2 = norm2(rij);
-      if (r2 >= f.r2max || r2 < 1e-24f) return;
-      const Vec3f gw = rij * k.fac(sqrtf(r2));
-      const Vec3f dv = (p.vel[j] - vi) * (f.mass / p.rho[j]);
-      gxx += dv.x * gw.x; gxy += dv.x * gw.y; gxz += dv.x * gw.z;
-      gyx += dv.y * gw.x; gyy += dv.y * gw.y; gyz += dv.y * gw.z;
-      gzx += dv.z * gw.x; gzy += dv.z * gw.y; gzz += dv.z * gw.z;
-    };
-    int ix, iy, iz;
-    cell_of(g, xi, yi, zi, ix, iy, iz);
-    for_each_candidate(g, ix, iy, iz, body);
-    const sph::Sym3 s{gxx, 0.5f * (gxy + gyx), 0.5f * (gxz + gzx), gyy, 0.5f * (gyz + gzy), gzz};
+    const sph::Sym3 s = strain_rate(p, g, f, k, i, [&](uint32_t) SK_INLINE_LAMBDA { return f.mass; });
     tau[i] = sph::sps_stress_over_rho(s, cs, ci, delta);
   }
 };
@@ -118,26 +126,10 @@ struct RheologyPass {
       return;
     }
     const rheo::MaterialParams& mi = rv.mat[p.material[i]];
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
-    const Vec3f vi = p.vel[i];
-    float gxx = 0, gxy = 0, gxz = 0, gyx = 0, gyy = 0, gyz = 0, gzx = 0, gzy = 0, gzz = 0;
-    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
-      if (j == i) return;
-      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
-      const float r2 = norm2(rij);
-      if (r2 >= f.r2max || r2 < 1e-24f) return;
-      const Vec3f gw = rij * k.fac(sqrtf(r2));
-      const float mj = is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass;
-      const Vec3f dv = (p.vel[j] - vi) * (mj / p.rho[j]);
-      gxx += dv.x * gw.x; gxy += dv.x * gw.y; gxz += dv.x * gw.z;
-      gyx += dv.y * gw.x; gyy += dv.y * gw.y; gyz += dv.y * gw.z;
-      gzx += dv.z * gw.x; gzy += dv.z * gw.y; gzz += dv.z * gw.z;
-    };
-    int ix, iy, iz;
-    cell_of(g, xi, yi, zi, ix, iy, iz);
-    for_each_candidate(g, ix, iy, iz, body);
-    const float dxy = 0.5f * (gxy + gyx), dxz = 0.5f * (gxz + gzx), dyz = 0.5f * (gyz + gzy);
-    const float dd = gxx * gxx + gyy * gyy + gzz * gzz + 2.0f * (dxy * dxy + dxz * dxz + dyz * dyz);
+    const sph::Sym3 d = strain_rate(p, g, f, k, i, [&](uint32_t j) SK_INLINE_LAMBDA {
+      return is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass;
+    });
+    const float dd = d.xx * d.xx + d.yy * d.yy + d.zz * d.zz + 2.0f * (d.xy * d.xy + d.xz * d.xz + d.yz * d.yz);
     const float gd = sqrtf(2.0f * dd);
     const float tau_y = rheo::yield_stress(mi, mi.eos.pressure(p.rho[i]));
     const float mu = rheo::effective_viscosity(mi, gd, tau_y);
