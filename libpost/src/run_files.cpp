@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "sekiryu/sim/scene.h"  // InputError
+#include "sekiryu/sim/snapshot_io.h"
 
 namespace sekiryu::post {
 namespace fs = std::filesystem;
@@ -21,6 +22,18 @@ std::vector<std::string> list_snapshots(const std::string& run_dir) {
   if (snaps.empty()) throw InputError("no snapshots (snap_NNNN.h5) in '" + dir.string() + "'");
   std::sort(snaps.begin(), snaps.end());
   return snaps;
+}
+
+ParticleSet read_run_snapshot(const std::string& path, SnapshotMeta* meta) {
+  try {
+    return read_snapshot(path, meta);
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    if (msg.find(path) != std::string::npos) throw;
+    throw InputError(path + ": " + msg);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": cannot read the snapshot: " + e.what());
+  }
 }
 
 }  // namespace sekiryu::post

@@ -18,6 +18,7 @@
 
 #include "sekiryu/post/gauges.h"
 #include "sekiryu/post/level_set.h"
+#include "sekiryu/post/run_files.h"
 #include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/post/volumes.h"
 #include "sekiryu/sim/engine.h"
@@ -296,17 +297,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       }
     }
   }
-  auto read = [](const std::string& path, SnapshotMeta* meta) {
-    try {
-      return read_snapshot(path, meta);
-    } catch (const InputError& e) {
-      const std::string msg = e.what();
-      if (msg.find(path) != std::string::npos) throw;
-      throw InputError(path + ": " + msg);
-    } catch (const std::exception& e) {
-      throw InputError(path + ": cannot read the snapshot: " + e.what());
-    }
-  };
+
 
   Grid grid;
   Raster deposit, max_depth, max_speed, max_impact, arrival, erosion;
@@ -319,7 +310,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   volumes.name = "volumes";
   for (size_t k = 0; k < snaps.size(); ++k) {
     SnapshotMeta meta;
-    const ParticleSet p = read(snaps[k], &meta);
+    const ParticleSet p = read_run_snapshot(snaps[k], &meta);
     if (k == 0) {
       if (meta.dimension != 3)
         throw InputError(snaps[k] + ": a " + std::to_string(meta.dimension) + "-D run has no map products (3-D only)");
@@ -423,7 +414,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (wants("level-set"))
       for (const size_t k : level_set_at) {
         SnapshotMeta m;
-        const ParticleSet p = read(snaps[k], &m);
+        const ParticleSet p = read_run_snapshot(snaps[k], &m);
         const std::string path = (out / ("flow_" + fs::path(snaps[k]).stem().string().substr(5) + ".vdb")).string();
         staged.emplace_back(temp_name(path), path);
         const LevelSetInfo li = write_flow_level_set(staged.back().first, p, m);

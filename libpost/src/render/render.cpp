@@ -622,17 +622,6 @@ std::vector<std::string> select(const std::vector<std::string>& snaps, const Ren
   return out;
 }
 
-ParticleSet read_checked(const std::string& path, SnapshotMeta* meta) {
-  try {
-    return read_snapshot(path, meta);
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    if (msg.find(path) != std::string::npos) throw;
-    throw InputError(path + ": " + msg);
-  } catch (const std::exception& e) {
-    throw InputError(path + ": cannot read the snapshot: " + e.what());
-  }
-}
 
 }  // namespace
 
@@ -660,7 +649,7 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
   ParticleSet kept;  // a single frame is read once
   for (size_t k = 0; k < chosen.size(); ++k) {
     SnapshotMeta m;
-    ParticleSet p = read_checked(chosen[k], &m);
+    ParticleSet p = read_run_snapshot(chosen[k], &m);
     check(m, o, chosen[k]);
     if (k == 0) {
       grid = render_grid(p, m, l.map[2], l.map[3]);
@@ -698,7 +687,7 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
     for (size_t k = 0; k < chosen.size(); ++k) {
       auto tr = clock::now();
       SnapshotMeta m = first;
-      ParticleSet p = chosen.size() == 1 ? std::move(kept) : read_checked(chosen[k], &m);
+      ParticleSet p = chosen.size() == 1 ? std::move(kept) : read_run_snapshot(chosen[k], &m);
       res.seconds_read += secs(tr);
       auto tb = clock::now();
       const Frame f = bin(p, m, grid, o);
