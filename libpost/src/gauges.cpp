@@ -68,11 +68,6 @@ std::string num(double v) {
 
 }  // namespace
 
-double tait_pressure(double rho, double rho0, const GaugeEos& eos) {
-  const double b = rho0 * eos.c0 * eos.c0 / eos.gamma;
-  return b * (std::pow(rho / rho0, eos.gamma) - 1.0);
-}
-
 PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotMeta& m,
                       const GaugeEos& eos) {
   const int dim = m.dimension;

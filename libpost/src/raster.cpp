@@ -88,7 +88,92 @@ DepthMethod depth_method_from_name(const std::string& name) {
   throw InputError("unknown depth method '" + name + "'; valid: column, surface");
 }
 
-CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method) {
+namespace {
+
+// The bed under each point, from a lattice of cell dp (boundary particles of a dp lattice at
+// cell centres; coarser, below 5e7 cells, for very large extents): per lattice cell the highest
+// boundary particle (x, y, z), the surface dp/2 above it, and a limited (minmod) slope from the
+// neighbouring cells' tops, so a plane, sloping or not, is reconstructed exactly and a wall
+// beside a cell does not tilt it.
+struct BedLattice {
+  double x0 = 0, y0 = 0, cell = 1, zref = 0, half = 0;
+  long nx = 0, ny = 0;
+  std::vector<float> tx, ty, tz;  // top particle, relative to (x0, y0, zref); tz NaN: none
+  bool has(long c, long r) const {
+    return c >= 0 && r >= 0 && c < nx && r < ny && !std::isnan(tz[size_t(r) * size_t(nx) + size_t(c)]);
+  }
+  size_t k(long c, long r) const { return size_t(r) * size_t(nx) + size_t(c); }
+  // Slope along x (ax = 1) or y from the tops of cell (c, r) and its neighbours, limited.
+  double slope(long c, long r, int ax) const {
+    const size_t me = k(c, r);
+    double s[2];
+    int n = 0;
+    for (const int d : {-1, 1}) {
+      const long cc = c + (ax == 1 ? d : 0), rr = r + (ax == 1 ? 0 : d);
+      if (!has(cc, rr)) return 0.0;
+      const size_t o = k(cc, rr);
+      const double dx = ax == 1 ? double(tx[o]) - tx[me] : double(ty[o]) - ty[me];
+      if (std::abs(dx) < 0.25 * cell) return 0.0;
+      s[n++] = (double(tz[o]) - tz[me]) / dx;
+    }
+    if (s[0] * s[1] <= 0) return 0.0;
+    return std::abs(s[0]) < std::abs(s[1]) ? s[0] : s[1];
+  }
+  double at(double x, double y) const {  // NaN where unknown
+    const double fc = std::floor((x - x0) / cell), fr = std::floor((y - y0) / cell);
+    if (!(fc >= 0 && fr >= 0 && fc < double(nx) && fr < double(ny))) return std::numeric_limits<double>::quiet_NaN();
+    const long c = long(fc), r = long(fr);
+    const size_t me = k(c, r);
+    if (std::isnan(tz[me])) return std::numeric_limits<double>::quiet_NaN();
+    return zref + half + tz[me] + slope(c, r, 1) * (x - x0 - tx[me]) + slope(c, r, 2) * (y - y0 - ty[me]);
+  }
+};
+
+BedLattice bed_lattice(const ParticleSet& p, double dp) {
+  BedLattice b;
+  Box box;
+  double zlo = std::numeric_limits<double>::max();
+  auto finite = [&](size_t i) {
+    return std::isfinite(p.pos[i].x) && std::isfinite(p.pos[i].y) && std::isfinite(p.pos[i].z);
+  };
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] != uint8_t(Kind::fluid) && finite(i)) {
+      box.add(p.pos[i]);
+      zlo = std::min(zlo, p.pos[i].z);
+    }
+  if (box.empty()) return b;
+  b.cell = dp;
+  b.half = dp / 2;
+  const double area = (box.x1 - box.x0 + dp) * (box.y1 - box.y0 + dp);
+  if (area / (dp * dp) > 5e7) b.cell = std::sqrt(area / 5e7);
+  b.x0 = box.x0 - b.cell / 2;
+  b.y0 = box.y0 - b.cell / 2;
+  b.nx = long(std::floor((box.x1 - b.x0) / b.cell)) + 1;
+  b.ny = long(std::floor((box.y1 - b.y0) / b.cell)) + 1;
+  b.zref = zlo;
+  const size_t n = size_t(b.nx) * size_t(b.ny);
+  b.tz.assign(n, std::numeric_limits<float>::quiet_NaN());
+  b.tx.assign(n, 0.0f);
+  b.ty.assign(n, 0.0f);
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == uint8_t(Kind::fluid) || !finite(i)) continue;
+    const double x = p.pos[i].x - b.x0, y = p.pos[i].y - b.y0;
+    const long c = std::min(b.nx - 1, long(x / b.cell)), r = std::min(b.ny - 1, long(y / b.cell));
+    const size_t kk = b.k(c, r);
+    const float z = float(p.pos[i].z - zlo);
+    if (!(b.tz[kk] >= z)) {  // NaN or lower
+      b.tz[kk] = z;
+      b.tx[kk] = float(x);
+      b.ty[kk] = float(y);
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method,
+                        const GaugeEos* eos) {
   const size_t n = grid.size();
   const double dp = meta.dp;
   const double lowest = -std::numeric_limits<double>::max();
@@ -130,12 +215,36 @@ CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Gr
         if (w > 0 && cc >= 0 && rr >= 0 && cc < grid.nx && rr < grid.ny) deposit(rr * grid.nx + cc, w);
       }
   }
-  CellState s{Raster(grid), Raster(grid), Raster(grid), Raster(grid)};
+  CellState s{Raster(grid), Raster(grid), Raster(grid), Raster(grid), Raster()};
+  // Basal pressure: the bottom layer of fluid over the bed, extrapolated hydrostatically to it.
+  std::vector<double> pb_sum, pb_vol;
+  if (eos) {
+    pb_sum.assign(n, 0.0);
+    pb_vol.assign(n, 0.0);
+    const BedLattice bed = bed_lattice(p, dp);
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != uint8_t(Kind::fluid)) continue;
+      const Vec3d& x = p.pos[i];
+      if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) continue;
+      const long c = grid.index(x.x, x.y);
+      if (c < 0 || top_b[c] == lowest) continue;
+      double zb = bed.at(x.x, x.y);
+      if (std::isnan(zb)) zb = top_b[c] + dp / 2;
+      const double above = x.z - zb;
+      if (above < -0.5 * dp || above >= dp) continue;
+      const double rho = p.rho[i];
+      const double vi = (meta.mass > 0 && rho > 0) ? eos->mass_of(p.material[i], meta) / rho : v0;
+      pb_sum[c] += vi * (particle_pressure(p, i, meta, *eos) + rho * eos->gravity * std::max(0.0, above));
+      pb_vol[c] += vi;
+    }
+    s.pressure = Raster(grid);
+  }
   const double area = grid.cell_area();
   for (size_t c = 0; c < n; ++c) {
     if (top_b[c] == lowest) continue;  // outside the terrain: nodata
     const double terrain = top_b[c] + dp / 2;
     s.terrain.v[c] = float(terrain);
+    if (eos) s.pressure.v[c] = pb_vol[c] > 0 ? float(pb_sum[c] / pb_vol[c]) : 0.0f;
     if (vol[c] <= 0) {
       s.depth.v[c] = s.speed.v[c] = s.density.v[c] = 0;
       continue;

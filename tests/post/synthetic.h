@@ -1,7 +1,9 @@
 #pragma once
 // Synthetic snapshots shared by the post-processing tests: a temporary folder, particles on a
 // dp lattice, and a 0.5 m slab of fluid on a plane (boundary particles in 2 layers under z = 0).
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -44,6 +46,18 @@ inline SnapshotMeta meta_for(double dp, double t, const std::string& scene_file 
   m.scene = "slab";
   m.scene_file = scene_file;
   return m;
+}
+
+// Densities of a fluid at rest under gravity g with its free surface at z = surface(x, y): the
+// inverse Tait EOS of p = rho0 g (surface - z), p = B((rho/rho0)^gamma - 1), B = rho0 c0^2/gamma.
+inline void make_hydrostatic(ParticleSet& p, const std::function<double(double, double)>& surface, double c0,
+                             double rho0 = 1000, double gamma = 7, double g = 9.81) {
+  const double b = rho0 * c0 * c0 / gamma;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != uint8_t(Kind::fluid)) continue;
+    const double pr = rho0 * g * (surface(p.pos[i].x, p.pos[i].y) - p.pos[i].z);
+    p.rho[i] = float(rho0 * std::pow(1.0 + pr / b, 1.0 / gamma));
+  }
 }
 
 // Plane z = 0 over [ox, ox + lx] x [oy, oy + ly], a slab of thickness t over the fluid box.

@@ -151,6 +151,54 @@ TEST_P(DepthMethods, DisorderedSlabWithSpray) {
 INSTANTIATE_TEST_SUITE_P(Post, DepthMethods, ::testing::Values(DepthMethod::column, DepthMethod::surface),
                          [](const auto& param_info) { return param_info.param == DepthMethod::column ? "column" : "surface"; });
 
+// Basal pressure (max-pressure): a fluid at rest with hydrostatic densities (inverse Tait of
+// p = rho g (surface - z)) reads rho g d at the bed, d the vertical depth, in every flowing cell.
+TEST(BasalPressure, HydrostaticSlabOnPlaneAndSlope) {
+  const double c0 = 20, g = 9.81;
+  GaugeEos eos;
+  eos.c0 = c0;
+  {
+    const Plane pl;
+    ParticleSet p = pl.make();
+    make_hydrostatic(p, [&](double, double) { return pl.thick; }, c0);
+    const Grid grid = make_grid(p, pl.dp, 0, nullptr, "");
+    const CellState s = bin_particles(p, meta_for(pl.dp, 0), grid, DepthMethod::column, &eos);
+    ASSERT_EQ(s.pressure.v.size(), grid.size());
+    const double exact = 1000 * g * pl.thick;
+    // Every cell of the footprint (the bottom layer needs no neighbours), and 0 on dry terrain.
+    const Stats e = interior_error(s.pressure, pl.fx0, pl.fx1, pl.fy0, pl.fy1, 0.25 * pl.dp, exact);
+    std::printf("basal pressure, 0.5 m slab on a plane: %d cells, error mean %.4f%% max %.4f%% (rho g d = %.1f Pa)\n",
+                e.cells, 100 * e.mean, 100 * e.max, exact);
+    ASSERT_EQ(e.cells, 800);
+    EXPECT_LT(e.max, 0.002);
+    EXPECT_EQ(s.pressure.v[0], 0.0f);
+    // Without an EOS no pressure is made.
+    EXPECT_TRUE(bin_particles(p, meta_for(pl.dp, 0), grid, DepthMethod::column).pressure.v.empty());
+  }
+  {
+    const Slope sl;
+    ParticleSet p = sl.make();
+    const double t = std::tan(sl.theta);
+    make_hydrostatic(p, [&](double x, double) { return x * t + sl.vertical(); }, c0);
+    const std::array<double, 6> gt{0, sl.dp, 0, sl.ly, 0, -sl.dp};
+    const Grid grid = make_grid(p, sl.dp, 0, &gt, "");
+    const double exact = 1000 * g * sl.vertical();
+    for (const double cell : {sl.dp, 4 * sl.dp}) {
+      const Grid gc = make_grid(p, sl.dp, cell, &gt, "");
+      const CellState s = bin_particles(p, meta_for(sl.dp, 0), gc, DepthMethod::column, &eos);
+      const Stats e = interior_error(s.pressure, sl.fx0, sl.fx1, sl.fy0, sl.fy1, cell, exact);
+      std::printf("basal pressure, 30-degree slope, cell %.3f m: %d cells, error mean %.3f%% max %.3f%% "
+                  "(rho g d = %.1f Pa, d vertical)\n", cell, e.cells, 100 * e.mean, 100 * e.max, exact);
+      ASSERT_GT(e.cells, 40);
+      // The bed is the terrain of the depth rasters (top boundary particle + dp/2, vertically),
+      // dp/2 (1/cos - 1) = 0.08 dp under the DBC surface at 30 degrees: +0.37% here.
+      EXPECT_LT(e.mean, 0.006);
+      EXPECT_LT(e.max, 0.01);
+    }
+    (void)grid;
+  }
+}
+
 std::string wkt_of(const std::string& crs) {
   OGRSpatialReference srs;
   srs.SetFromUserInput(crs.c_str());
@@ -242,10 +290,12 @@ TEST(Export, GeoreferencedRunGivesEveryProduct) {
   fs::create_directories(run / "snapshots");
   const std::string scene = (run / "scene.yaml").string();
   std::ofstream(scene) << "dimension: 3\ndp: 0.05\ntime: {end: 2}\nparticles: snapshots/snap_0000.h5\n"
-                          "georef:\n  crs: " << crs << "\n  geotransform: [500000, 0.05, 0, 8900000, 0, -0.05]\n";
+                          "eos: {c0: 20}\ngeoref:\n  crs: " << crs << "\n  geotransform: [500000, 0.05, 0, 8900000, 0, -0.05]\n";
   write_snapshot((run / "snapshots/snap_0000.h5").string(), pl.make(false), meta_for(pl.dp, 0, scene));
   write_snapshot((run / "snapshots/snap_0001.h5").string(), pl.make(true, {2, 0, 0}, 0.8), meta_for(pl.dp, 1, scene));
-  write_snapshot((run / "snapshots/snap_0002.h5").string(), pl.make(true), meta_for(pl.dp, 2, scene));
+  ParticleSet settled = pl.make(true);
+  make_hydrostatic(settled, [&](double, double) { return pl.thick; }, 20);
+  write_snapshot((run / "snapshots/snap_0002.h5").string(), settled, meta_for(pl.dp, 2, scene));
 
   ExportOptions o;  // all products, out = RUN/products
   const ExportResult r = export_run(run.string(), o);
@@ -255,16 +305,20 @@ TEST(Export, GeoreferencedRunGivesEveryProduct) {
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   // Every product but the level set (asked for by name).
   const std::vector<std::string> every = {"arrival.tif", "deposit.tif", "erosion_depth.tif", "extent.geojson", "extent.gpkg",
-                                    "max_depth.tif", "max_impact.tif", "max_speed.tif", "terrain.vtp", "volumes.csv",
+                                    "max_depth.tif", "max_impact.tif", "max_pressure.tif", "max_speed.tif", "terrain.vtp", "volumes.csv",
                                     "volumes.h5"};
   EXPECT_EQ(files_in(out), every);
-  for (const char* f : {"deposit.tif", "max_depth.tif", "max_speed.tif", "max_impact.tif", "arrival.tif"})
+  for (const char* f : {"deposit.tif", "max_depth.tif", "max_speed.tif", "max_impact.tif", "max_pressure.tif", "arrival.tif"})
     expect_raster(out / f, gt, crs);
   const double xc = pl.ox + 1.5 + 0.01, yc = pl.oy + 1.0 + 0.01;  // inside the slab
   EXPECT_NEAR(value_at(out / "deposit.tif", xc, yc), 0.5, 0.025);
   EXPECT_NEAR(value_at(out / "max_depth.tif", xc, yc), 0.8, 0.04);
   EXPECT_NEAR(value_at(out / "max_speed.tif", xc, yc), 2.0, 1e-5);
   EXPECT_NEAR(value_at(out / "max_impact.tif", xc, yc), 4000.0, 0.5);  // rho v^2
+  // Basal pressure, c0 from the scene: the settled snapshot's rho g d (the flowing one at
+  // rho = rho0 reads only rho g dp/2).
+  EXPECT_NEAR(value_at(out / "max_pressure.tif", xc, yc), 1000 * 9.81 * 0.5, 0.002 * 4905);
+  EXPECT_EQ(value_at(out / "max_pressure.tif", pl.ox + 0.1, yc), 0.0f);
   EXPECT_EQ(value_at(out / "arrival.tif", xc, yc), 1.0f);
   EXPECT_EQ(value_at(out / "arrival.tif", pl.ox + 0.1, yc), kNodata);  // never reached
   EXPECT_EQ(value_at(out / "max_depth.tif", pl.ox + 0.1, yc), 0.0f);   // dry terrain
@@ -380,7 +434,13 @@ TEST(Export, BadInputsAreClearErrorsAndWriteNothing) {
   o.what = {"deposit,max-velocity"};
   msg = error_of([&] { export_run(run.string(), o); });
   EXPECT_NE(msg.find("max-velocity"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("deposit, max-depth, max-speed, max-impact, arrival, extent"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("deposit, max-depth, max-speed, max-impact, max-pressure, arrival, extent"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(out));
+  // max-pressure asked for without a scene (c0 unknown): an error; in the default set, a warning.
+  o.what = {"max-pressure"};
+  msg = error_of([&] { export_run(run.string(), o); });
+  EXPECT_NE(msg.find("max-pressure"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("c0"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(out));
   // An unreadable CRS.
   o.what = {};
@@ -389,6 +449,21 @@ TEST(Export, BadInputsAreClearErrorsAndWriteNothing) {
   EXPECT_NE(msg.find("EPSG:99999999"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_THROW(depth_method_from_name("level-set"), InputError);
+  o.crs = "";
+  o.what = {"deposit,max-pressure"};
+  GaugeEos eos(20);
+  o.eos = eos;  // a library caller's EOS instead of the scene's
+  const ExportResult given = export_run(run.string(), o);
+  EXPECT_EQ(files_in(out), (std::vector<std::string>{"deposit.tif", "max_pressure.tif"}));
+  fs::remove_all(out);
+  o.eos.reset();
+  o.what = {};
+  const ExportResult all = export_run(run.string(), o);
+  bool skipped = false;
+  for (const auto& w : all.warnings) skipped |= w.find("max-pressure") != std::string::npos;
+  EXPECT_TRUE(skipped);
+  EXPECT_FALSE(fs::exists(out / "max_pressure.tif"));
+  EXPECT_TRUE(fs::exists(out / "max_depth.tif"));
 }
 
 }  // namespace

@@ -34,6 +34,8 @@ const std::vector<ProductInfo>& products() {
       {"max-depth", "max_depth.tif", "m", "maximum flow depth over all snapshots"},
       {"max-speed", "max_speed.tif", "m/s", "maximum depth-averaged speed where depth > threshold"},
       {"max-impact", "max_impact.tif", "Pa", "maximum rho v^2 where depth > threshold"},
+      {"max-pressure", "max_pressure.tif", "Pa",
+       "maximum basal (bed-level) flow pressure where depth > threshold: bottom fluid layer, extrapolated to the bed"},
       {"arrival", "arrival.tif", "s", "first snapshot time with depth > threshold (nodata: never)"},
       {"extent", "extent.gpkg, extent.geojson", "m2, m", "cells with maximum depth > threshold as polygons"},
       {"erosion-depth", "erosion_depth.tif", "m",
@@ -299,8 +301,33 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   }
 
 
+  // Pressure needs the run's EOS (c0 is not in a snapshot): from the scene, or the caller's.
+  std::optional<GaugeEos> eos = opt.eos;
+  if (wants("max-pressure") && !eos) {
+    SnapshotMeta m0;
+    const ParticleSet p0 = read_snapshot(snaps.front(), &m0);
+    const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
+      return w.find("max-pressure") != std::string::npos;
+    });
+    std::string why;
+    if (m0.scene_file.empty() || !fs::exists(m0.scene_file)) {
+      why = "the run's scene file '" + m0.scene_file + "' is not there: the speed of sound c0 is unknown";
+    } else {
+      try {
+        eos = eos_from_scene(load_scene(m0.scene_file), p0);
+      } catch (const InputError& e) {
+        why = e.what();
+      }
+    }
+    if (!eos) {
+      if (asked) throw InputError("max-pressure: " + why);
+      warn("max-pressure: " + why + "; not written");
+      what.erase(std::find(what.begin(), what.end(), std::string("max-pressure")));
+    }
+  }
+
   Grid grid;
-  Raster deposit, max_depth, max_speed, max_impact, arrival, erosion;
+  Raster deposit, max_depth, max_speed, max_impact, max_pressure, arrival, erosion;
   double dp = 0;
   // Erosion: the cell each held bed particle of the first snapshot started in, by id.
   std::vector<long> bed_cell;
@@ -339,7 +366,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         warn("cell " + std::to_string(std::abs(grid.geotransform[1])) + " m is finer than dp " + std::to_string(dp) +
              " m: cells without a boundary particle are nodata");
       res.grid = grid;
-      deposit = max_depth = max_speed = max_impact = arrival = erosion = Raster(grid);
+      deposit = max_depth = max_speed = max_impact = max_pressure = arrival = erosion = Raster(grid);
       if (wants("erosion-depth"))
         for (size_t i = 0; i < p.size(); ++i) {
           if (p.kind[i] != uint8_t(Kind::bed)) continue;
@@ -355,7 +382,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       log("grid: " + std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " +
           std::to_string(std::abs(grid.geotransform[1])) + " m");
     }
-    const CellState s = bin_particles(p, meta, grid, opt.method);
+    const CellState s = bin_particles(p, meta, grid, opt.method, wants("max-pressure") ? &*eos : nullptr);
     for (size_t c = 0; c < grid.size(); ++c) {
       const float d = s.depth.v[c];
       if (d == kNodata) continue;
@@ -365,6 +392,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       max_depth.v[c] = std::max(max_depth.v[c], d);  // kNodata is below every depth
       max_speed.v[c] = std::max(max_speed.v[c], u);
       max_impact.v[c] = std::max(max_impact.v[c], q);
+      if (!s.pressure.v.empty()) max_pressure.v[c] = std::max(max_pressure.v[c], flowing ? std::max(0.0f, s.pressure.v[c]) : 0.0f);
       if (flowing && arrival.v[c] == kNodata) arrival.v[c] = float(meta.time);
     }
     if (k == 0) terrain0 = s.terrain;
@@ -403,6 +431,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     raster("max-depth", "max_depth.tif", max_depth);
     raster("max-speed", "max_speed.tif", max_speed);
     raster("max-impact", "max_impact.tif", max_impact);
+    raster("max-pressure", "max_pressure.tif", max_pressure);
     raster("arrival", "arrival.tif", arrival);
     raster("erosion-depth", "erosion_depth.tif", erosion);
     if (wants("terrain")) {

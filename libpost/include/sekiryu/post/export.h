@@ -33,6 +33,7 @@ struct ExportOptions {
   double threshold = 0.1;         // m; flow depth that counts as "reached" (arrival, extent, speed)
   std::string crs;                // overrides the scene's CRS (assigned, not reprojected)
   std::optional<Georef> georef;   // overrides the scene's georef (library callers, tests)
+  std::optional<GaugeEos> eos;    // overrides the EOS derived from the scene (max-pressure)
   DepthMethod method = DepthMethod::column;
   std::vector<int> level_sets;    // snapshot numbers for `level-set`; empty: the last
   std::function<void(const std::string&)> log;      // progress lines

@@ -5,18 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "sekiryu/post/eos.h"  // GaugeEos: c0, gamma, materials
 #include "sekiryu/sim/particles.h"
 #include "sekiryu/sim/vec.h"
 
 namespace sekiryu::post {
-
-// The equation of state the run used: p = B((rho/rho0)^gamma - 1), B = rho0 c0^2 / gamma.
-// rho0 comes from the snapshot; c0 is not in a snapshot (Derived::c0 of the run), gamma is the
-// scene's eos.gamma.
-struct GaugeEos {
-  double c0 = 0;      // m/s, > 0
-  double gamma = 7.0;
-};
 
 struct PointGauge {
   std::string name;
@@ -55,8 +48,6 @@ struct WallReading {
   double mean_pressure = 0;  // Pa, over the boundary particles in the box
   int particles = 0;         // boundary particles in the box
 };
-
-double tait_pressure(double rho, double rho0, const GaugeEos& eos);
 
 // Shepard-normalised SPH interpolation (Wendland C2, support 2h, volume mass/rho) of pressure
 // and velocity over fluid particles; flow depth from the particle column at (x, y).

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sekiryu/post/eos.h"
 #include "sekiryu/sim/particles.h"
 
 namespace sekiryu::post {
@@ -60,9 +61,16 @@ struct CellState {
   Raster depth;     // m, flow depth (method above)
   Raster speed;     // m/s, |volume-weighted mean fluid velocity| in the column; 0 without fluid
   Raster density;   // kg/m3, fluid mass / fluid volume in the column; 0 without fluid
+  // Pa, basal (bed-level) pressure, only when bin_particles gets an EOS (else empty): over the
+  // fluid particles of the cell in the bottom layer (0 <= z - bed < dp, bed = the terrain under
+  // the particle on a dp lattice), volume-weighted mean of p_i + rho_i |g| (z_i - bed);
+  // 0 without such particles (docs/products.md, "Maximum pressure").
+  Raster pressure;
 };
 
 // Bins one snapshot; rho0 gives each particle's volume m/rho when mass is 0 (volume dp^3).
-CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method);
+// With `eos`, also the basal pressure.
+CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method,
+                        const GaugeEos* eos = nullptr);
 
 }  // namespace sekiryu::post
