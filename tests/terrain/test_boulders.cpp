@@ -2,7 +2,10 @@
 // tetrahedron's formulas, placement resting on the terrain, no overlaps, and the refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -71,6 +74,123 @@ TEST(Mesh, MassPropertiesOfACubeAndATetrahedron) {
   EXPECT_NEAR(r.centroid()[2], 7.0, 1e-12);
 }
 
+// A box a x b x c centred on (cx, cy, cz) as PLY: ASCII with quads (and extra vertex properties
+// and an edge element the reader must read past), or binary (triangles, little- or big-endian).
+// `drop_face` leaves the last face out (an open box); `cut` drops that many bytes off the end.
+enum class Ply { ascii, binary_le, binary_be };
+std::string write_box_ply(const fs::path& p, Ply fmt, double a, double b, double c, bool drop_face = false, size_t cut = 0,
+                          V3 at = {0, 0, 0}) {
+  std::vector<V3> v;
+  for (int k = 0; k < 8; ++k)
+    v.push_back({at[0] + (k & 1 ? a : -a) / 2, at[1] + (k & 2 ? b : -b) / 2, at[2] + (k & 4 ? c : -c) / 2});
+  std::vector<std::vector<int>> quads = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::vector<std::vector<int>> faces;
+  if (fmt == Ply::ascii) {
+    faces = quads;
+  } else {
+    for (const auto& q : quads) {
+      faces.push_back({q[0], q[1], q[2]});
+      faces.push_back({q[0], q[2], q[3]});
+    }
+  }
+  if (drop_face) faces.pop_back();
+  std::ostringstream o;
+  o << "ply\nformat " << (fmt == Ply::ascii ? "ascii" : fmt == Ply::binary_le ? "binary_little_endian" : "binary_big_endian")
+    << " 1.0\ncomment a test box\n";
+  if (fmt == Ply::ascii) {
+    o << "element vertex 8\nproperty double x\nproperty double y\nproperty double z\nproperty float nx\nproperty uchar red\n"
+         "element face " << faces.size() << "\nproperty list uchar int vertex_indices\nelement edge 1\nproperty int vertex1\n"
+         "property int vertex2\nend_header\n";
+    o.precision(17);
+    for (const V3& q : v) o << q[0] << " " << q[1] << " " << q[2] << " 0.5 255\n";
+    for (const auto& f : faces) {
+      o << f.size();
+      for (int i : f) o << " " << i;
+      o << "\n";
+    }
+    o << "0 1\n";
+  } else {
+    o << "element vertex 8\nproperty float x\nproperty float y\nproperty float z\nelement face " << faces.size()
+      << "\nproperty list uchar uint vertex_indices\nend_header\n";
+    const bool swap = (fmt == Ply::binary_be) == (std::endian::native == std::endian::little);
+    auto put = [&](const void* data, size_t n) {
+      char c4[8];
+      std::memcpy(c4, data, n);
+      if (swap) std::reverse(c4, c4 + n);
+      o.write(c4, std::streamsize(n));
+    };
+    for (const V3& q : v)
+      for (double x : q) {
+        const float f = float(x);
+        put(&f, 4);
+      }
+    for (const auto& f : faces) {
+      const uint8_t n = uint8_t(f.size());
+      put(&n, 1);
+      for (int i : f) {
+        const uint32_t u = uint32_t(i);
+        put(&u, 4);
+      }
+    }
+  }
+  std::string bytes = o.str();
+  bytes.resize(bytes.size() - std::min(cut, bytes.size()));
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p.string();
+}
+
+TEST(Mesh, PlyBoxesAsciiAndBinaryHaveTheBoxInertia) {
+  const auto dir = fresh_dir("mesh_ply");
+  // A 2 x 1 x 0.5 box: V = 1, Ixx = m (b^2 + c^2) / 12, ... (density 1).
+  const double a = 2, b = 1, c = 0.5, m = a * b * c;
+  for (Ply fmt : {Ply::ascii, Ply::binary_le, Ply::binary_be}) {
+    const TriMesh box = read_mesh(write_box_ply(dir / "box.ply", fmt, a, b, c, false, 0, {10.5, -3.25, 7}));
+    EXPECT_EQ(box.f.size(), 12u);
+    EXPECT_NEAR(box.volume(), m, 1e-12);
+    const V3 g = box.centroid();
+    EXPECT_NEAR(g[0], 10.5, 1e-12);
+    EXPECT_NEAR(g[1], -3.25, 1e-12);
+    EXPECT_NEAR(g[2], 7, 1e-12);
+    const auto I = box.inertia();
+    EXPECT_NEAR(I[0], m * (b * b + c * c) / 12, 1e-12);
+    EXPECT_NEAR(I[4], m * (a * a + c * c) / 12, 1e-12);
+    EXPECT_NEAR(I[8], m * (a * a + b * b) / 12, 1e-12);
+    EXPECT_NEAR(I[1], 0.0, 1e-12);
+    EXPECT_NEAR(I[5], 0.0, 1e-12);
+  }
+}
+
+TEST(Mesh, OpenTruncatedAndMalformedPlyAreRefused) {
+  const auto dir = fresh_dir("mesh_ply_bad");
+  auto refused = [&](const std::string& path, const std::string& what) {
+    try {
+      read_mesh(path);
+      ADD_FAILURE() << path << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused(write_box_ply(dir / "open.ply", Ply::ascii, 1, 1, 1, true), "open.ply: the mesh is open: 4 edges");
+  refused(write_box_ply(dir / "open_bin.ply", Ply::binary_le, 1, 1, 1, true), "open_bin.ply: the mesh is open: 3 edges");
+  // Binary cut inside the last face, and cut inside the vertices (the face count is then a lie).
+  refused(write_box_ply(dir / "cut.ply", Ply::binary_le, 1, 1, 1, false, 3), "cut.ply: the PLY file is truncated");
+  refused(write_box_ply(dir / "cut2.ply", Ply::binary_le, 1, 1, 1, false, 12 * 13 + 40), "cut2.ply: the PLY file is truncated");
+  refused(write_box_ply(dir / "cut_ascii.ply", Ply::ascii, 1, 1, 1, false, 12), "cut_ascii.ply: the PLY file is truncated");
+  std::ofstream(dir / "head.ply") << "ply\nformat ascii 1.0\nelement vertex 3\n";
+  refused((dir / "head.ply").string(), "head.ply: the PLY header has no end_header line");
+  std::ofstream(dir / "cloud.ply") << "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                      "property float z\nend_header\n0 0 0\n";
+  refused((dir / "cloud.ply").string(), "cloud.ply: the PLY file has no face element");
+  std::ofstream(dir / "idx.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                    "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+  refused((dir / "idx.ply").string(), "idx.ply: PLY face 0 refers to vertex 7 of 3");
+  std::ofstream(dir / "huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+                                     "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                     "end_header\n";
+  refused((dir / "huge.ply").string(), "huge.ply: the PLY file is truncated: element vertex declares 4000000000 items");
+}
+
 TEST(Mesh, OpenAndUnknownMeshesAreRefused) {
   const auto dir = fresh_dir("mesh_bad");
   try {
@@ -79,8 +199,8 @@ TEST(Mesh, OpenAndUnknownMeshesAreRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("open.obj: the mesh is open: 4 edges"), std::string::npos) << e.what();
   }
-  std::ofstream(dir / "b.ply") << "ply\n";
-  EXPECT_THROW(read_mesh((dir / "b.ply").string()), InputError);
+  std::ofstream(dir / "b.off") << "OFF\n";
+  EXPECT_THROW(read_mesh((dir / "b.off").string()), InputError);
   EXPECT_THROW(read_mesh((dir / "none.obj").string()), InputError);
 }
 
@@ -103,7 +223,8 @@ Inputs boulder_case(const std::string& name) {
   return in;
 }
 
-std::string write_points(const fs::path& path, const std::vector<std::pair<std::array<double, 2>, std::map<std::string, double>>>& pts) {
+std::string write_points(const fs::path& path, const std::vector<std::pair<std::array<double, 2>, std::map<std::string, double>>>& pts,
+                         const std::string& mesh_file = "cube.obj") {
   GDALAllRegister();
   fs::remove(path);
   GDALDatasetUniquePtr ds(GetGDALDriverManager()->GetDriverByName("GeoJSON")->Create(path.string().c_str(), 0, 0, 0, GDT_Unknown, nullptr));
@@ -118,7 +239,7 @@ std::string write_points(const fs::path& path, const std::vector<std::pair<std::
   }
   for (const auto& [xy, num] : pts) {
     OGRFeature f(layer->GetLayerDefn());
-    f.SetField("mesh", "cube.obj");
+    f.SetField("mesh", mesh_file.c_str());
     for (const auto& [k, v] : num) f.SetField(k.c_str(), v);
     OGRPoint p(xy[0], xy[1]);
     f.SetGeometry(&p);
@@ -164,6 +285,18 @@ TEST(Boulders, RestOnTheTerrainWithTheirMassAndNoOverlap) {
   EXPECT_GE(closest, 0.5 * in.opt.dp);
   std::printf("[ boulders ] %d + %d particles, closest other particle %.3f dp\n", j["boulders"][0]["particles"].get<int>(),
               j["boulders"][1]["particles"].get<int>(), closest / in.opt.dp);
+}
+
+TEST(Boulders, PlyMeshPreparesLikeTheObjCube) {
+  Inputs in = boulder_case("boulders_ply");
+  write_box_ply(in.dir / "cube.ply", Ply::binary_le, 2, 2, 2);
+  in.opt.boulders = {write_points(in.dir / "b.geojson", {{{in.spec.x0 + 12, in.spec.y0 - 7}, {}}}, "cube.ply")};
+  const PrepareResult r = prepare(in.opt);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(r.summary_file));
+  ASSERT_EQ(j["boulders"].size(), 1u);
+  EXPECT_EQ(j["boulders"][0]["particles"], 8 * 8 * 8);
+  EXPECT_NEAR(j["boulders"][0]["mass_kg"].get<double>(), 2650 * 8, 1e-6);
+  EXPECT_NE(j["boulders"][0]["mesh"].get<std::string>().find("cube.ply"), std::string::npos);
 }
 
 TEST(Boulders, OverlapsOpenMeshesAndSourcesAreRefused) {

@@ -44,8 +44,8 @@ std::function<int()> add_prepare(CLI::App& app) {
   auto* dtopt = c->add_option("--dam-thickness", v->dam_thickness, "Thickness (m) of dams without a thickness attribute");
   c->add_option("--building", o->buildings, "Building footprints (polygons); attribute height (m above ground)");
   auto* bhopt = c->add_option("--building-height", v->building_height, "Height (m) of buildings without a height attribute");
-  c->add_option("--boulders", o->boulders, "Boulder positions (points); attributes mesh (OBJ/STL), scale, yaw, pitch, roll (deg), z, density");
-  c->add_option("--boulder-mesh", o->boulder_mesh, "Mesh (OBJ/STL, closed) for boulder points without a mesh attribute");
+  c->add_option("--boulders", o->boulders, "Boulder positions (points); attributes mesh (OBJ/STL/PLY), scale, yaw, pitch, roll (deg), z, density");
+  c->add_option("--boulder-mesh", o->boulder_mesh, "Mesh (OBJ/STL/PLY, closed) for boulder points without a mesh attribute");
   c->add_option("--t-end", o->t_end, "Simulated end time written to the scene (s)")->capture_default_str();
   c->add_option("--output-every", o->output_every, "Snapshot interval written to the scene (s)")->capture_default_str();
   c->add_option("--zeta", o->zeta, "Coefficient of sound: c0 = zeta sqrt(g H), H the deepest source + bed column")->capture_default_str();

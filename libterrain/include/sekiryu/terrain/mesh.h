@@ -1,5 +1,5 @@
 #pragma once
-// Closed triangle meshes (boulders) as values: read from OBJ or STL (ASCII or binary), checked
+// Closed triangle meshes (boulders) as values: read from OBJ, STL or PLY (ASCII or binary), checked
 // closed and consistently oriented, with exact mass properties and a point-inside test. Plain
 // C++ (no CGAL): the parity of crossings along one ray.
 #include <array>
@@ -22,7 +22,7 @@ struct TriMesh {
   V3 lo() const, hi() const;          // bounding box
 };
 
-// Throws InputError naming the file: unreadable, not OBJ/STL (PLY is not read yet), no
+// Throws InputError naming the file: unreadable, not OBJ/STL/PLY, truncated or malformed, no
 // triangles, an open mesh (edges used by one face: the count and one edge in the message), or a
 // non-manifold / inconsistently oriented one.
 TriMesh read_mesh(const std::string& path);
@@ -30,5 +30,14 @@ TriMesh read_mesh(const std::string& path);
 // Scaled, rotated (yaw about z, then pitch about y, then roll about x, degrees; about the
 // centroid) and moved so its centroid lies at `at`.
 TriMesh placed(const TriMesh& m, double scale, double yaw_deg, double pitch_deg, double roll_deg, const V3& at);
+
+// An ellipsoid with semi-axes (a, b, c) along x, y, z centred on the origin: an icosahedron
+// subdivided `subdivisions` times (20 * 4^s faces; 3: 1280 faces, 642 vertices), its vertices
+// on the ellipsoid, outward. The default scattered boulder.
+TriMesh ellipsoid_mesh(double a, double b, double c, int subdivisions = 3);
+
+// Twice the largest distance from the centroid to a vertex: the diameter of the smallest
+// sphere about the centroid that holds the mesh (a sphere's or ellipsoid's longest axis).
+double bounding_diameter(const TriMesh& m);
 
 }  // namespace sekiryu::terrain
