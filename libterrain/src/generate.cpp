@@ -300,6 +300,7 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
       BoulderReport rep;
       rep.label = b.label;
       rep.mesh = b.mesh.file;
+      rep.diameter = b.diameter;
       rep.mesh_volume = mesh.volume();
       rep.mass = b.density * rep.mesh_volume;
       const V3 g = mesh.centroid();

@@ -15,6 +15,7 @@
 #include "sekiryu/terrain/generate.h"
 #include "sekiryu/terrain/mesh.h"
 #include "sekiryu/terrain/polygons.h"
+#include "sekiryu/terrain/scatter.h"
 #include "text_util.h"
 
 namespace sekiryu::terrain {
@@ -162,7 +163,7 @@ std::vector<Boulder> read_boulders(const PrepareOptions& o, const std::string& c
       std::string mesh = o.boulder_mesh;
       if (const auto it = pt.texts.find("mesh"); it != pt.texts.end())
         mesh = (fs::path(file).parent_path() / it->second).lexically_normal().string();
-      if (mesh.empty()) throw InputError(pt.label() + ": no mesh: give the attribute `mesh` (OBJ/STL) or --boulder-mesh");
+      if (mesh.empty()) throw InputError(pt.label() + ": no mesh: give the attribute `mesh` (OBJ/STL/PLY) or --boulder-mesh");
       if (!meshes.count(mesh)) meshes.emplace(mesh, read_mesh(mesh));
       const double scale = number(pt, "scale", 1.0).value_or(1.0);
       if (!(scale > 0)) throw InputError(cat(pt.label(), ": scale = ", shortest(scale), ": must be > 0"));
@@ -178,7 +179,59 @@ std::vector<Boulder> read_boulders(const PrepareOptions& o, const std::string& c
   return out;
 }
 
-nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, const GenerateOptions& g, double seconds) {
+// Boulders scattered in the polygons of --boulders-scatter, clear of everything given so far.
+struct ScatterRegion {
+  std::string polygon;
+  size_t count = 0;
+  uint64_t seed = 0;
+};
+
+std::vector<Boulder> scatter_all(const PrepareOptions& o, const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources,
+                                 const std::vector<Structure>& structures, const std::vector<Boulder>& points,
+                                 std::vector<ScatterRegion>& regions) {
+  std::vector<Boulder> all;
+  if (o.boulder_scatter.empty()) return all;
+  ScatterSpec spec;
+  if (o.scatter_distribution == "uniform") spec.distribution = ScatterSpec::Distribution::uniform;
+  else if (o.scatter_distribution == "lognormal") spec.distribution = ScatterSpec::Distribution::lognormal;
+  else throw InputError(cat("--scatter-distribution ", o.scatter_distribution, ": unknown (uniform, lognormal)"));
+  if (!o.scatter_d_min || !o.scatter_d_max)
+    throw InputError("--boulders-scatter: give the diameters with --scatter-diameter MIN MAX (m)");
+  if (*o.scatter_d_min < std::sqrt(3.0) * o.dp)
+    throw InputError(cat("--scatter-diameter ", shortest(*o.scatter_d_min), " m: below sqrt(3) dp = ",
+                         shortest(std::sqrt(3.0) * o.dp), " m a boulder may hold no lattice point; raise the minimum or lower --dp"));
+  spec.d_min = *o.scatter_d_min;
+  spec.d_max = *o.scatter_d_max;
+  spec.median = o.scatter_median;
+  spec.sigma = o.scatter_sigma;
+  spec.axes = o.scatter_axes;
+  spec.clearance = o.scatter_clearance.value_or(o.dp);
+  spec.density = o.scatter_density;
+  std::optional<TriMesh> shape;
+  if (!o.scatter_mesh.empty()) {
+    shape = read_mesh(o.scatter_mesh);
+    spec.shape = &*shape;
+  }
+  std::vector<Boulder> clear_of = points;
+  uint64_t index = 0;
+  for (const std::string& file : o.boulder_scatter)
+    for (const Polygon& p : read_polygons(file, dtm.crs_wkt)) {
+      const auto n = number(p, "count", double(o.scatter_count));
+      if (!n || !(*n >= 1) || *n != std::floor(*n))
+        throw InputError(cat(p.label(), ": boulder count ", shortest(n.value_or(0)),
+                             ": give a whole number >= 1 (attribute `count` or --scatter-count)"));
+      spec.count = size_t(*n);
+      spec.seed = o.scatter_seed + index++;
+      std::vector<Boulder> b = scatter_boulders(dtm, p, area, spec, o.dp, sources, structures, clear_of);
+      regions.push_back({p.label(), spec.count, spec.seed});
+      clear_of.insert(clear_of.end(), b.begin(), b.end());
+      all.insert(all.end(), std::make_move_iterator(b.begin()), std::make_move_iterator(b.end()));
+    }
+  return all;
+}
+
+nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, const GenerateOptions& g,
+                       const std::vector<ScatterRegion>& regions, double seconds) {
   using nlohmann::json;
   json s;
   s["dtm"] = dtm.file;
@@ -240,11 +293,22 @@ nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, 
   }
   s["structures"] = st;
   json bo = json::array();
-  for (const BoulderReport& r : m.boulders)
-    bo.push_back({{"feature", r.label}, {"mesh", r.mesh}, {"particles", r.particles}, {"first_id", r.first},
-                  {"mesh_volume_m3", r.mesh_volume}, {"particle_volume_m3", r.particle_volume}, {"mass_kg", r.mass},
-                  {"centre_m", r.centre}, {"inertia_kg_m2", r.inertia}});
+  for (const BoulderReport& r : m.boulders) {
+    json e = {{"feature", r.label}, {"mesh", r.mesh}, {"particles", r.particles}, {"first_id", r.first},
+              {"mesh_volume_m3", r.mesh_volume}, {"particle_volume_m3", r.particle_volume}, {"mass_kg", r.mass},
+              {"centre_m", r.centre}, {"inertia_kg_m2", r.inertia}};
+    if (r.diameter > 0) e["diameter_m"] = r.diameter;
+    bo.push_back(e);
+  }
   s["boulders"] = bo;
+  if (!regions.empty()) {
+    json sc = json::array();
+    for (const ScatterRegion& r : regions) sc.push_back({{"polygon", r.polygon}, {"count", r.count}, {"seed", r.seed}});
+    s["boulder_scatter"] = {{"regions", sc}, {"distribution", o.scatter_distribution},
+                            {"diameter_min_m", o.scatter_d_min.value_or(0)}, {"diameter_max_m", o.scatter_d_max.value_or(0)},
+                            {"clearance_m", o.scatter_clearance.value_or(o.dp)}, {"density_kg_m3", o.scatter_density},
+                            {"shape", o.scatter_mesh.empty() ? std::string("ellipsoid") : o.scatter_mesh}};
+  }
   s["counts"]["boulders"] = m.boulder;
   s["bbox"] = {{"min", {m.xmin, m.ymin, m.terrain_zmin}}, {"max", {m.xmax, m.ymax, std::max(m.terrain_zmax, m.fluid_zmax)}}};
   s["c0_m_per_s"] = m.c0;
@@ -296,7 +360,12 @@ PrepareResult prepare(const PrepareOptions& o) {
   if (!o.bed_depth_raster.empty()) bed_raster = load_aligned_raster(o.bed_depth_raster, dtm, "--bed-depth-raster");
   const std::vector<ErosionZone> zones = read_zones(o, dtm, bed_raster ? &*bed_raster : nullptr, mp);
   const std::vector<Structure> structures = read_structures(o, dtm.crs_wkt);
-  const std::vector<Boulder> boulders = read_boulders(o, dtm.crs_wkt);
+  std::vector<Boulder> boulders = read_boulders(o, dtm.crs_wkt);
+  std::vector<ScatterRegion> regions;
+  {
+    std::vector<Boulder> scattered = scatter_all(o, dtm, area ? &*area : nullptr, sources, structures, boulders, regions);
+    boulders.insert(boulders.end(), std::make_move_iterator(scattered.begin()), std::make_move_iterator(scattered.end()));
+  }
 
   GenerateOptions g;
   g.dp = o.dp;
@@ -335,7 +404,7 @@ PrepareResult prepare(const PrepareOptions& o) {
   meta.scene = name;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   PrepareResult r;
-  r.summary_json = summary(o, dtm, m, g, secs).dump(2) + "\n";
+  r.summary_json = summary(o, dtm, m, g, regions, secs).dump(2) + "\n";
   detail::write_scene_folder(out.string(), o.overwrite, m.particles, meta, detail::scene_yaml(t), r.summary_json);
   r.scene_file = (out / "scene.yaml").string();
   r.particles_file = (out / "particles.h5").string();

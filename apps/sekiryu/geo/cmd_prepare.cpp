@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "commands.h"
 #include "sekiryu/sim/scene.h"
@@ -17,7 +18,8 @@ std::function<int()> add_prepare(CLI::App& app) {
   auto fl = std::make_shared<terrain::FlumeOptions>();
   auto flume = std::make_shared<bool>(false);
   struct Opt {
-    double depth = 0, bed_depth = 0, dam_height = 0, dam_thickness = 0, building_height = 0;
+    double depth = 0, bed_depth = 0, dam_height = 0, dam_thickness = 0, building_height = 0, clearance = 0;
+    std::vector<double> diameter, axes;
   };
   auto v = std::make_shared<Opt>();
   auto* c = app.add_subcommand("prepare", "Build a scene from a DTM (GeoTIFF or any GDAL raster) and polygons, or the USGS flume");
@@ -46,6 +48,20 @@ std::function<int()> add_prepare(CLI::App& app) {
   auto* bhopt = c->add_option("--building-height", v->building_height, "Height (m) of buildings without a height attribute");
   c->add_option("--boulders", o->boulders, "Boulder positions (points); attributes mesh (OBJ/STL/PLY), scale, yaw, pitch, roll (deg), z, density");
   c->add_option("--boulder-mesh", o->boulder_mesh, "Mesh (OBJ/STL/PLY, closed) for boulder points without a mesh attribute");
+  c->add_option("--boulders-scatter", o->boulder_scatter,
+                "Polygons to scatter boulders in (non-overlapping, resting on the terrain); attribute count, else --scatter-count");
+  c->add_option("--scatter-count", o->scatter_count, "Boulders per scatter polygon without a count attribute");
+  c->add_option("--scatter-diameter", v->diameter, "Boulder diameters MIN MAX (m; the bounding sphere's)")->expected(2);
+  c->add_option("--scatter-distribution", o->scatter_distribution, "Diameter distribution: uniform or lognormal (truncated to MIN MAX)")
+      ->capture_default_str();
+  c->add_option("--scatter-median", o->scatter_median, "lognormal: median diameter (m; default sqrt(MIN MAX))");
+  c->add_option("--scatter-sigma", o->scatter_sigma, "lognormal: standard deviation of ln d")->capture_default_str();
+  c->add_option("--scatter-seed", o->scatter_seed, "Random seed (the same seed gives the same boulders)")->capture_default_str();
+  c->add_option("--scatter-axes", v->axes, "Ellipsoid semi-axes A B C in proportion (default 1 1 1: spheres)")->expected(3);
+  c->add_option("--scatter-mesh", o->scatter_mesh, "Closed mesh (OBJ/STL/PLY) scaled to each diameter instead of an ellipsoid");
+  auto* clopt = c->add_option("--scatter-clearance", v->clearance,
+                              "Least horizontal gap (m) between scattered boulders and to sources, dams, buildings (default dp)");
+  c->add_option("--scatter-density", o->scatter_density, "Density of scattered boulders (kg/m3)")->capture_default_str();
   c->add_option("--t-end", o->t_end, "Simulated end time written to the scene (s)")->capture_default_str();
   c->add_option("--output-every", o->output_every, "Snapshot interval written to the scene (s)")->capture_default_str();
   c->add_option("--zeta", o->zeta, "Coefficient of sound: c0 = zeta sqrt(g H), H the deepest source + bed column")->capture_default_str();
@@ -84,6 +100,12 @@ std::function<int()> add_prepare(CLI::App& app) {
     if (dhopt->count() > 0) o->dam_height = v->dam_height;
     if (dtopt->count() > 0) o->dam_thickness = v->dam_thickness;
     if (bhopt->count() > 0) o->building_height = v->building_height;
+    if (v->diameter.size() == 2) {
+      o->scatter_d_min = v->diameter[0];
+      o->scatter_d_max = v->diameter[1];
+    }
+    if (v->axes.size() == 3) o->scatter_axes = {v->axes[0], v->axes[1], v->axes[2]};
+    if (clopt->count() > 0) o->scatter_clearance = v->clearance;
     const terrain::PrepareResult r = terrain::prepare(*o);
     std::fputs(r.summary_json.c_str(), stdout);
     std::fprintf(stderr,

@@ -51,6 +51,7 @@ struct Boulder {
   std::optional<double> z;       // m, centroid elevation
   double density = 2650;         // kg/m3
   std::string label;
+  double diameter = 0;           // m, scattered boulders: the drawn (bounding) diameter; 0 otherwise
 };
 
 struct MaterialInfo {
@@ -107,6 +108,7 @@ struct StructureReport {
 
 struct BoulderReport {
   std::string label, mesh;
+  double diameter = 0;          // m, scattered boulders (0: placed by a point)
   size_t particles = 0, first = 0;  // particle ids [first, first + particles)
   double mesh_volume = 0, particle_volume = 0;  // m3
   double mass = 0;              // kg, density x mesh volume

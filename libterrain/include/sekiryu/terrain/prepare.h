@@ -1,7 +1,9 @@
 #pragma once
 // `sekiryu prepare` as a library call: DTM + polygons -> OUT/scene.yaml, OUT/particles.h5,
 // OUT/summary.json, written into a temporary folder and renamed into place.
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,11 +42,28 @@ struct PrepareOptions {
   // Buildings (footprint polygons): attribute `height` (m above ground), else the option.
   std::vector<std::string> buildings;
   std::optional<double> building_height;
-  // Boulders (points): attributes `mesh` (OBJ/STL, relative to the points file), `scale`,
+  // Boulders (points): attributes `mesh` (OBJ/STL/PLY, relative to the points file), `scale`,
   // `yaw`, `pitch`, `roll` (degrees), `z` (centroid elevation; default: resting on the
   // ground), `density` (kg/m3, default 2650); `boulder_mesh` for points without `mesh`.
   std::vector<std::string> boulders;
   std::string boulder_mesh;
+  // Scattered boulders (scatter.h): every polygon of each file receives `scatter_count`
+  // boulders (attribute `count` overrides) with diameters from `scatter_distribution`
+  // ("uniform" in [min, max], or "lognormal" of `scatter_median` (default sqrt(min max)) and
+  // `scatter_sigma`, truncated to [min, max]), placed by `scatter_seed` (+ the polygon's index
+  // among all scatter polygons), shaped as ellipsoids of `scatter_axes` or `scatter_mesh`
+  // scaled to each diameter, `scatter_clearance` (default dp) apart and from sources, dams,
+  // buildings and point boulders, resting on the terrain.
+  std::vector<std::string> boulder_scatter;
+  size_t scatter_count = 0;
+  std::string scatter_distribution = "uniform";
+  std::optional<double> scatter_d_min, scatter_d_max;  // m
+  double scatter_median = 0, scatter_sigma = 0.5;
+  uint64_t scatter_seed = 1;
+  std::array<double, 3> scatter_axes{1, 1, 1};
+  std::string scatter_mesh;
+  std::optional<double> scatter_clearance;  // m
+  double scatter_density = 2650;           // kg/m3
 };
 
 struct PrepareResult {
