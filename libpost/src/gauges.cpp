@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "sekiryu/post/table.h"
+#include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/sim/engine.h"  // derive
 #include "sekiryu/sim/scene.h"   // InputError, load_scene
 #include "sekiryu/sim/snapshot_io.h"
@@ -154,6 +156,155 @@ double pair_force(const WallForceGauge& g, const ParticleSet& p, const SnapshotM
 
 }  // namespace
 
+namespace {
+
+// The fluid particles within `pad` of a box, binned on cells of `cell` for neighbour queries.
+struct FluidBins {
+  Vec3d lo{};
+  double cell = 1;
+  long n[3] = {1, 1, 1};
+  std::vector<size_t> start, idx;  // counting sort: cell k holds idx[start[k] .. start[k + 1])
+  FluidBins(const ParticleSet& p, const Vec3d& bmin, const Vec3d& bmax, double pad, double cell_size, int dim)
+      : cell(cell_size) {
+    lo = {bmin.x - pad, dim == 2 ? 0.0 : bmin.y - pad, bmin.z - pad};
+    const Vec3d hi{bmax.x + pad, dim == 2 ? 0.0 : bmax.y + pad, bmax.z + pad};
+    const double ext[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
+    for (int a = 0; a < 3; ++a) n[a] = std::max(1L, std::min(long(1) << 20, long(std::floor(ext[a] / cell)) + 1));
+    while (double(n[0]) * n[1] * n[2] > 5e7) {  // a huge box: coarser bins
+      cell *= 2;
+      for (int a = 0; a < 3; ++a) n[a] = std::max(1L, long(std::floor(ext[a] / cell)) + 1);
+    }
+    std::vector<long> key;
+    std::vector<size_t> which;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != uint8_t(Kind::fluid)) continue;
+      const Vec3d& x = p.pos[i];
+      if (x.x < lo.x || x.x > hi.x || x.z < lo.z || x.z > hi.z || (dim != 2 && (x.y < lo.y || x.y > hi.y))) continue;
+      which.push_back(i);
+      key.push_back(cell_of(dim == 2 ? Vec3d{x.x, 0.0, x.z} : x));
+    }
+    start.assign(size_t(n[0] * n[1] * n[2]) + 1, 0);
+    for (const long k : key) ++start[size_t(k) + 1];
+    for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+    idx.resize(which.size());
+    std::vector<size_t> fill(start.begin(), start.end() - 1);
+    for (size_t q = 0; q < which.size(); ++q) idx[fill[size_t(key[q])]++] = which[q];
+  }
+  long coord(double v, double l, int a) const {
+    return std::clamp(long(std::floor((v - l) / cell)), 0L, n[a] - 1);
+  }
+  long cell_of(const Vec3d& x) const {
+    return (coord(x.z, lo.z, 2) * n[1] + coord(x.y, lo.y, 1)) * n[0] + coord(x.x, lo.x, 0);
+  }
+  // Calls f(i) for every binned fluid particle in the cells that touch the ball (x, r).
+  template <class F> void near(const Vec3d& x, double r, int dim, F&& f) const {
+    const long c0 = coord(x.x - r, lo.x, 0), c1 = coord(x.x + r, lo.x, 0);
+    const long b0 = dim == 2 ? 0 : coord(x.y - r, lo.y, 1), b1 = dim == 2 ? 0 : coord(x.y + r, lo.y, 1);
+    const long a0 = coord(x.z - r, lo.z, 2), a1 = coord(x.z + r, lo.z, 2);
+    for (long a = a0; a <= a1; ++a)
+      for (long b = b0; b <= b1; ++b)
+        for (long c = c0; c <= c1; ++c) {
+          const size_t k = size_t((a * n[1] + b) * n[0] + c);
+          for (size_t q = start[k]; q < start[k + 1]; ++q) f(idx[q]);
+        }
+  }
+};
+
+// Two unit tangents of the face (t2 = 0 in 2-D, where the face runs in the x-z plane).
+void tangents(const Vec3d& n, int dim, Vec3d& t1, Vec3d& t2) {
+  if (dim == 2) {
+    t1 = Vec3d{n.z, 0.0, -n.x};
+    const double l = std::sqrt(norm2(t1));
+    t1 = l > 0 ? t1 * (1.0 / l) : Vec3d{0, 0, 1};
+    t2 = Vec3d{0, 0, 0};
+    return;
+  }
+  const Vec3d a = std::abs(n.x) <= std::abs(n.y) && std::abs(n.x) <= std::abs(n.z) ? Vec3d{1, 0, 0}
+                  : std::abs(n.y) <= std::abs(n.z)                               ? Vec3d{0, 1, 0}
+                                                                                 : Vec3d{0, 0, 1};
+  Vec3d c{n.y * a.z - n.z * a.y, n.z * a.x - n.x * a.z, n.x * a.y - n.y * a.x};
+  t1 = c * (1.0 / std::sqrt(norm2(c)));
+  t2 = Vec3d{n.y * t1.z - n.z * t1.y, n.z * t1.x - n.x * t1.z, n.x * t1.y - n.y * t1.x};
+}
+
+}  // namespace
+
+std::vector<WallPatch> wall_pressure_map(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m,
+                                         const GaugeEos& eos) {
+  const int dim = m.dimension;
+  const double dp = m.dp, h = m.h, s = 2 * h;
+  const Vec3d n = g.normal * (1.0 / std::sqrt(norm2(g.normal)));
+  Vec3d t1, t2;
+  tangents(n, dim, t1, t2);
+  auto in_box = [&](const Vec3d& x) {
+    return x.x >= g.min.x && x.x <= g.max.x && x.z >= g.min.z && x.z <= g.max.z &&
+           (dim == 2 || (x.y >= g.min.y && x.y <= g.max.y));
+  };
+  // Patches: boundary particles by (floor(x . t / dp + 1/4)), which is stable for particles on
+  // either lattice, k dp or (k + 1/2) dp.
+  std::map<std::pair<long, long>, size_t> at;
+  std::vector<WallPatch> out;
+  std::vector<double> depth;  // x . n of the patch's fluid-facing particle
+  std::vector<std::pair<size_t, size_t>> members;  // (boundary particle, patch)
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!is_boundary(p.kind[i]) || !in_box(p.pos[i])) continue;
+    Vec3d x = p.pos[i];
+    if (dim == 2) x.y = 0;
+    const long a = long(std::floor(dot(x, t1) / dp + 0.25)), b = dim == 2 ? 0 : long(std::floor(dot(x, t2) / dp + 0.25));
+    auto [it, fresh] = at.try_emplace({a, b}, out.size());
+    if (fresh) {
+      WallPatch w;
+      w.i = a;
+      w.j = b;
+      out.push_back(w);
+      depth.push_back(std::numeric_limits<double>::infinity());
+    }
+    const size_t k = it->second;
+    ++out[k].particles;
+    const double d = dot(x, n);
+    if (d < depth[k]) {
+      depth[k] = d;
+      out[k].face = x - n * (0.5 * dp);
+    }
+    members.emplace_back(i, k);
+  }
+  if (out.empty()) return out;
+  const FluidBins bins(p, g.min - Vec3d{dp, dp, dp}, g.max + Vec3d{dp, dp, dp}, s, s, dim);
+  auto sep = [&](const Vec3d& a, const Vec3d& b) {
+    Vec3d r = a - b;
+    if (dim == 2) r.y = 0;
+    return r;
+  };
+  // Fluid pressure at each face point.
+  for (WallPatch& w : out) {
+    double den = 0, num = 0;
+    bins.near(w.face, s, dim, [&](size_t i) {
+      const double r = std::sqrt(norm2(sep(p.pos[i], w.face)));
+      if (r >= s) return;
+      const double wt = wendland(r, h, dim) * eos.mass_of(p.material[i], m) / p.rho[i];
+      den += wt;
+      num += wt * particle_pressure(p, i, m, eos);
+    });
+    w.pressure = den > 0 ? num / den : 0.0;
+  }
+  // Pair force on every boundary particle of each patch.
+  const double area = dim == 2 ? dp : dp * dp;
+  for (const auto& [b, k] : members) {
+    const double pb = tait_pressure(p.rho[b], m.rho0, eos);
+    double f = 0;
+    bins.near(p.pos[b], s, dim, [&](size_t a) {
+      const Vec3d r = sep(p.pos[a], p.pos[b]);
+      const double r2 = norm2(r);
+      if (r2 >= s * s || r2 <= 0) return;
+      const double pa = particle_pressure(p, a, m, eos);
+      const double ma = eos.mass_of(p.material[a], m);
+      f += ma * m.mass * (pa + pb) / (double(p.rho[a]) * p.rho[b]) * wendland_fac(std::sqrt(r2), h, dim) * dot(r, n);
+    });
+    out[k].pair_pressure += f / area;
+  }
+  return out;
+}
+
 WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m,
                      const GaugeEos& eos) {
   const int dim = m.dimension;
@@ -266,6 +417,13 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
   for (const auto& g : gauges.sections)
     tables.push_back({g.name, {"time_s", "discharge_flux_m3_s", "discharge_crossing_m3_s", "mass_flux_kg_s",
                                "particles_in_slab", "particles_crossed"}, {}});
+  // Wall maps: per wall, per patch, the peak of each pressure and when it came.
+  struct Peak {
+    WallPatch w;
+    double p = -std::numeric_limits<double>::infinity(), tp = std::numeric_limits<double>::quiet_NaN();
+    double pp = -std::numeric_limits<double>::infinity(), tpp = std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<std::map<std::pair<long, long>, Peak>> peaks(output.wall_maps ? gauges.walls.size() : 0);
   ParticleSet prev;
   double prev_time = 0;
   for (size_t k = 0; k < snaps.size(); ++k) {
@@ -279,9 +437,25 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
       tables[t++].rows.push_back({m.time, r.pressure, r.velocity.x, r.velocity.y, r.velocity.z, r.depth,
                                   double(r.neighbours)});
     }
-    for (const auto& g : gauges.walls) {
+    for (size_t w = 0; w < gauges.walls.size(); ++w) {
+      const WallForceGauge& g = gauges.walls[w];
       const WallReading r = evaluate(g, p, m, eos);
       tables[t++].rows.push_back({m.time, r.force, r.mean_pressure, double(r.particles), r.pair_force});
+      if (!output.wall_maps) continue;
+      for (const WallPatch& patch : wall_pressure_map(g, p, m, eos)) {
+        Peak& e = peaks[w][{patch.i, patch.j}];
+        if (std::isnan(e.tp)) e.w = patch;
+        if (patch.pressure > e.p) {
+          e.p = patch.pressure;
+          e.tp = m.time;
+          e.w.face = patch.face;  // where the patch was then (a moving wall moves)
+        }
+        if (patch.pair_pressure > e.pp) {
+          e.pp = patch.pair_pressure;
+          e.tpp = m.time;
+        }
+        e.w.particles = std::max(e.w.particles, patch.particles);
+      }
     }
     for (const auto& g : gauges.sections) {
       const SectionReading r = evaluate(g, p, m, k ? &prev : nullptr, prev_time);
@@ -293,15 +467,54 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
     }
   }
 
+  // Map tables: one row per patch (sorted by patch index), and the same as VTK points.
+  std::vector<Table> maps;
+  std::vector<std::vector<Vec3d>> map_points;
+  for (size_t w = 0; w < peaks.size(); ++w) {
+    Table t{gauges.walls[w].name + "_pressure_map",
+            {"i", "j", "x_m", "y_m", "z_m", "peak_pressure_Pa", "peak_time_s", "peak_pair_pressure_Pa",
+             "pair_peak_time_s", "particles"},
+            {}};
+    std::vector<Vec3d> pts;
+    for (const auto& [key, e] : peaks[w]) {
+      t.rows.push_back({double(e.w.i), double(e.w.j), e.w.face.x, e.w.face.y, e.w.face.z, e.p, e.tp, e.pp, e.tpp,
+                        double(e.w.particles)});
+      pts.push_back(e.w.face);
+    }
+    maps.push_back(std::move(t));
+    map_points.push_back(std::move(pts));
+  }
   std::vector<std::string> finals;
   for (const auto& t : tables) finals.push_back((fs::path(out_dir) / ("gauges_" + t.name + ".csv")).string());
-  if (output.h5 && !tables.empty()) finals.push_back((fs::path(out_dir) / "gauges.h5").string());
+  for (const auto& t : maps) {
+    finals.push_back((fs::path(out_dir) / ("gauges_" + t.name + ".csv")).string());
+    finals.push_back((fs::path(out_dir) / ("gauges_" + t.name + ".vtp")).string());
+  }
+  std::vector<Table> all = tables;
+  all.insert(all.end(), maps.begin(), maps.end());
+  if (output.h5 && !all.empty()) finals.push_back((fs::path(out_dir) / "gauges.h5").string());
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError("gauges: cannot create the output folder '" + out_dir + "': " + ec.message());
   try {
     for (size_t k = 0; k < tables.size(); ++k) write_csv(temp_path(finals[k]), tables[k]);
-    if (output.h5 && !tables.empty()) write_h5(temp_path(finals.back()), tables);
+    for (size_t w = 0; w < maps.size(); ++w) {
+      const std::string& csv = finals[tables.size() + 2 * w];
+      const std::string& vtp = finals[tables.size() + 2 * w + 1];
+      write_csv(temp_path(csv), maps[w]);
+      std::vector<std::pair<std::string, std::vector<float>>> fields;
+      for (const size_t c : {5, 6, 7, 8}) {
+        std::vector<float> v;
+        for (const auto& row : maps[w].rows) v.push_back(float(row[c]));
+        fields.emplace_back(maps[w].columns[c], std::move(v));
+      }
+      write_points_vtp(temp_path(vtp), map_points[w], fields,
+                       "sekiryu wall pressure map '" + gauges.walls[w].name +
+                           "': points on the wall surface (m); peak_pressure_Pa: fluid pressure interpolated at the "
+                           "wall, peak_pair_pressure_Pa: pair force / patch area, peak over the snapshots at "
+                           "peak_time_s, pair_peak_time_s (s)");
+    }
+    if (output.h5 && !all.empty()) write_h5(temp_path(finals.back()), all);
     publish(finals);
   } catch (...) {
     discard(finals);
@@ -442,7 +655,7 @@ std::vector<std::string> write_scene_gauges(const std::string& run_dir, const st
   const SceneConfig scene = load_scene(m.scene_file);
   const Derived d = derive(scene, p);
   check_in_domain(set, d.domain_min, d.domain_max, scene.dimension, m.scene_file);
-  return write_gauges(run_dir, out_dir, set, GaugeEos{d.c0, scene.eos.gamma}, GaugeOutput{true});
+  return write_gauges(run_dir, out_dir, set, eos_from_scene(scene, p), GaugeOutput{true, true});
 }
 
 }  // namespace sekiryu::post

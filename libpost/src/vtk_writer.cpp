@@ -136,6 +136,52 @@ void write_vtu(const std::string& path, const ParticleSet& p, const SnapshotMeta
   });
 }
 
+void write_points_vtp(const std::string& path, const std::vector<Vec3d>& points,
+                      const std::vector<std::pair<std::string, std::vector<float>>>& fields,
+                      const std::string& comment) {
+  const size_t n = points.size();
+  for (const auto& [name, v] : fields)
+    if (v.size() != n)
+      throw std::invalid_argument("write_points_vtp " + path + ": field " + name + " has " + std::to_string(v.size()) +
+                                  " values for " + std::to_string(n) + " points");
+  std::vector<int64_t> conn(n), offs(n);
+  for (size_t i = 0; i < n; ++i) {
+    conn[i] = int64_t(i);
+    offs[i] = int64_t(i + 1);
+  }
+  std::string c = comment;
+  for (size_t k; (k = c.find("--")) != std::string::npos;) c.replace(k, 2, "- ");
+  write_atomically(path, [&](std::FILE* f) {
+    uint64_t off = 0;
+    auto arr = [&](const char* type, const std::string& name, int comps, size_t bytes) {
+      std::fprintf(f, "        <DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"appended\" offset=\"%llu\"/>\n",
+                   type, xml_escape(name).c_str(), comps, static_cast<unsigned long long>(off));
+      off += 8 + bytes;
+    };
+    std::fprintf(f, "<?xml version=\"1.0\"?>\n<!-- %s -->\n"
+                    "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+                    "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\">\n      <PointData>\n",
+                 c.c_str(), n, n);
+    for (const auto& fd : fields) arr("Float32", fd.first, 1, n * 4);
+    std::fprintf(f, "      </PointData>\n      <Points>\n");
+    arr("Float64", "Points", 3, n * sizeof(Vec3d));
+    std::fprintf(f, "      </Points>\n      <Verts>\n");
+    arr("Int64", "connectivity", 1, n * 8);
+    arr("Int64", "offsets", 1, n * 8);
+    std::fprintf(f, "      </Verts>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _");
+    auto blob = [&](const void* data, size_t bytes) {
+      const uint64_t nb = bytes;
+      std::fwrite(&nb, 8, 1, f);
+      if (bytes) std::fwrite(data, 1, bytes, f);
+    };
+    for (const auto& fd : fields) blob(fd.second.data(), n * 4);
+    blob(points.data(), n * sizeof(Vec3d));
+    blob(conn.data(), n * 8);
+    blob(offs.data(), n * 8);
+    std::fprintf(f, "\n  </AppendedData>\n</VTKFile>\n");
+  });
+}
+
 PvdSeries::PvdSeries(std::string pvd_path) : path_(std::move(pvd_path)) {}
 
 void PvdSeries::add(double time, const std::string& vtu_file_relative) {

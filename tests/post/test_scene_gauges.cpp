@@ -80,8 +80,17 @@ TEST(SceneGauges, ParsedFromTheSceneAndWrittenAsCsvAndHdf5) {
   EXPECT_DOUBLE_EQ(set.sections[0].max.y, 0.25);
   const fs::path out = run.tmp.path / "out";
   const auto files = write_scene_gauges(run.dir.string(), out.string());
-  ASSERT_EQ(files.size(), 4u);
+  ASSERT_EQ(files.size(), 6u);  // 3 series, the wall's pressure map (csv, vtp), gauges.h5
   EXPECT_EQ(fs::path(files.back()).filename(), "gauges.h5");
+  EXPECT_EQ(fs::path(files[3]).filename(), "gauges_bed_pressure_map.csv");
+  EXPECT_EQ(fs::path(files[4]).filename(), "gauges_bed_pressure_map.vtp");
+  {
+    // The bed under the stream (normal down): one patch per boundary particle, 40 x 10.
+    std::ifstream map(out / "gauges_bed_pressure_map.csv");
+    int lines = 0;
+    for (std::string l; std::getline(map, l);) ++lines;
+    EXPECT_EQ(lines, 401);
+  }
   std::ifstream csv(out / "gauges_xs.csv");
   std::string header, r0, r1;
   std::getline(csv, header);

@@ -57,6 +57,24 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
 WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m,
                      const GaugeEos& eos);
 
+// The pressure map of a wall gauge: one patch per dp x dp of the wall face (per dp of its length
+// in 2-D). The boundary particles in the box are grouped by their position across the normal
+// (tangent coordinates / dp); a patch's face point is its fluid-facing particle (smallest
+// x . normal) moved dp/2 against the normal, onto the wall surface the particles stand for.
+struct WallPatch {
+  long i = 0, j = 0;         // patch index along the face's two tangents (j = 0 in 2-D)
+  Vec3d face{};              // m, the patch's point on the wall surface
+  // Pa: Shepard interpolation of the fluid pressure at `face` (as a point gauge; 0 without fluid
+  // within 2h): the pressure the fluid next to the wall has.
+  double pressure = 0;
+  // Pa: the pair force (WallReading::pair_force) on the patch's boundary particles, every layer
+  // in the box, along the normal / dp^(dim-1).
+  double pair_pressure = 0;
+  int particles = 0;         // boundary particles of the patch in the box
+};
+std::vector<WallPatch> wall_pressure_map(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m,
+                                         const GaugeEos& eos);
+
 // Two estimates (docs/products.md, "Gauges"):
 // - flux: the instantaneous sum over fluid particles within dp/2 of the plane (in the box) of
 //   V_i (v_i . n) / dp, V_i = mass / rho_i; mass_flux the same with the mass;
@@ -89,7 +107,10 @@ void check_in_domain(const GaugeSet& g, const Vec3d& lo, const Vec3d& hi, int di
                      const std::string& scene_file);
 
 struct GaugeOutput {
-  bool h5 = false;  // also OUT/gauges.h5, a group per gauge (the CSV columns)
+  bool h5 = false;         // also OUT/gauges.h5, a group per gauge (the CSV columns)
+  // Per wall gauge also OUT/gauges_<name>_pressure_map.csv and .vtp: per patch of the wall face
+  // (wall_pressure_map) the peak over the snapshots of both pressures and the time of each peak.
+  bool wall_maps = false;
 };
 
 // Reads every snapshot of a run folder (RUN/snapshots/snap_*.h5, or RUN itself if it holds

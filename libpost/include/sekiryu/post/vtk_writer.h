@@ -20,6 +20,13 @@ void write_vtu(const std::string& path, const ParticleSet& p, const SnapshotMeta
 // Returns the number of triangles.
 size_t write_terrain_vtp(const std::string& path, const Raster& terrain);
 
+// Points as VTK XML PolyData vertices with Float32 point data (name, one value per point),
+// Float64 points, raw appended binary; `comment` goes into an XML comment at the top (units).
+// Written to a temporary name, then renamed.
+void write_points_vtp(const std::string& path, const std::vector<Vec3d>& points,
+                      const std::vector<std::pair<std::string, std::vector<float>>>& fields,
+                      const std::string& comment);
+
 // Keeps the .pvd index of a series up to date; each add() rewrites it atomically.
 class PvdSeries {
  public:
