@@ -75,7 +75,7 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
   const int dim = m.dimension;
   const double h = m.h, dp = m.dp, support = 2 * h;
   PointReading out;
-  double den = 0, pn = 0;
+  double den = 0, pn = 0, pwn = 0;
   Vec3d vn{};
   double top_fluid = -std::numeric_limits<double>::infinity();
   std::vector<double> bed;  // boundary z in the column
@@ -84,23 +84,28 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
     const double dx = p.pos[i].x - g.x, dy = dim == 2 ? 0.0 : p.pos[i].y - g.y,
                  dz = p.pos[i].z - g.z;
     const bool fluid = p.kind[i] == uint8_t(Kind::fluid);
+    // The SPH continuum: the flow and the held bed (its particles carry density and pressure).
+    const bool continuum = fluid || p.kind[i] == uint8_t(Kind::bed);
     // Column: horizontal distance below dp.
     const double hor2 = dx * dx + dy * dy;
     if (hor2 < dp * dp) {
       if (fluid) top_fluid = std::max(top_fluid, p.pos[i].z);
       else if (is_boundary(p.kind[i])) bed.push_back(p.pos[i].z);
     }
-    if (!fluid) continue;
+    if (!continuum) continue;
     const double r = std::sqrt(hor2 + dz * dz);
     if (r >= support) continue;
-    const double w = wendland(r, h, dim) * m.mass / p.rho[i];
+    const double w = wendland(r, h, dim) * eos.mass_of(p.material[i], m) / p.rho[i];
+    const double pi = particle_pressure(p, i, m, eos);
     den += w;
-    pn += w * tait_pressure(p.rho[i], m.rho0, eos);
+    pn += w * pi;
+    pwn += w * pi * eos.pore_ratio_of(p.material[i]);  // 3.16: p_w = p rho_w / rho_sat
     vn += to_double(p.vel[i]) * w;
     ++out.neighbours;
   }
   if (den > 0) {
     out.pressure = pn / den;
+    out.pore_pressure = pwn / den;
     out.velocity = vn * (1.0 / den);
   }
   if (std::isfinite(top_fluid)) {
@@ -411,7 +416,8 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
 
   std::vector<Table> tables;
   for (const auto& g : gauges.points)
-    tables.push_back({g.name, {"time_s", "pressure_Pa", "vx_m_s", "vy_m_s", "vz_m_s", "depth_m", "neighbours"}, {}});
+    tables.push_back({g.name, {"time_s", "pressure_Pa", "vx_m_s", "vy_m_s", "vz_m_s", "depth_m", "neighbours",
+                               "pore_pressure_Pa"}, {}});
   for (const auto& g : gauges.walls)
     tables.push_back({g.name, {"time_s", "force_N_or_N_per_m", "mean_pressure_Pa", "particles", "pair_force_N_or_N_per_m"}, {}});
   for (const auto& g : gauges.sections)
@@ -435,7 +441,7 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
     for (const auto& g : gauges.points) {
       const PointReading r = evaluate(g, p, m, eos);
       tables[t++].rows.push_back({m.time, r.pressure, r.velocity.x, r.velocity.y, r.velocity.z, r.depth,
-                                  double(r.neighbours)});
+                                  double(r.neighbours), r.pore_pressure});
     }
     for (size_t w = 0; w < gauges.walls.size(); ++w) {
       const WallForceGauge& g = gauges.walls[w];

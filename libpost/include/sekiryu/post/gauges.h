@@ -33,7 +33,10 @@ struct SectionGauge {
 };
 
 struct PointReading {
-  double pressure = 0;     // Pa; 0 with no fluid particle within 2h
+  double pressure = 0;     // Pa; 0 with no fluid (or held bed) particle within 2h
+  // Pa: the saturated-mixture pore pressure p_w = p rho_w / rho_sat (thesis 3.16) of saturated
+  // materials, 0 for dry ones, interpolated like the pressure (Chapter-3 estimate, no transport).
+  double pore_pressure = 0;
   Vec3d velocity{};        // m/s
   double depth = 0;        // m; 0 with no fluid in the column, NaN with fluid but no bed below
   int neighbours = 0;      // fluid particles within 2h
@@ -49,8 +52,9 @@ struct WallReading {
   int particles = 0;         // boundary particles in the box
 };
 
-// Shepard-normalised SPH interpolation (Wendland C2, support 2h, volume mass/rho) of pressure
-// and velocity over fluid particles; flow depth from the particle column at (x, y).
+// Shepard-normalised SPH interpolation (Wendland C2, support 2h, volume mass/rho) of pressure,
+// pore pressure and velocity over fluid and held bed particles (rho0 and mass per material);
+// flow depth from the particle column at (x, y).
 PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotMeta& m,
                       const GaugeEos& eos);
 // DBC approximation: each boundary particle in the box carries p(rho_b) over dp^(dim-1).
