@@ -1,6 +1,7 @@
 // Dtm: band 1 of a GDAL raster with its georeference; bilinear sampling between pixel centres.
 #include "sekiryu/terrain/dtm.h"
 
+#include <gdal_utils.h>
 #include <ogr_spatialref.h>
 
 #include <algorithm>
@@ -8,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "gdal_util.h"
 #include "sekiryu/sim/scene.h"
@@ -112,7 +115,7 @@ bool same_crs(const std::string& a, const std::string& b) {
   return sa.IsSame(&sb);
 }
 
-Dtm load_dtm(const std::string& path, const std::string& crs) {
+Dtm load_dtm(const std::string& path, const std::string& crs, double reproject_resolution) {
   detail::register_gdal();
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such raster file (--dtm)");
   detail::QuietGdal quiet;
@@ -141,15 +144,46 @@ Dtm load_dtm(const std::string& path, const std::string& crs) {
     throw InputError(path + ": the raster has no CRS; give its projected CRS with --crs EPSG:<code> (e.g. --crs EPSG:32633 for UTM 33N)");
   }
   if (srs.IsGeographic()) {
+    // The UTM zone of the footprint's centre (in the raster's own axis order: GDAL rasters
+    // keep longitude, latitude as x, y).
     const Bounds2 fp = d.footprint();
     const double lon = 0.5 * (fp.xmin + fp.xmax), lat = 0.5 * (fp.ymin + fp.ymax);
-    std::string hint = "EPSG:<UTM zone>";
+    std::string utm;
     if (lon >= -180 && lon <= 180 && lat >= -80 && lat <= 84) {
       const int zone = std::clamp(int(std::floor((lon + 180) / 6)) + 1, 1, 60);
-      hint = "EPSG:" + std::to_string((lat >= 0 ? 32600 : 32700) + zone);
+      utm = "EPSG:" + std::to_string((lat >= 0 ? 32600 : 32700) + zone);
     }
-    throw InputError(path + ": the raster's CRS is geographic (degrees); sekiryu needs metres. Reproject it first, e.g. "
-                     "gdalwarp -t_srs " + hint + " -tr <cell m> <cell m> -r bilinear " + path + " dtm_utm.tif");
+    if (!(reproject_resolution > 0) || utm.empty())
+      throw InputError(path + ": the raster's CRS is geographic (degrees); sekiryu needs metres. " +
+                       (utm.empty() ? std::string("Its centre (") + num(lon) + ", " + num(lat) +
+                                          ") has no UTM zone; reproject it to a projected CRS with gdalwarp -t_srs EPSG:<code>"
+                                    : "Pass --reproject-resolution <cell m> to reproject it to " + utm +
+                                          ", or reproject it first, e.g. gdalwarp -t_srs " + utm +
+                                          " -tr <cell m> <cell m> -r bilinear " + path + " dtm_utm.tif"));
+    // gdalwarp as a library call: bilinear, exact transformation (-et 0), cells aligned to
+    // multiples of the resolution (-tap), float elevations with NaN outside the source.
+    const std::string tr = num(reproject_resolution);
+    std::vector<std::string> args = {"-t_srs", utm, "-tr", tr, tr, "-tap", "-r", "bilinear", "-et", "0",
+                                     "-ot", "Float32", "-dstnodata", "nan", "-of", "MEM"};
+    if (!crs.empty()) args.insert(args.end(), {"-s_srs", crs});
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    GDALWarpAppOptions* wo = GDALWarpAppOptionsNew(argv.data(), nullptr);
+    if (!wo) throw InputError(path + ": cannot set up the reprojection (" + detail::QuietGdal::last_error() + ")");
+    GDALDatasetH src = GDALDataset::ToHandle(ds.get());
+    int usage_error = 0;
+    GDALDatasetH warped = GDALWarp("", nullptr, 1, &src, wo, &usage_error);
+    GDALWarpAppOptionsFree(wo);
+    if (!warped)
+      throw InputError(path + ": reprojecting to " + utm + " at " + tr + " m failed (" + detail::QuietGdal::last_error() + ")");
+    ds.reset(GDALDataset::FromHandle(warped));
+    d.nx = ds->GetRasterXSize();
+    d.ny = ds->GetRasterYSize();
+    ds->GetGeoTransform(d.geotransform.data());
+    srs.SetFromUserInput(utm.c_str());
+    d.reprojected_from = path;
+    d.file = path + " (reprojected to " + utm + " at " + tr + " m)";
   }
   if (!srs.IsProjected())
     throw InputError(path + ": the raster's CRS is not a projected CRS; reproject it with gdalwarp -t_srs EPSG:<UTM zone>");

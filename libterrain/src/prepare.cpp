@@ -235,6 +235,8 @@ nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, 
   using nlohmann::json;
   json s;
   s["dtm"] = dtm.file;
+  if (!dtm.reprojected_from.empty())
+    s["dtm_reprojected"] = {{"from", dtm.reprojected_from}, {"to", dtm.crs_name}, {"resolution_m", dtm.geotransform[1]}};
   s["dp"] = o.dp;
   s["layers"] = o.layers;
   s["crs"] = dtm.crs_name.empty() ? dtm.crs_wkt : dtm.crs_name;
@@ -346,7 +348,9 @@ PrepareResult prepare(const PrepareOptions& o) {
       throw InputError(cat("--bed-material ", o.bed_material, ": not erodible in ", mp->path, "; a bed needs erodible: true"));
   }
 
-  const Dtm dtm = load_dtm(o.dtm, o.crs);
+  if (o.reproject_resolution && !(*o.reproject_resolution > 0 && std::isfinite(*o.reproject_resolution)))
+    throw InputError(cat("--reproject-resolution = ", shortest(*o.reproject_resolution), " m: must be > 0"));
+  const Dtm dtm = load_dtm(o.dtm, o.crs, o.reproject_resolution.value_or(0.0));
   std::optional<Polygon> area;
   if (!o.area.empty()) {
     auto polys = read_polygons(o.area, dtm.crs_wkt);

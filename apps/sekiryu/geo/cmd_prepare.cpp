@@ -18,7 +18,7 @@ std::function<int()> add_prepare(CLI::App& app) {
   auto fl = std::make_shared<terrain::FlumeOptions>();
   auto flume = std::make_shared<bool>(false);
   struct Opt {
-    double depth = 0, bed_depth = 0, dam_height = 0, dam_thickness = 0, building_height = 0, clearance = 0;
+    double depth = 0, bed_depth = 0, dam_height = 0, dam_thickness = 0, building_height = 0, clearance = 0, reproject = 0;
     std::vector<double> diameter, axes;
   };
   auto v = std::make_shared<Opt>();
@@ -35,6 +35,8 @@ std::function<int()> add_prepare(CLI::App& app) {
   c->add_option("--layers", o->layers, "Terrain boundary layers under the surface (also wall and roof layers of buildings)")
       ->capture_default_str();
   c->add_option("--crs", o->crs, "CRS of a raster that has none (EPSG:n, WKT, PROJ)");
+  auto* rpopt = c->add_option("--reproject-resolution", v->reproject,
+                              "Reproject a geographic DTM (degrees) to the UTM zone of its centre at this cell size (m)");
   c->add_option("--materials", o->materials, "YAML file with a `materials:` list in the scene format, copied into scene.yaml");
   c->add_option("--source-material", o->source_material, "Material of sources without a `material` attribute (default: the first non-erodible)");
   c->add_option("--erosion", o->erosion, "Erosion-zone polygons: bed particles from the surface down to bed_depth; attributes bed_depth (m), material");
@@ -106,6 +108,7 @@ std::function<int()> add_prepare(CLI::App& app) {
     }
     if (v->axes.size() == 3) o->scatter_axes = {v->axes[0], v->axes[1], v->axes[2]};
     if (clopt->count() > 0) o->scatter_clearance = v->clearance;
+    if (rpopt->count() > 0) o->reproject_resolution = v->reproject;
     const terrain::PrepareResult r = terrain::prepare(*o);
     std::fputs(r.summary_json.c_str(), stdout);
     std::fprintf(stderr,

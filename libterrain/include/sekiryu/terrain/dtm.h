@@ -15,6 +15,7 @@ struct Bounds2 {
 
 struct Dtm {
   std::string file;                      // where it came from (for messages)
+  std::string reprojected_from;          // the geographic raster it was warped from, if any
   int nx = 0, ny = 0;                    // columns, rows
   // GDAL order: x0, dx, rx, y0, ry, dy, always in the pixel-is-area convention (GDAL shifts
   // a pixel-is-point GeoTIFF by half a pixel when it reads it): pixel (i, j) covers
@@ -38,10 +39,12 @@ struct Dtm {
 };
 
 // Loads band 1. `crs` (any definition GDAL reads, "EPSG:32633") is required when the raster
-// has none and overrides the raster's own otherwise. Throws InputError naming the file on a
-// missing or unreadable raster, a raster without CRS, a geographic CRS (the message says
-// which gdalwarp command makes it projected) or a CRS whose unit is not the metre.
-Dtm load_dtm(const std::string& path, const std::string& crs = "");
+// has none and overrides the raster's own otherwise. A geographic raster is reprojected
+// (GDALWarp: bilinear, exact, cells aligned to multiples of the resolution) to the UTM zone
+// of its centre when `reproject_resolution` (m) > 0. Throws InputError naming the file on a
+// missing or unreadable raster, a raster without CRS, a geographic CRS without a resolution
+// (the message names the option and the gdalwarp command) or a CRS whose unit is not the metre.
+Dtm load_dtm(const std::string& path, const std::string& crs = "", double reproject_resolution = 0);
 
 // The CRS of a definition ("EPSG:n", WKT, PROJ string) as WKT; throws InputError naming `what`.
 std::string crs_to_wkt(const std::string& definition, const std::string& what);

@@ -15,6 +15,7 @@ struct PrepareOptions {
   std::vector<std::string> sources;    // polygon files (every polygon of each is a source)
   std::string area;                    // computation-area polygon file; empty: DTM valid extent
   std::string crs;                     // CRS for a raster without one (or to override it)
+  std::optional<double> reproject_resolution;  // m: a geographic DTM is warped to its UTM zone at this cell size
   double dp = 0;                       // m
   std::optional<double> depth;         // m, for sources without `depth`/`volume` attributes
   int layers = 3;
