@@ -137,11 +137,11 @@ class PlyBinary {
  public:
   PlyBinary(const std::string& bytes, size_t at, bool big, const std::string& file)
       : b_(bytes), at_(at), big_(big), file_(file) {}
-  double read(const std::string& t, const std::string& where) {
+  double read(const std::string& t, const PlyElement& e, uint64_t item) {
     const int n = ply_size(t);
     if (at_ + size_t(n) > b_.size())
-      throw InputError(cat(file_, ": the PLY file is truncated (", where, ", byte ", std::to_string(at_), " of ",
-                           std::to_string(b_.size()), ")"));
+      throw InputError(cat(file_, ": the PLY file is truncated (element ", e.name, " ", std::to_string(item), " of ",
+                           std::to_string(e.count), ", byte ", std::to_string(at_), " of ", std::to_string(b_.size()), ")"));
     unsigned char c[8] = {};
     std::memcpy(c, b_.data() + at_, size_t(n));
     at_ += size_t(n);
@@ -279,51 +279,30 @@ void read_ply(const std::string& bytes, TriMesh& m) {
                              std::to_string(n)));
     for (size_t k = 1; k + 1 < idx.size(); ++k) m.f.push_back({idx[0], idx[k], idx[k + 1]});  // fan
   };
-  if (format == "ascii") {
-    std::istringstream in(bytes.substr(std::min(pos, bytes.size())));
-    for (const PlyElement& e : elems)
-      for (uint64_t item = 0; item < e.count; ++item) {
-        const std::string where = cat("element ", e.name, " ", std::to_string(item), " of ", std::to_string(e.count));
-        V3 p{};
-        idx.clear();
-        for (size_t k = 0; k < e.props.size(); ++k) {
-          const PlyProperty& pr = e.props[k];
-          double v = 0;
-          if (!(in >> v)) throw InputError(cat(m.file, ": the PLY file is truncated or not numeric (", where, ")"));
-          if (pr.count_type.empty()) {
-            if (&e == ve) {
-              if (int(k) == ix) p[0] = v;
-              if (int(k) == iy) p[1] = v;
-              if (int(k) == iz) p[2] = v;
-            }
-            continue;
-          }
-          if (!(v >= 0) || v > 1e6) throw InputError(cat(m.file, ": bad list length ", detail::num(v), " (", where, ")"));
-          for (long q = 0; q < long(v); ++q) {
-            double w = 0;
-            if (!(in >> w)) throw InputError(cat(m.file, ": the PLY file is truncated or not numeric (", where, ")"));
-            if (&e == fe && int(k) == iface) idx.push_back(ply_index(w));
-          }
-        }
-        if (&e == ve) {
-          if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-            throw InputError(cat(m.file, ": PLY vertex ", std::to_string(item), " is not finite"));
-          m.v.push_back(p);
-        }
-        if (&e == fe) add_face(item);
-      }
-    return;
-  }
-  PlyBinary in(bytes, pos, format == "binary_big_endian", m.file);
+  // One walk over the elements for both encodings; only how a number is read differs.
+  std::optional<std::istringstream> text;
+  std::optional<PlyBinary> bin;
+  if (format == "ascii") text.emplace(bytes.substr(std::min(pos, bytes.size())));
+  else bin.emplace(bytes, pos, format == "binary_big_endian", m.file);
+  const PlyElement* at_e = nullptr;
+  uint64_t at_item = 0;
+  auto where = [&] { return cat("element ", at_e->name, " ", std::to_string(at_item), " of ", std::to_string(at_e->count)); };
+  auto number = [&](const std::string& type) {
+    if (bin) return bin->read(type, *at_e, at_item);
+    double v = 0;
+    if (!(*text >> v)) throw InputError(cat(m.file, ": the PLY file is truncated or not numeric (", where(), ")"));
+    return v;
+  };
   for (const PlyElement& e : elems)
     for (uint64_t item = 0; item < e.count; ++item) {
+      at_e = &e;
+      at_item = item;
       V3 p{};
       idx.clear();
       for (size_t k = 0; k < e.props.size(); ++k) {
         const PlyProperty& pr = e.props[k];
-        auto where = [&] { return cat("element ", e.name, " ", std::to_string(item), " of ", std::to_string(e.count)); };
         if (pr.count_type.empty()) {
-          const double v = in.read(pr.type, where());
+          const double v = number(pr.type);
           if (&e == ve) {
             if (int(k) == ix) p[0] = v;
             if (int(k) == iy) p[1] = v;
@@ -331,11 +310,11 @@ void read_ply(const std::string& bytes, TriMesh& m) {
           }
           continue;
         }
-        const double n = in.read(pr.count_type, where());
-        if (!(n >= 0) || double(in.left()) < n * ply_size(pr.type))
+        const double n = number(pr.count_type);
+        if (!(n >= 0) || n > 1e6 || (bin && double(bin->left()) < n * ply_size(pr.type)))
           throw InputError(cat(m.file, ": the PLY file is truncated (", where(), ": a list of ", detail::num(n), ")"));
         for (long q = 0; q < long(n); ++q) {
-          const double w = in.read(pr.type, where());
+          const double w = number(pr.type);
           if (&e == fe && int(k) == iface) idx.push_back(ply_index(w));
         }
       }
