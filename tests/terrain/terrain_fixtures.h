@@ -1,7 +1,9 @@
 #pragma once
 // Test inputs for libterrain: temporary folders, analytic DTMs (FauxDtm) and polygon files
-// written through OGR in any driver (GeoJSON, GPKG, ESRI Shapefile).
+// written through OGR in any driver (GeoJSON, GPKG, ESRI Shapefile), the small prepare case
+// the end-to-end tests start from, and the refusal check they share.
 #include <gdal_priv.h>
+#include <gtest/gtest.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 #include <unistd.h>
@@ -10,15 +12,19 @@
 #include <fstream>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <map>
+#include <sstream>
 #include <unordered_map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sekiryu/sim/particles.h"
+#include "sekiryu/sim/scene.h"
 #include "sekiryu/terrain/faux_dtm.h"
 #include "sekiryu/terrain/polygons.h"
+#include "sekiryu/terrain/prepare.h"
 
 namespace sekiryu::terrain::test {
 
@@ -178,5 +184,70 @@ double min_distance(const ParticleSet& p, double dp, A&& in_a, B&& in_b) {
 
 inline bool is_mass(uint8_t k) { return k == uint8_t(Kind::fluid) || k == uint8_t(Kind::bed); }
 inline bool is_wall(uint8_t k) { return k == uint8_t(Kind::boundary_fixed) || k == uint8_t(Kind::boundary_moving); }
+
+inline bool is_fluid(uint8_t k) { return k == uint8_t(Kind::fluid); }
+
+// The analytic shapes the parametrised tests run on (named for gtest).
+struct ShapeCase {
+  const char* name;
+  FauxShape shape;
+};
+inline std::vector<ShapeCase> all_shapes() {
+  return {{"plane", FauxShape::plane}, {"tilted", FauxShape::tilted_plane}, {"channel", FauxShape::v_channel}, {"cone", FauxShape::cone}};
+}
+inline std::string shape_name(const ::testing::TestParamInfo<ShapeCase>& tp) { return tp.param.name; }
+
+inline std::string slurp(const fs::path& path) {
+  std::ifstream f(path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A prepare() call's inputs in their own folder.
+struct PrepareCase {
+  fs::path dir;
+  FauxDtmSpec spec;
+  PrepareOptions opt;
+};
+
+// A 24 x 16 m plane of 1 m pixels tilted at 0.2, one 4 x 4 m source 1 m deep (attribute;
+// `source_texts` adds string attributes, e.g. its material), dp 0.5 m, 1 s of simulated time.
+inline PrepareCase small_prepare_case(const std::string& name, const std::map<std::string, std::string>& source_texts = {}) {
+  PrepareCase c;
+  c.dir = fresh_dir(name);
+  c.spec = faux(FauxShape::tilted_plane, 24, 16);
+  c.spec.slope = 0.2;
+  c.opt.dtm = write_faux_dtm(c.spec, (c.dir / "dtm.tif").string());
+  c.opt.sources = {write_polygons(c.dir / "src.geojson", {{rect(c.spec, 3, 5, 7, 9), {{"depth", 1.0}}, source_texts}})};
+  c.opt.dp = 0.5;
+  c.opt.t_end = 1.0;
+  c.opt.out = (c.dir / "out").string();
+  return c;
+}
+
+// No temporary output folder (".out.tmp-<pid>") is left in `dir`.
+inline void expect_no_temporary(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".out.tmp"), std::string::npos) << entry.path();
+}
+
+// prepare() raises InputError whose message holds `must_contain` (and `also`), and leaves
+// neither the output folder nor a temporary one behind.
+inline void expect_refused(const PrepareCase& c, const std::string& must_contain, const std::string& also = "") {
+  try {
+    prepare(c.opt);
+    ADD_FAILURE() << "no error for " << must_contain;
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(must_contain), std::string::npos) << m;
+    if (!also.empty()) {
+      EXPECT_NE(m.find(also), std::string::npos) << m;
+    }
+    std::printf("  refused: %s\n", m.c_str());
+  }
+  EXPECT_FALSE(fs::exists(c.opt.out));
+  expect_no_temporary(c.dir);
+}
 
 }  // namespace sekiryu::terrain::test

@@ -14,11 +14,6 @@ namespace sekiryu::terrain {
 namespace {
 using namespace test;
 
-struct ShapeCase {
-  const char* name;
-  FauxShape shape;
-};
-
 class BedOnShape : public ::testing::TestWithParam<ShapeCase> {};
 
 GenerateOptions two_materials(double dp) {
@@ -126,9 +121,7 @@ TEST_P(BedOnShape, BedVolumeLayoutAndClearance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, BedOnShape,
-                         ::testing::Values(ShapeCase{"plane", FauxShape::plane}, ShapeCase{"tilted", FauxShape::tilted_plane},
-                                           ShapeCase{"channel", FauxShape::v_channel}, ShapeCase{"cone", FauxShape::cone}),
-                         [](const auto& tp) { return std::string(tp.param.name); });
+                         ::testing::ValuesIn(all_shapes()), shape_name);
 
 TEST(Bed, DepthAMultipleOfDpGivesFullColumnsAndTheBoundaryClosesTheZoneSides) {
   const auto dir = fresh_dir("bed_plane_exact");

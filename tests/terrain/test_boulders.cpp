@@ -204,22 +204,13 @@ TEST(Mesh, OpenAndUnknownMeshesAreRefused) {
   EXPECT_THROW(read_mesh((dir / "none.obj").string()), InputError);
 }
 
-struct Inputs {
-  fs::path dir;
-  FauxDtmSpec spec;
-  PrepareOptions opt;
-};
+using Inputs = PrepareCase;
 
+// small_prepare_case with a 2 m cube mesh beside it, at dp 0.25 m.
 Inputs boulder_case(const std::string& name) {
-  Inputs in;
-  in.dir = fresh_dir(name);
-  in.spec = faux(FauxShape::tilted_plane, 24, 16);
-  in.spec.slope = 0.2;
-  in.opt.dtm = write_faux_dtm(in.spec, (in.dir / "dtm.tif").string());
-  in.opt.sources = {write_polygons(in.dir / "src.geojson", {{rect(in.spec, 3, 5, 7, 9), {{"depth", 1.0}}}})};
+  Inputs in = small_prepare_case(name);
   write_cube_obj(in.dir / "cube.obj", 2.0);
   in.opt.dp = 0.25;
-  in.opt.out = (in.dir / "out").string();
   return in;
 }
 

@@ -23,13 +23,6 @@ using namespace test;
 const fs::path kDemo = fs::path(SEKIRYU_DATA_DIR) / "demo-catchment";
 constexpr double kPi = 3.14159265358979323846;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 // SEKIRYU_REGENERATE_DEMO=1 terrain_tests --gtest_filter='DemoCatchment.*' rewrites the files.
 TEST(DemoCatchment, CommittedFilesAreTheGenerators) {
   const DemoCatchment d;

@@ -13,32 +13,11 @@ namespace sekiryu::terrain {
 namespace {
 using namespace test;
 
-struct ShapeCase {
-  const char* name;
-  FauxShape shape;
-};
-
 class GenerateOnShape : public ::testing::TestWithParam<ShapeCase> {};
 
-// Smallest distance from any fluid particle to any boundary particle, by lattice column.
+// Smallest distance from any fluid particle to any other particle (min_distance, terrain_fixtures.h).
 double min_fluid_boundary_distance(const ParticleSet& p, double dp) {
-  std::unordered_map<int64_t, std::vector<size_t>> cols;
-  auto key = [&](double x, double y) {
-    return (int64_t(std::floor(x / dp)) << 32) ^ (int64_t(std::floor(y / dp)) & 0xffffffff);
-  };
-  for (size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] != uint8_t(Kind::fluid)) cols[key(p.pos[i].x, p.pos[i].y)].push_back(i);
-  double best = 1e300;
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != uint8_t(Kind::fluid)) continue;
-    for (int a = -2; a <= 2; ++a)
-      for (int b = -2; b <= 2; ++b) {
-        const auto it = cols.find(key(p.pos[i].x + a * dp, p.pos[i].y + b * dp));
-        if (it == cols.end()) continue;
-        for (size_t j : it->second) best = std::min(best, std::sqrt(norm2(p.pos[i] - p.pos[j])));
-      }
-  }
-  return best;
+  return min_distance(p, dp, is_fluid, [](uint8_t k) { return !is_fluid(k); });
 }
 
 TEST_P(GenerateOnShape, VolumesSurfaceLayerAndClearance) {
@@ -95,9 +74,7 @@ TEST_P(GenerateOnShape, VolumesSurfaceLayerAndClearance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, GenerateOnShape,
-                         ::testing::Values(ShapeCase{"plane", FauxShape::plane}, ShapeCase{"tilted", FauxShape::tilted_plane},
-                                           ShapeCase{"channel", FauxShape::v_channel}, ShapeCase{"cone", FauxShape::cone}),
-                         [](const auto& tp) { return std::string(tp.param.name); });
+                         ::testing::ValuesIn(all_shapes()), shape_name);
 
 TEST(Generate, ComputationAreaClipsTheTerrainAndSteepGroundGetsClosedColumns) {
   const auto dir = fresh_dir("gen_area");

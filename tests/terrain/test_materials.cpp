@@ -19,32 +19,13 @@ using namespace test;
 
 // A 24 x 16 m tilted plane, a 4 x 4 m debris source 1 m deep beside a 6 x 4 m erosion zone
 // 0.8 m deep (attributes), dp 0.5 m.
-struct Inputs {
-  fs::path dir;
-  FauxDtmSpec spec;
-  PrepareOptions opt;
-};
+using Inputs = PrepareCase;
 
 Inputs bed_case(const std::string& name) {
-  Inputs in;
-  in.dir = fresh_dir(name);
-  in.spec = faux(FauxShape::tilted_plane, 24, 16);
-  in.spec.slope = 0.2;
-  in.opt.dtm = write_faux_dtm(in.spec, (in.dir / "dtm.tif").string());
+  Inputs in = small_prepare_case(name, {{"material", "debris"}});
   in.opt.materials = write_materials(in.dir / "materials.yaml");
-  in.opt.sources = {write_polygons(in.dir / "src.geojson", {{rect(in.spec, 3, 5, 7, 9), {{"depth", 1.0}}, {{"material", "debris"}}}})};
   in.opt.erosion = {write_polygons(in.dir / "zone.geojson", {{rect(in.spec, 10, 5, 16, 9), {{"bed_depth", 0.8}}, {{"material", "soil"}}}})};
-  in.opt.dp = 0.5;
-  in.opt.t_end = 1.0;
-  in.opt.out = (in.dir / "out").string();
   return in;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 TEST(PrepareMaterials, SceneCarriesTheMaterialsVerbatimAndTheSolverReadsTheBed) {
@@ -116,23 +97,6 @@ TEST(PrepareMaterials, DamsAndBuildingsStandOnTheTerrain) {
     if (p.kind[i] == uint8_t(Kind::bed)) {
       EXPECT_GT(std::abs(p.pos[i].x - (s.x0 + 13)), 0.5);
     }
-}
-
-void expect_refused(Inputs& in, const std::string& must_contain, const std::string& also = "") {
-  try {
-    prepare(in.opt);
-    ADD_FAILURE() << "no error for " << must_contain;
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(must_contain), std::string::npos) << m;
-    if (!also.empty()) {
-      EXPECT_NE(m.find(also), std::string::npos) << m;
-    }
-    std::printf("  refused: %s\n", m.c_str());
-  }
-  EXPECT_FALSE(fs::exists(in.opt.out));
-  for (const auto& entry : fs::directory_iterator(in.dir))
-    EXPECT_EQ(entry.path().filename().string().find(".out.tmp"), std::string::npos) << entry.path();
 }
 
 TEST(PrepareMaterials, BadMaterialsZonesAndStructuresAreRefused) {

@@ -16,25 +16,10 @@ namespace sekiryu::terrain {
 namespace {
 using namespace test;
 
-// A small tilted plane (24 x 16 m, 1 m pixels), one 4 x 4 m source 1 m deep, dp 0.5 m.
-struct Inputs {
-  fs::path dir;
-  FauxDtmSpec spec;
-  PrepareOptions opt;
-};
-
-Inputs small_case(const std::string& name) {
-  Inputs in;
-  in.dir = fresh_dir(name);
-  in.spec = faux(FauxShape::tilted_plane, 24, 16);
-  in.spec.slope = 0.2;
-  in.opt.dtm = write_faux_dtm(in.spec, (in.dir / "dtm.tif").string());
-  in.opt.sources = {write_polygons(in.dir / "src.geojson", {{rect(in.spec, 3, 5, 7, 9), {{"depth", 1.0}}}})};
-  in.opt.dp = 0.5;
-  in.opt.t_end = 1.0;
-  in.opt.out = (in.dir / "out").string();
-  return in;
-}
+// small_prepare_case (terrain_fixtures.h): a 24 x 16 m tilted plane, one 4 x 4 m source 1 m
+// deep, dp 0.5 m.
+using Inputs = PrepareCase;
+inline Inputs small_case(const std::string& name) { return small_prepare_case(name); }
 
 TEST(Prepare, WritesSceneParticlesAndSummaryThatTheSolverRuns) {
   Inputs in = small_case("prep_e2e");
@@ -42,8 +27,7 @@ TEST(Prepare, WritesSceneParticlesAndSummaryThatTheSolverRuns) {
   EXPECT_EQ(r.fluid, 128u);  // 8 x 8 columns x 2 particles
   EXPECT_EQ(r.boundary, 48u * 32u * 3u);
   EXPECT_NEAR(r.source_volume, 16.0, 1e-9);
-  for (const auto& entry : fs::directory_iterator(in.dir))  // the temporary folder is gone
-    EXPECT_EQ(entry.path().filename().string().find(".out.tmp"), std::string::npos) << entry.path();
+  expect_no_temporary(in.dir);  // the temporary folder is gone
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(r.summary_file));
   EXPECT_EQ(j["counts"]["fluid"], 128);
   EXPECT_EQ(j["crs"], "EPSG:32633");
@@ -97,23 +81,7 @@ TEST(Prepare, GeoreferenceSurvivesSceneToGeoTiffAndBack) {
 }
 
 // Each bad input: InputError whose message names the file, and no output folder (nor a
-// temporary one) left behind.
-void expect_refused(Inputs& in, const std::string& must_contain, const std::string& also = "") {
-  try {
-    prepare(in.opt);
-    ADD_FAILURE() << "no error for " << must_contain;
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(must_contain), std::string::npos) << m;
-    if (!also.empty()) {
-      EXPECT_NE(m.find(also), std::string::npos) << m;
-    }
-    std::printf("  refused: %s\n", m.c_str());
-  }
-  EXPECT_FALSE(fs::exists(in.opt.out));
-  for (const auto& entry : fs::directory_iterator(in.dir))
-    EXPECT_EQ(entry.path().filename().string().find(".out.tmp"), std::string::npos) << entry.path();
-}
+// temporary one) left behind (expect_refused, terrain_fixtures.h).
 
 TEST(Prepare, BadInputsAreRefusedWithTheFileNameAndLeaveNoOutput) {
   {

@@ -227,8 +227,7 @@ TEST(Scatter, ImpossibleCountIsRefusedSayingHowManyFit) {
     std::printf("[ scatter  ] refused: %s\n", w.c_str());
   }
   EXPECT_FALSE(fs::exists(c.opt.out));
-  for (const auto& e : fs::directory_iterator(c.dir))
-    EXPECT_EQ(e.path().filename().string().find(".out.tmp"), std::string::npos) << e.path();
+  expect_no_temporary(c.dir);
   // No diameters, an unknown distribution and a zero count are refused too.
   c.opt.scatter_count = 3;
   c.opt.scatter_d_max.reset();
