@@ -17,10 +17,16 @@ for step in "$@"; do
               "$B/sekiryu" bench --device cuda --steps 200 --cells-per-support 1 --json "$OUT/bench_cuda_171k_cps1.json" 2>&1 | tee -a "$OUT/bench_cuda_171k.log" ;;
     benchsizes) "$B/sekiryu" bench --device cuda --particles 1e6 4e6 16e6 64e6 --steps 50 --no-output --json "$OUT/bench_cuda_sizes.json" 2>&1 | tee "$OUT/bench_cuda_sizes.log" ;;
     benchcpu) "$B/sekiryu" bench --device cpu --steps 20 --json "$OUT/bench_cpu_host.json" 2>&1 | tee "$OUT/bench_cpu_host.log" ;;
-    rheosweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=10,20,40 "$B/validation_tests" --gtest_filter='RheologyPoiseuille.*' 2>&1 | tee "$OUT/rheosweep.log" ;;
+    rheosweep) SEKIRYU_TEST_PROFILE=1 SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${SWEEP_CELLS:-10,20,40,80} "$B/validation_tests" --gtest_filter='RheologyPoiseuille.*' 2>&1 | tee "$OUT/rheosweep.log" ;;
     rheotests) SEKIRYU_TEST_DEVICE=cuda "$B/validation_tests" --gtest_filter='RheologyIncline*:BedStability*:Granular*' 2>&1 | tee "$OUT/rheotests.log" ;;
     benchrheo) "$B/sekiryu" bench --device cuda --case erosion --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_erosion.json" 2>&1 | tee "$OUT/bench_cuda_erosion.log"
                "$B/sekiryu" bench --device cuda --settings defaults --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_newtonian.json" 2>&1 | tee -a "$OUT/bench_cuda_erosion.log" ;;
+    rheospeed) SEKIRYU_TEST_DEVICE=cuda "$B/validation_tests" --gtest_also_run_disabled_tests --gtest_filter='RheologyPoiseuille.DISABLED_BinghamSpeedForAccuracy' 2>&1 | tee "$OUT/rheospeed.log" ;;
+    demo=*)  # a prepared scene folder carried along (.devscenes/...): time to solution; log and entrainment back
+      d=${step#demo=}; n=$(basename "$d"); mkdir -p "$OUT/$n"
+      TIMEFORMAT="$n: %R s wall (run, prepared scene read included)"
+      { time "$B/sekiryu" run "$d/scene.yaml" --device cuda --no-vtk --out "/tmp/runs/$n" > "$OUT/$n/run.log" 2>&1 ; } 2>> "$OUT/demo_times.txt"
+      cp "/tmp/runs/$n/entrainment.csv" "$OUT/$n/" 2>/dev/null; tail -3 "$OUT/$n/run.log"; tail -1 "$OUT/demo_times.txt" ;;
     large=*) "$B/sekiryu" bench --device cuda --particles "${step#large=}" --settings dualsphysics --cells-per-support 1 \
                --steps 8 --warmup 2 --no-output --json "$OUT/bench_cuda_largest.json" 2>&1 | tee "$OUT/bench_cuda_largest.log" ;;
   esac

@@ -111,6 +111,15 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
       plug += p.vel[i].x;
       ++np;
     }
+  if (std::getenv("SEKIRYU_TEST_PROFILE")) {  // row means against the exact profile, for diagnosis
+    for (int row = 1; row < cells; ++row) {
+      double u = 0;
+      int nr = 0;
+      for (size_t i = 0; i < p.size(); ++i)
+        if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - row * s.dp) < 0.5 * s.dp) { u += p.vel[i].x; ++nr; }
+      std::printf("    profile cells %d z %.5f u %.6f exact %.6f\n", cells, row * s.dp, nr ? u / nr : 0.0, c.u(row * s.dp - zc));
+    }
+  }
   return {plug / np, sum * s.dp / nx, e->time(), wall, e->steps()};
 }
 
