@@ -12,6 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "sekiryu/post/run_files.h"
 #include "sekiryu/post/table.h"
 #include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/sim/engine.h"  // derive
@@ -434,7 +435,7 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
   double prev_time = 0;
   for (size_t k = 0; k < snaps.size(); ++k) {
     SnapshotMeta m;
-    ParticleSet p = read_snapshot(snaps[k], &m);  // InputError naming the file
+    ParticleSet p = read_run_snapshot(snaps[k], &m);  // InputError naming the file
     if (!(m.h > 0) || !(m.dp > 0) || !(m.mass > 0) || !(m.rho0 > 0))
       throw InputError(snaps[k] + ": snapshot metadata lacks h, dp, mass or rho0");
     size_t t = 0;
@@ -652,7 +653,7 @@ void check_in_domain(const GaugeSet& set, const Vec3d& lo, const Vec3d& hi, int 
 std::vector<std::string> write_scene_gauges(const std::string& run_dir, const std::string& out_dir) {
   const std::vector<std::string> snaps = snapshots_of(run_dir);
   SnapshotMeta m;
-  const ParticleSet p = read_snapshot(snaps.front(), &m);
+  const ParticleSet p = read_run_snapshot(snaps.front(), &m);
   if (m.scene_file.empty() || !fs::exists(m.scene_file))
     throw InputError(snaps.front() + ": the run's scene file '" + m.scene_file +
                      "' is not there: its gauges (and c0) are unknown");

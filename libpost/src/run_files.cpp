@@ -24,9 +24,22 @@ std::vector<std::string> list_snapshots(const std::string& run_dir) {
   return snaps;
 }
 
+std::string run_scene_file(const std::string& snapshot_path, const std::string& scene_file) {
+  std::error_code ec;
+  if (scene_file.empty() || fs::exists(scene_file, ec)) return scene_file;
+  // A run moved to another machine or read from another folder: the scene beside it.
+  fs::path dir = fs::path(snapshot_path).parent_path();
+  if (dir.filename() == "snapshots") dir = dir.parent_path();
+  for (const fs::path& c : {dir / "scene.yaml", dir / fs::path(scene_file).filename()})
+    if (fs::is_regular_file(c, ec)) return c.string();
+  return scene_file;
+}
+
 ParticleSet read_run_snapshot(const std::string& path, SnapshotMeta* meta) {
   try {
-    return read_snapshot(path, meta);
+    ParticleSet p = read_snapshot(path, meta);
+    if (meta) meta->scene_file = run_scene_file(path, meta->scene_file);
+    return p;
   } catch (const InputError& e) {
     const std::string msg = e.what();
     if (msg.find(path) != std::string::npos) throw;

@@ -73,7 +73,7 @@ Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std
     SnapshotMeta m;
     ParticleSet p;
     try {
-      p = read_snapshot(snaps[k], &m);
+      p = read_run_snapshot(snaps[k], &m);
     } catch (const InputError& e) {
       const std::string msg = e.what();
       throw InputError(msg.find(snaps[k]) != std::string::npos ? msg : snaps[k] + ": " + msg);

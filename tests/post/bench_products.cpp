@@ -2,6 +2,8 @@
 // test: DISABLED_ so CI skips it. Run:
 //   SEKIRYU_BENCH_PARTICLES=150000 post_tests --gtest_also_run_disabled_tests --gtest_filter='*Bench*'
 // A slope z = 0.2 x with 2 boundary layers under it and a fluid lobe on it, moving at 1 m/s.
+// SEKIRYU_BENCH_KEEP=DIR writes the run (DIR/run: scene.yaml + snapshots/snap_0000.h5) there and
+// keeps it, so `sekiryu export` / `render` can be timed on it (scripts/device_run_post.sh).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 
 #include "post/synthetic.h"
 #include "sekiryu/post/export.h"
@@ -50,11 +53,16 @@ TEST(DISABLED_Bench, ExportAndRender) {
   const size_t n = env ? size_t(std::atof(env)) : 150000;
   const double dp = 0.05;
   TempDir tmp("bench");
-  const fs::path run = tmp.path / "run";
+  const char* keep = std::getenv("SEKIRYU_BENCH_KEEP");
+  const fs::path run = keep ? fs::path(keep) / "run" : tmp.path / "run";
   fs::create_directories(run / "snapshots");
+  // A scene beside the snapshot: c0 for max-pressure (the run has no georef: no CRS).
+  const std::string scene = (run / "scene.yaml").string();
+  std::ofstream(scene) << "dimension: 3\ndp: " << dp << "\ntime: {end: 10}\nparticles: snapshots/snap_0000.h5\n"
+                          "eos: {c0: 20}\n";
   auto t = std::chrono::steady_clock::now();
   const ParticleSet p = slope(n, dp);
-  const SnapshotMeta m = meta_for(dp, 10);
+  const SnapshotMeta m = meta_for(dp, 10, scene);
   write_snapshot((run / "snapshots/snap_0000.h5").string(), p, m);
   std::printf("particles %zu (fluid %zu), snapshot %.1f MB, generate + write %.2f s\n", p.size(),
               p.count(Kind::fluid), double(fs::file_size(run / "snapshots/snap_0000.h5")) / 1e6, since(t));
@@ -62,8 +70,8 @@ TEST(DISABLED_Bench, ExportAndRender) {
   SnapshotMeta mm;
   const ParticleSet back = read_snapshot((run / "snapshots/snap_0000.h5").string(), &mm);
   std::printf("read_snapshot %.2f s\n", since(t));
-  for (const char* what : {"deposit,max-depth,max-speed,max-impact,arrival,extent", "erosion-depth", "volumes",
-                           "terrain", "level-set"}) {
+  for (const char* what : {"deposit,max-depth,max-speed,max-impact,arrival,extent", "max-pressure", "erosion-depth",
+                           "volumes", "terrain", "level-set"}) {
     ExportOptions o;
     o.what = {what};
     o.out_dir = (tmp.path / "out").string();

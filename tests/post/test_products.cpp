@@ -391,6 +391,27 @@ TEST(Export, WithoutGeorefWarnsAndWritesNoCrs) {
   EXPECT_TRUE(crs_warning);
 }
 
+// A run folder moved elsewhere: the snapshot names a scene that is not there; the scene.yaml
+// beside the run stands in (georef, CRS and c0 for max-pressure).
+TEST(Export, SceneBesideAMovedRun) {
+  GDALAllRegister();
+  TempDir tmp("moved");
+  const Plane pl;
+  const fs::path run = tmp.path / "run";
+  fs::create_directories(run / "snapshots");
+  std::ofstream(run / "scene.yaml") << "dimension: 3\ndp: 0.05\ntime: {end: 1}\nparticles: snapshots/snap_0000.h5\n"
+                                       "eos: {c0: 20}\ngeoref:\n  crs: EPSG:32633\n  geotransform: [0, 0.05, 0, 2, 0, -0.05]\n";
+  ParticleSet p = pl.make();
+  make_hydrostatic(p, [&](double, double) { return pl.thick; }, 20);
+  write_snapshot((run / "snapshots/snap_0000.h5").string(), p, meta_for(pl.dp, 0, "/elsewhere/cases/scene.yaml"));
+  ExportOptions o;
+  o.what = {"max-pressure"};
+  const ExportResult r = export_run(run.string(), o);
+  ASSERT_EQ(r.files.size(), 1u);
+  expect_raster(r.files[0], {0, 0.05, 0, 2, 0, -0.05}, "EPSG:32633");
+  EXPECT_NEAR(value_at(r.files[0], 1.51, 1.01), 1000 * 9.81 * pl.thick, 0.002 * 4905);
+}
+
 template <class F>
 std::string error_of(F&& f) {
   try {

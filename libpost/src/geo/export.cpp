@@ -282,7 +282,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   bool gauges = false;
   if (wants("gauges")) {
     SnapshotMeta m0;
-    const ParticleSet p0 = read_snapshot(snaps.front(), &m0);
+    const ParticleSet p0 = read_run_snapshot(snaps.front(), &m0);
     if (m0.scene_file.empty() || !fs::exists(m0.scene_file)) {
       const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
         return w.find("gauges") != std::string::npos;
@@ -305,7 +305,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   std::optional<GaugeEos> eos = opt.eos;
   if (wants("max-pressure") && !eos) {
     SnapshotMeta m0;
-    const ParticleSet p0 = read_snapshot(snaps.front(), &m0);
+    const ParticleSet p0 = read_run_snapshot(snaps.front(), &m0);
     const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
       return w.find("max-pressure") != std::string::npos;
     });

@@ -84,7 +84,9 @@ class Context {
     display_ = d;
     context_ = ctx;
     const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    name_ = std::string(r ? r : "unknown GL") + " via EGL " + how;
+    // The platform and the EGL vendor say which EGL was used: NVIDIA's device platform or Mesa.
+    const char* vendor = eglQueryString(d, EGL_VENDOR);
+    name_ = std::string(r ? r : "unknown GL") + " via EGL " + how + " (EGL vendor " + (vendor ? vendor : "unknown") + ")";
     return true;
   }
 
