@@ -278,54 +278,8 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       level_set_at.push_back(at);
     }
   }
-  // Scene gauges are checked (parsed, inside the domain) before any snapshot is binned.
   bool gauges = false;
-  if (wants("gauges")) {
-    SnapshotMeta m0;
-    const ParticleSet p0 = read_run_snapshot(snaps.front(), &m0);
-    if (m0.scene_file.empty() || !fs::exists(m0.scene_file)) {
-      const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
-        return w.find("gauges") != std::string::npos;
-      });
-      if (asked)
-        throw InputError("gauges: the run's scene file '" + m0.scene_file + "' is not there");
-    } else {
-      const GaugeSet set = load_gauges(m0.scene_file);
-      if (!set.empty()) {
-        const SceneConfig scene = load_scene(m0.scene_file);
-        const Derived d = derive(scene, p0);
-        check_in_domain(set, d.domain_min, d.domain_max, scene.dimension, m0.scene_file);
-        gauges = true;
-      }
-    }
-  }
-
-
-  // Pressure needs the run's EOS (c0 is not in a snapshot): from the scene, or the caller's.
   std::optional<GaugeEos> eos = opt.eos;
-  if (wants("max-pressure") && !eos) {
-    SnapshotMeta m0;
-    const ParticleSet p0 = read_run_snapshot(snaps.front(), &m0);
-    const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
-      return w.find("max-pressure") != std::string::npos;
-    });
-    std::string why;
-    if (m0.scene_file.empty() || !fs::exists(m0.scene_file)) {
-      why = "the run's scene file '" + m0.scene_file + "' is not there: the speed of sound c0 is unknown";
-    } else {
-      try {
-        eos = eos_from_scene(load_scene(m0.scene_file), p0);
-      } catch (const InputError& e) {
-        why = e.what();
-      }
-    }
-    if (!eos) {
-      if (asked) throw InputError("max-pressure: " + why);
-      warn("max-pressure: " + why + "; not written");
-      what.erase(std::find(what.begin(), what.end(), std::string("max-pressure")));
-    }
-  }
-
   Grid grid;
   Raster deposit, max_depth, max_speed, max_impact, max_pressure, arrival, erosion;
   double dp = 0;
@@ -339,6 +293,45 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     SnapshotMeta meta;
     const ParticleSet p = read_run_snapshot(snaps[k], &meta);
     if (k == 0) {
+      // Scene gauges are checked (parsed, inside the domain) before any snapshot is binned,
+      // with the first snapshot (read once, here).
+      if (wants("gauges")) {
+        if (meta.scene_file.empty() || !fs::exists(meta.scene_file)) {
+          const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
+            return w.find("gauges") != std::string::npos;
+          });
+          if (asked) throw InputError("gauges: the run's scene file '" + meta.scene_file + "' is not there");
+        } else {
+          const GaugeSet set = load_gauges(meta.scene_file);
+          if (!set.empty()) {
+            const SceneConfig scene = load_scene(meta.scene_file);
+            const Derived d = derive(scene, p);
+            check_in_domain(set, d.domain_min, d.domain_max, scene.dimension, meta.scene_file);
+            gauges = true;
+          }
+        }
+      }
+      // Pressure needs the run's EOS (c0 is not in a snapshot): from the scene, or the caller's.
+      if (wants("max-pressure") && !eos) {
+        const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
+          return w.find("max-pressure") != std::string::npos;
+        });
+        std::string why;
+        if (meta.scene_file.empty() || !fs::exists(meta.scene_file)) {
+          why = "the run's scene file '" + meta.scene_file + "' is not there: the speed of sound c0 is unknown";
+        } else {
+          try {
+            eos = eos_from_scene(load_scene(meta.scene_file), p);
+          } catch (const InputError& e) {
+            why = e.what();
+          }
+        }
+        if (!eos) {
+          if (asked) throw InputError("max-pressure: " + why);
+          warn("max-pressure: " + why + "; not written");
+          what.erase(std::find(what.begin(), what.end(), std::string("max-pressure")));
+        }
+      }
       if (meta.dimension != 3)
         throw InputError(snaps[k] + ": a " + std::to_string(meta.dimension) + "-D run has no map products (3-D only)");
       dp = meta.dp;
