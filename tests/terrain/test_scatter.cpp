@@ -185,6 +185,41 @@ TEST(Scatter, SameSeedSameBouldersAndLognormalDiameters) {
               gmean, a.back().diameter, a.front().diameter);
 }
 
+TEST(Scatter, KeepsInsideTheComputationAreaAndClearOfPointBoulders) {
+  const auto dir = fresh_dir("scatter_area");
+  FauxDtmSpec spec = faux(FauxShape::tilted_plane, 60, 50);
+  const Dtm dtm = load_dtm(write_faux_dtm(spec, (dir / "dtm.tif").string()));
+  const Polygon region = read_polygons(write_polygons(dir / "r.geojson", {{pentagon(spec, 30, 25, 20)}}), dtm.crs_wkt).front();
+  // The area cuts the pentagon's west half off; a 6 m point boulder stands at its centre.
+  const Polygon area = read_polygons(write_polygons(dir / "a.geojson", {{rect(spec, 28, 2, 58, 48)}}), dtm.crs_wkt).front();
+  Boulder big;
+  big.mesh = ellipsoid_mesh(3, 3, 3);
+  for (V3& v : big.mesh.v) {
+    v[0] += spec.x0 + 40;
+    v[1] += spec.y0 - 25;
+  }
+  ScatterSpec s;
+  s.count = 50;
+  s.d_min = 0.6;
+  s.d_max = 1.6;
+  s.clearance = 0.3;
+  const auto bs = scatter_boulders(dtm, region, &area, s, 0.25, {}, {}, {big});
+  ASSERT_EQ(bs.size(), 50u);
+  double west = 1e300, to_big = 1e300;
+  for (const Boulder& b : bs) {
+    const V3 g = b.mesh.centroid();
+    to_big = std::min(to_big, std::hypot(g[0] - (spec.x0 + 40), g[1] - (spec.y0 - 25)) - 3 - horizontal_radius(b.mesh));
+    for (const V3& v : b.mesh.v) {
+      EXPECT_TRUE(area.contains(v[0], v[1]));
+      west = std::min(west, v[0] - (spec.x0 + 28));
+    }
+  }
+  EXPECT_GE(west, 0.0);
+  EXPECT_GE(to_big, 0.3 - 1e-9);
+  std::printf("[ scatter  ] 50 boulders: least distance to the area's west edge %.3f m, gap to the point boulder %.3f m\n", west,
+              to_big);
+}
+
 TEST(Scatter, MeshShapeScaledToTheDiameter) {
   Case c = scatter_case("scatter_mesh");
   {
