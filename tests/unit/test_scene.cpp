@@ -369,6 +369,10 @@ TEST(SceneMaterials, BadMaterialsNameKeyAndValue) {
                {"viscosity.model", "laminar_sps cannot be combined with materials"});
   expect_error(base + "materials:\n  - {name: a, phi: 95, rheology: bingham, tau_y: 1}\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
                {"materials[0].phi", "95 is out of range"});
+  expect_error(base + "materials:\n  - {name: a, deposit_speed: 0.1}\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"materials[0].deposit_speed", "yield-stress rheology"});
+  expect_error(base + "materials:\n  - {name: a, rheology: bingham, tau_y: 1, deposit_speed: -1}\nfluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n",
+               {"materials[0].deposit_speed", "-1"});
 }
 
 }  // namespace

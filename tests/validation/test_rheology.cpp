@@ -324,20 +324,22 @@ struct Collapse {
   double runout;   // (L_inf - L0) / L0 at the published stop time 2.5 sqrt(H0/g)
   double height;   // H_inf / H0, same time
   double t;
-  double runout_late;  // at 3 sqrt(H0/g): what the regularised creep adds after the stop
+  double runout_late;  // at t_late (default 3 sqrt(H0/g)): what the regularised creep adds after the stop
+  double runout_mid = 0;  // at t_late - 2 sqrt(H0/g) when t_late > 5 sqrt(H0/g)
 };
 
 // Dry granular column (Mohr-Coulomb, phi 30, no water) of height H0 and aspect ratio a against
 // a wall at x = 0 on a rigid floor, released at t = 0; measured at the published stop time
 // 2.5 sqrt(H0/g) and again at 3 sqrt(H0/g) (the capped viscosity lets the deposit creep). The column is an erodible material: it stands held until
 // the stability test fails it (its free face first), then flows with the capped MC viscosity.
-Collapse collapse(double a, double H0, int rows) {
+// deposit_speed > 0 turns deposition on (scene key materials[].deposit_speed).
+Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, double late = 3) {
   const double L0 = H0 / a, dp = H0 / rows, g = 9.81;
   SceneConfig s;
   s.file = "<granular-collapse>";
   s.dimension = 2;
   s.dp = dp;
-  s.t_end = 3 * std::sqrt(H0 / g);
+  s.t_end = late * std::sqrt(H0 / g);
   s.eos.c0 = 20 * std::sqrt(g * H0);
   s.viscosity.kind = ViscosityKind::laminar;
   s.density_diffusion.kind = DensityDiffusionKind::fourtakas;
@@ -349,6 +351,7 @@ Collapse collapse(double a, double H0, int rows) {
   m.yield = YieldKind::mohr_coulomb;
   m.phi = 30;
   m.erodible = true;
+  m.deposit_speed = deposit_speed;
   s.materials.push_back(m);
   const double len = L0 * (2 + 4 * a) + 0.1;  // room for the run-out band's top
   FluidBox f;
@@ -374,7 +377,10 @@ Collapse collapse(double a, double H0, int rows) {
   auto e = make_engine(s, p0, test::device_from_env());
   const double L0m = x0 + 0.5 * dp, H0m = z0 + 0.5 * dp;
   Collapse out{};
-  for (double tt : {2.5 * std::sqrt(H0 / g), s.t_end}) {
+  std::vector<double> times = {2.5 * std::sqrt(H0 / g)};
+  if (late > 5) times.push_back((late - 2) * std::sqrt(H0 / g));
+  times.push_back(s.t_end);
+  for (double tt : times) {
     test::run_until(*e, tt);
     const ParticleSet p = test::snapshot(*e);
     // Front and top: the extreme particles (plus half a spacing, as for the initial column).
@@ -385,8 +391,24 @@ Collapse collapse(double a, double H0, int rows) {
         zt = std::max(zt, p.pos[i].z);
       }
     const double r = (xf + 0.5 * dp - L0m) / L0m;
+    if (std::getenv("SEKIRYU_TEST_DEBUG")) {
+      int rest = 0, fl = 0, held = 0;
+      double vmax = 0, vfront = 0;
+      for (size_t i = 0; i < p.size(); ++i) {
+        if (p.kind[i] == uint8_t(Kind::bed)) ++held;
+        if (p.kind[i] != uint8_t(Kind::fluid)) continue;
+        ++fl;
+        const double v = std::sqrt(norm2(to_double(p.vel[i])));
+        rest += v == 0;
+        vmax = std::max(vmax, v);
+        if (p.pos[i].x > xf - 2 * dp) vfront = std::max(vfront, v);
+      }
+      std::printf("    t %.3f: fluid %d, at rest %d, held bed %d, vmax %.4f, front speed %.4f\n", e->time(), fl, rest, held, vmax, vfront);
+    }
     if (out.t == 0) {
       out = {r, (zt + 0.5 * dp) / H0m, e->time(), 0};
+    } else if (tt < s.t_end) {
+      out.runout_mid = r;
     } else {
       out.runout_late = r;
     }
@@ -409,6 +431,30 @@ TEST(GranularCollapse, RunoutWithinPublishedBand) {
   EXPECT_GT(c05.height, 1.0 - 1.0 / rows);  // the top undisturbed to one particle spacing
   EXPECT_GT(c2.runout, 2.4);
   EXPECT_LT(c2.runout, 3.5);
+}
+
+// Deposition (scene key materials[].deposit_speed): with a deposit speed of 0.1 sqrt(g H0) the
+// collapsed column comes to rest; without it the capped law lets the deposit creep on.
+// Asserted: with deposition the run-out grows by less than 0.5% from 6 to 8 sqrt(H0/g), at
+// least 5x less than without (the control, a = 2 only: cheaper). The stopped run-out is printed
+// against the published band (docs/validation.md).
+TEST(GranularCollapse, DepositionStopsTheCreep) {
+  const int rows = test::cells_from_env({20})[0];
+  const double vd = (std::getenv("SEKIRYU_TEST_VD") ? std::atof(std::getenv("SEKIRYU_TEST_VD")) : 0.1) * std::sqrt(9.81 * 0.1);
+  double growth2 = 0;
+  for (double a : {0.5, 2.0}) {
+    const Collapse c = collapse(a, 0.1, rows, vd, 8);
+    const double growth = (c.runout_late - c.runout_mid) / c.runout_mid;
+    std::printf("  deposition %.4f m/s, a = %.1f: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (%+.2f%% from 6 to 8); H/H0 %.3f\n",
+                vd, a, c.runout, c.runout_mid, c.runout_late, 100 * growth, c.height);
+    EXPECT_LT(std::abs(growth), 0.005) << "a = " << a;
+    if (a > 1) growth2 = std::abs(growth);
+  }
+  const Collapse ctl = collapse(2.0, 0.1, rows, 0, 8);
+  const double gctl = (ctl.runout_late - ctl.runout_mid) / ctl.runout_mid;
+  std::printf("  no deposition, a = 2.0: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (%+.2f%% from 6 to 8)\n",
+              ctl.runout, ctl.runout_mid, ctl.runout_late, 100 * gctl);
+  EXPECT_GT(gctl, 5 * growth2);
 }
 
 }  // namespace

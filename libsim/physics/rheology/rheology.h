@@ -26,6 +26,7 @@ struct MaterialParams {
   float mu, mu_inf, n, m, mu_max;
   float yield_a, yield_k;  // tau_y = max(0, yield_a p' + yield_k)
   float p_eff;             // p' = p_eff p (1 - rho_w/rho_sat when saturated, else 1)
+  float deposit_speed2;    // deposition speed squared (m2/s2); 0: off
 };
 
 // Yield stress on the particle's effective pressure (compression positive); clamped >= 0 in

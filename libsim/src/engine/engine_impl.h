@@ -89,6 +89,7 @@ inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived&
       break;
   }
   mp.p_eff = float(m.saturated ? 1.0 - m.pore_fluid_rho0 / m.rho0 : 1.0);
+  mp.deposit_speed2 = float(m.deposit_speed * m.deposit_speed);
   return mp;
 }
 
@@ -111,6 +112,8 @@ class EngineT final : public Engine {
     build_cells();
     auto t2 = lap(t1, times_.neighbours);
     compute_forces();
+    if (!deposit_.empty())
+      B::for_each(n_, RestPass{vel_.data(), vel_m1_.empty() ? nullptr : vel_m1_.data(), kind_.data(), deposit_.data()});
     const double dt = next_dt();
     auto t3 = lap(t2, times_.forces);
     StepParams sp = step_params(dt);
@@ -128,7 +131,8 @@ class EngineT final : public Engine {
       B::for_each(n_, SymplecticCorrectPass{pv, fout(), vel0_.data(), rho0_.data(), sp});
       lap(t5, times_.integrate);
     }
-    if (!yield_.empty()) B::for_each(n_, BedYieldPass{kind_.data(), yield_.data()});
+    if (!yield_.empty())
+      B::for_each(n_, BedYieldPass{kind_.data(), yield_.data(), deposit_.empty() ? nullptr : deposit_.data()});
     time_ += dt;
     dt_ = dt;
     ++steps_;
@@ -146,6 +150,11 @@ class EngineT final : public Engine {
     time_ = t;
     steps_ = steps;
     fresh_start_ = true;
+    // The deposition state is not in the snapshot: rebuilt from the velocities (a source still
+    // at rest behind a gate would count as deposited too: restart such a scene from before its
+    // release, or from the start).
+    if (!deposit_.empty() && t > 0)
+      B::for_each(n_, RestartDepositPass{vel_.data(), kind_.data(), material_.data(), rheo_view()});
   }
   PhaseTimes phase_times() const override { return times_; }
   void reset_phase_times() override { times_ = PhaseTimes{}; }
@@ -160,7 +169,7 @@ class EngineT final : public Engine {
 
   size_t device_bytes() const override {
     size_t b = x_.bytes() + y_.bytes() + z_.bytes() + vel_.bytes() + rho_.bytes() + id_.bytes() +
-               kind_.bytes() + group_.bytes() + material_.bytes() + mu_.bytes() + yield_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
+               kind_.bytes() + group_.bytes() + material_.bytes() + mu_.bytes() + yield_.bytes() + deposit_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
                key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
                rho_m1_.bytes() + vel0_.bytes() +
                rho0_.bytes() + tau_.bytes();
@@ -237,7 +246,11 @@ class EngineT final : public Engine {
     if (scene_.rheology_enabled()) {
       material_.resize(n_);
       mu_.resize(n_);
-      if (scene_.has_erodible()) yield_.resize(n_);
+      if (scene_.has_erodible() || scene_.has_deposition()) yield_.resize(n_);
+      if (scene_.has_deposition()) {
+        deposit_.resize(n_);
+        B::for_each(n_, FillPass<uint8_t>{deposit_.data(), 0});
+      }
     }
   }
 
@@ -283,6 +296,7 @@ class EngineT final : public Engine {
     RheoView v = rv_;
     v.mu = mu_.data();
     v.yield = yield_.empty() ? nullptr : yield_.data();
+    v.deposit = deposit_.empty() ? nullptr : deposit_.data();
     return v;
   }
 
@@ -324,6 +338,7 @@ class EngineT final : public Engine {
     reorder(x_); reorder(y_); reorder(z_); reorder(vel_); reorder(rho_); reorder(id_);
     reorder(kind_); reorder(group_);
     if (!material_.empty()) reorder(material_);
+    if (!deposit_.empty()) reorder(deposit_);
     if (scene_.integrator.kind == IntegratorKind::verlet) { reorder(vel_m1_); reorder(rho_m1_); }
   }
 
@@ -428,7 +443,8 @@ class EngineT final : public Engine {
   Buf<uint8_t> kind_, group_;
   Buf<uint8_t> material_;  // rheology
   Buf<float> mu_;          // rheology: effective viscosity
-  Buf<uint8_t> yield_;     // erodible beds: yield test result of the step
+  Buf<uint8_t> yield_;     // erodible beds, deposition: yield test result of the step
+  Buf<uint8_t> deposit_;   // deposition state (persistent, reordered with the particles)
   RheoView rv_{};
   Buf<Vec3f> acc_;
   Buf<float> drho_, vsig_;

@@ -112,6 +112,11 @@ struct SpsPass {
 // yield stress from the particle's own pressure, effective viscosity (3.1-3.12). A held bed
 // particle also runs the strain test of 3.13: it yields when the stress its shear rate would
 // carry, mu_eff gamma_dot, exceeds tau_y.
+// A fluid particle that came to rest (deposition): held like a bed particle.
+SK_HD bool is_deposited(const RheoView& rv, uint8_t kind, uint32_t i) {
+  return rv.deposit && kind == uint8_t(Kind::fluid) && rv.deposit[i] == 2;
+}
+
 template <class K>
 struct RheologyPass {
   ParticlesView p;
@@ -134,7 +139,22 @@ struct RheologyPass {
     const float tau_y = rheo::yield_stress(mi, mi.eos.pressure(p.rho[i]));
     const float mu = rheo::effective_viscosity(mi, gd, tau_y);
     rv.mu[i] = mu;
-    if (kind == uint8_t(Kind::bed)) rv.yield[i] = (tau_y >= 0.0f && mu * gd > tau_y) ? 1 : 0;
+    if (!rv.yield) return;
+    const bool yielded = tau_y >= 0.0f && mu * gd > tau_y;
+    if (kind == uint8_t(Kind::bed) || is_deposited(rv, kind, i)) {
+      rv.yield[i] = yielded ? 1 : 0;
+      return;
+    }
+    rv.yield[i] = 0;
+    // Deposition: the capped law lets a deposit creep at the cap's rate for ever (and a
+    // cohesionless surface, where p' -> 0, never counts as un-yielded); a particle that has
+    // flowed faster than the deposit speed and is back below it is held instead, like a bed
+    // particle, until its yield tests pass. The first motion from rest must exceed the speed:
+    // a source at rest is not a deposit.
+    if (rv.deposit && mi.deposit_speed2 > 0.0f) {
+      if (norm2(p.vel[i]) >= mi.deposit_speed2) rv.deposit[i] = 1;
+      else if (rv.deposit[i] == 1) rv.deposit[i] = 2;
+    }
   }
 };
 
@@ -156,8 +176,10 @@ struct ForcePass {
   RheoView rv;           // R only
   SK_HD void operator()(uint32_t i) const {
     const uint8_t kind_i = p.kind[i];
-    const bool fluid_i = kind_i == uint8_t(Kind::fluid);
-    const bool held_i = R && kind_i == uint8_t(Kind::bed);
+    // fluid: moving fluid; held: a bed particle or a deposited one (they do not move)
+    bool held_i = false;
+    if constexpr (R) held_i = kind_i == uint8_t(Kind::bed) || is_deposited(rv, kind_i, i);
+    const bool fluid_i = kind_i == uint8_t(Kind::fluid) && !held_i;
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     const Vec3f vi = p.vel[i];
     const float rhoi = p.rho[i];
@@ -176,10 +198,12 @@ struct ForcePass {
     }
     Vec3f acc{0, 0, 0}, gradp{0, 0, 0}, avisc{0, 0, 0}, apress{0, 0, 0};
     bool touched = false;  // held bed: a moving neighbour within the support
+    bool swept = false;    // deposited: a neighbour moving faster than its deposit speed
     float drho = 0, vsig = 0;
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       const uint8_t kind_j = p.kind[j];
-      const bool fluid_j = kind_j == uint8_t(Kind::fluid);
+      bool fluid_j = kind_j == uint8_t(Kind::fluid);
+      if constexpr (R) fluid_j = fluid_j && !is_deposited(rv, kind_j, j);
       if (j == i || (!fluid_i && !fluid_j && !held_i)) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
       const float r2 = norm2(rij);
@@ -214,6 +238,7 @@ struct ForcePass {
         apress -= gw * (mj * (pri + prj) / (rhoi * rhoj));
         if (fluid_j) {
           touched = true;
+          if constexpr (R) swept = swept || norm2(p.vel[j]) >= rv.mat[mat_j].deposit_speed2;
           drho += rhoi * volj * dot(vij, gw);
           avisc += vij * (mj * rheo::pair_viscosity(mui, rv.mu[j]) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
         }
@@ -261,7 +286,13 @@ struct ForcePass {
       // A held particle in contact with the flow yields by the strain test (3.13) alone; the
       // stability test is for the static skeleton (slopes, free faces), where the flow's
       // pressure noise cannot trip it.
-      if (held_i && rv.yield && !touched) {
+      // A deposit creeps around itself until it is all at rest, and its surface (p' -> 0) passes
+      // any strain test: it is released only where a flow faster than the deposit speed sweeps
+      // it, by the strain test. (The stability test, on the noisy pressure of a freshly stopped
+      // deposit, would release most of it.)
+      const bool deposited_i = held_i && kind_i == uint8_t(Kind::fluid);
+      if (deposited_i && !swept) rv.yield[i] = 0;
+      if (held_i && !deposited_i && rv.yield && !touched) {
         // 3.15 on a held particle: the force it would feel as a fluid (pressure of the held
         // skeleton and the walls, gravity, drag of the flow over it), A. Along the pressure gradient n (into the bed) the pressure
         // carries it; the part of A across n must be carried by friction. The static shear
@@ -288,12 +319,51 @@ struct ForcePass {
   }
 };
 
-// A held bed particle whose yield test passed this step joins the flow, for good.
+// A held bed particle whose yield test passed this step joins the flow, for good; a deposited
+// one flows again (and deposits again only after it has flowed faster than the deposit speed).
 struct BedYieldPass {
   uint8_t* kind;
   const uint8_t* yield;
+  uint8_t* deposit;  // deposition state, or null
   SK_HD void operator()(uint32_t i) const {
-    if (kind[i] == uint8_t(Kind::bed) && yield[i]) kind[i] = uint8_t(Kind::fluid);
+    if (!yield[i]) return;
+    if (kind[i] == uint8_t(Kind::bed)) kind[i] = uint8_t(Kind::fluid);
+    else if (deposit && deposit[i] == 2) deposit[i] = 0;
+  }
+};
+
+template <class T>
+struct FillPass {
+  T* a;
+  T v;
+  SK_HD void operator()(uint32_t i) const { a[i] = v; }
+};
+
+// Deposition: a deposited particle loses its remaining speed, so that with no acceleration it
+// stays where it stopped.
+struct RestPass {
+  Vec3f* vel;
+  Vec3f* vel_m1;  // Verlet's previous velocity, else null
+  const uint8_t* kind;
+  const uint8_t* deposit;
+  SK_HD void operator()(uint32_t i) const {
+    if (kind[i] != uint8_t(Kind::fluid) || deposit[i] != 2) return;
+    vel[i] = Vec3f{0, 0, 0};
+    if (vel_m1) vel_m1[i] = Vec3f{0, 0, 0};
+  }
+};
+
+// Deposition state after a restart (it is not in the snapshot): a fluid particle of a
+// depositing material exactly at rest was deposited, any other has flowed.
+struct RestartDepositPass {
+  const Vec3f* vel;
+  const uint8_t* kind;
+  const uint8_t* material;
+  RheoView rv;
+  SK_HD void operator()(uint32_t i) const {
+    const Vec3f v = vel[i];
+    const bool depositing = kind[i] == uint8_t(Kind::fluid) && rv.mat[material[i]].deposit_speed2 > 0.0f;
+    rv.deposit[i] = !depositing ? 0 : (v.x == 0.0f && v.y == 0.0f && v.z == 0.0f) ? 2 : 1;
   }
 };
 

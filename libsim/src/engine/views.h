@@ -115,7 +115,10 @@ SK_HD bool is_boundary(uint8_t kind) {
 struct RheoView {
   rheo::MaterialParams mat[kMaxMaterials];
   float* mu;         // effective viscosity per particle (Pa s), from RheologyPass
-  uint8_t* yield;    // held bed: 1 when the yield test passed this step (erodible scenes only)
+  uint8_t* yield;    // held particle: 1 when its yield test passed this step (erodible or
+                     // depositing scenes only)
+  uint8_t* deposit;  // deposition state of a fluid particle: 0 not yet flowed faster than its
+                     // material's deposit speed, 1 flowing, 2 deposited (held like a bed)
 };
 static_assert(std::is_trivially_copyable_v<RheoView>);
 

@@ -249,7 +249,7 @@ void read_materials(const Field& list, SceneConfig& s) {
   for (const Field& item : items(list)) {
     const Map m(item, {"name", "rho0", "rheology", "mu", "mu_inf", "n", "m", "mu_max", "yield", "tau_y",
                        "cohesion", "phi", "erodible", "porosity", "water_content", "saturated",
-                       "pore_fluid_rho0"});
+                       "pore_fluid_rho0", "deposit_speed"});
     if (s.materials.size() == size_t(kMaxMaterials))
       item.fail("at most " + std::to_string(kMaxMaterials) + " materials");
     Material& mat = s.materials.emplace_back();
@@ -278,6 +278,7 @@ void read_materials(const Field& list, SceneConfig& s) {
     read(wc, mat.water_content, {.lo = 0, .hi = 1});
     read(m["saturated"], mat.saturated);
     read(m["pore_fluid_rho0"], mat.pore_fluid_rho0, kPositive);
+    read(m["deposit_speed"], mat.deposit_speed, kNonNegative);
     if (mat.water_content > mat.porosity)
       wc.fail(num(mat.water_content) + " exceeds porosity = " + num(mat.porosity) +
               " (the water fills at most the pores)");
@@ -294,6 +295,9 @@ void read_materials(const Field& list, SceneConfig& s) {
         mat.rheology != RheologyKind::herschel_bulkley && mat.rheology != RheologyKind::hbp &&
         mat.rheology != RheologyKind::cross)
       m["tau_y"].fail("bingham needs tau_y > 0 (use newtonian for a plain viscous fluid)");
+    if (mat.deposit_speed > 0 && mat.rheology == RheologyKind::newtonian)
+      m["deposit_speed"].fail("deposition needs a yield-stress rheology (a newtonian fluid never comes to rest "
+                              "on a slope), not newtonian");
     if (mat.saturated && mat.pore_fluid_rho0 >= mat.rho0)
       m["pore_fluid_rho0"].fail(num(mat.pore_fluid_rho0) + " must be below rho0 = " + num(mat.rho0) +
                                 " of the saturated mixture");

@@ -90,6 +90,8 @@ struct Material {
   double water_content = 0.0;  // volumetric water content (<= porosity)
   bool saturated = false;    // yield on p' = p - p_w with the pore pressure of 3.16
   double pore_fluid_rho0 = 1000.0;  // kg/m3, the pore water's reference density (3.16)
+  double deposit_speed = 0.0;  // m/s; > 0: a particle that has flowed faster and is back below
+                               // it, un-yielded, comes to rest (deposition); 0: off
   std::string line;          // "file:line" where it was defined
 };
 constexpr int kMaxMaterials = 8;
@@ -169,6 +171,11 @@ struct SceneConfig {
   bool has_erodible() const {
     for (const Material& m : materials)
       if (m.erodible) return true;
+    return false;
+  }
+  bool has_deposition() const {
+    for (const Material& m : materials)
+      if (m.deposit_speed > 0) return true;
     return false;
   }
   std::string particles_file;  // prepared particles (HDF5 snapshot format) instead of boxes
