@@ -391,20 +391,6 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
         zt = std::max(zt, p.pos[i].z);
       }
     const double r = (xf + 0.5 * dp - L0m) / L0m;
-    if (std::getenv("SEKIRYU_TEST_DEBUG")) {
-      int rest = 0, fl = 0, held = 0;
-      double vmax = 0, vfront = 0;
-      for (size_t i = 0; i < p.size(); ++i) {
-        if (p.kind[i] == uint8_t(Kind::bed)) ++held;
-        if (p.kind[i] != uint8_t(Kind::fluid)) continue;
-        ++fl;
-        const double v = std::sqrt(norm2(to_double(p.vel[i])));
-        rest += v == 0;
-        vmax = std::max(vmax, v);
-        if (p.pos[i].x > xf - 2 * dp) vfront = std::max(vfront, v);
-      }
-      std::printf("    t %.3f: fluid %d, at rest %d, held bed %d, vmax %.4f, front speed %.4f\n", e->time(), fl, rest, held, vmax, vfront);
-    }
     if (out.t == 0) {
       out = {r, (zt + 0.5 * dp) / H0m, e->time(), 0};
     } else if (tt < s.t_end) {
@@ -440,7 +426,7 @@ TEST(GranularCollapse, RunoutWithinPublishedBand) {
 // against the published band (docs/validation.md).
 TEST(GranularCollapse, DepositionStopsTheCreep) {
   const int rows = test::cells_from_env({20})[0];
-  const double vd = (std::getenv("SEKIRYU_TEST_VD") ? std::atof(std::getenv("SEKIRYU_TEST_VD")) : 0.1) * std::sqrt(9.81 * 0.1);
+  const double vd = 0.1 * std::sqrt(9.81 * 0.1);
   double growth2 = 0;
   for (double a : {0.5, 2.0}) {
     const Collapse c = collapse(a, 0.1, rows, vd, 8);

@@ -108,15 +108,15 @@ struct SpsPass {
   }
 };
 
-// Rheology pre-pass: shear rate from the velocity gradient (all neighbours, walls included),
-// yield stress from the particle's own pressure, effective viscosity (3.1-3.12). A held bed
-// particle also runs the strain test of 3.13: it yields when the stress its shear rate would
-// carry, mu_eff gamma_dot, exceeds tau_y.
 // A fluid particle that came to rest (deposition): held like a bed particle.
 SK_HD bool is_deposited(const RheoView& rv, uint8_t kind, uint32_t i) {
   return rv.deposit && kind == uint8_t(Kind::fluid) && rv.deposit[i] == 2;
 }
 
+// Rheology pre-pass: shear rate from the velocity gradient (all neighbours, walls included),
+// yield stress from the particle's own pressure, effective viscosity (3.1-3.12). A held bed
+// particle also runs the strain test of 3.13: it yields when the stress its shear rate would
+// carry, mu_eff gamma_dot, exceeds tau_y.
 template <class K>
 struct RheologyPass {
   ParticlesView p;

@@ -91,7 +91,7 @@ struct Material {
   bool saturated = false;    // yield on p' = p - p_w with the pore pressure of 3.16
   double pore_fluid_rho0 = 1000.0;  // kg/m3, the pore water's reference density (3.16)
   double deposit_speed = 0.0;  // m/s; > 0: a particle that has flowed faster and is back below
-                               // it, un-yielded, comes to rest (deposition); 0: off
+                               // it comes to rest, held like a bed (deposition); 0: off
   std::string line;          // "file:line" where it was defined
 };
 constexpr int kMaxMaterials = 8;
