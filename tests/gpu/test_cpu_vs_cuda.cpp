@@ -24,15 +24,23 @@ Front measure(const ParticleSet& p) {
   return f;
 }
 
+// Deposited particles are held at exactly zero velocity (RestPass), so a zero speed counts them.
+size_t at_rest(const ParticleSet& p) {
+  size_t n = 0;
+  for (size_t i = 0; i < p.size(); ++i) n += (p.kind[i] == 0 && norm2(p.vel[i]) == 0.0);
+  return n;
+}
+
 size_t entrained(const ParticleSet& p) {
   size_t n = 0;
   for (size_t i = 0; i < p.size(); ++i) n += (p.kind[i] == 0 && p.material[i] == 1);
   return n;
 }
 
-void compare(bool dualsphysics, bool erosion = false) {
+void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
-  const SceneConfig s = erosion ? erosion_dambreak3d_scene(0.02) : dambreak3d_scene(0.02, dualsphysics);
+  SceneConfig s = erosion ? erosion_dambreak3d_scene(0.02) : dambreak3d_scene(0.02, dualsphysics);
+  for (Material& m : s.materials) m.deposit_speed = deposit_speed;
   const ParticleSet p0 = build_particles(s);
   auto cpu = make_engine(s, p0, Device::cpu);
   auto gpu = make_engine(s, p0, Device::cuda);
@@ -61,6 +69,12 @@ void compare(bool dualsphysics, bool erosion = false) {
                 p0.count(Kind::bed));
     EXPECT_NEAR(double(eb), double(ea), 0.05 * double(ea) + 2.0);
   }
+  if (deposit_speed > 0) {
+    const size_t ra = at_rest(a), rb = at_rest(b);
+    std::printf("  deposition (v_d %.2f m/s): fluid at rest CPU %zu, CUDA %zu\n", deposit_speed, ra, rb);
+    EXPECT_GT(ra, 0u) << "nothing deposited: the case does not exercise deposition";
+    EXPECT_NEAR(double(rb), double(ra), 0.05 * double(ra) + 2.0);
+  }
   std::printf("  %s: %zu particles; CPU t %.4f s (%ld steps), CUDA t %.4f s (%ld steps)\n",
               erosion ? "erosion (HBP + DP bed)" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
               gpu->time(), gpu->steps());
@@ -76,6 +90,8 @@ void compare(bool dualsphysics, bool erosion = false) {
 TEST(CpuVsCuda, DamBreak3DDualSPHysicsSettings) { compare(true); }
 TEST(CpuVsCuda, DamBreak3DDefaults) { compare(false); }
 TEST(CpuVsCuda, ErosionDamBreak3D) { compare(false, true); }
+// The same with deposition on both materials: the slow tail behind the surge comes to rest.
+TEST(CpuVsCuda, ErosionDamBreak3DDeposition) { compare(false, true, 1.0); }
 
 }  // namespace
 }  // namespace sekiryu
