@@ -419,6 +419,32 @@ TEST(GranularCollapse, RunoutWithinPublishedBand) {
   EXPECT_LT(c2.runout, 3.5);
 }
 
+// The stopped deposit against the published band, over a resolution sweep (a measurement run on
+// the GPU, `scripts/device_run.sh collapsesweep`: not in CI). With deposition (v_d = 0.1
+// sqrt(g H0)) the collapse comes to rest and its run-out at 8 sqrt(H0/g) is the final deposit.
+// Asserted at every rows value of SEKIRYU_TEST_CELLS (default 20,40,80,160): the deposit lies in
+// the band, and for a = 0.5 the top stays undisturbed. It does not yet (docs/validation.md: the
+// held column fails face layer by face layer, a resolution-dependent release).
+TEST(GranularCollapse, DISABLED_StoppedDepositInPublishedBand) {
+  const std::vector<int> rows = test::cells_from_env({20, 40, 80, 160});
+  const double vd = 0.1 * std::sqrt(9.81 * 0.1);
+  struct Band { double a, lo, hi; };
+  for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
+    for (const int n : rows) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Collapse c = collapse(b.a, 0.1, n, vd, 8);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("  stopped deposit a = %.1f, %d rows: dL/L0 %.3f (band %.1f-%.1f; %.3f at 6 sqrt(H0/g)), H/H0 %.3f; %.1f s wall\n",
+                  b.a, n, c.runout_late, b.lo, b.hi, c.runout_mid, c.height, wall);
+      EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";
+      EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
+      if (b.a < 1) {
+        EXPECT_GT(c.height, 1.0 - 1.0 / n) << "the top stays undisturbed";
+      }
+    }
+  }
+}
+
 // Deposition (scene key materials[].deposit_speed): with a deposit speed of 0.1 sqrt(g H0) the
 // collapsed column comes to rest; without it the capped law lets the deposit creep on.
 // Asserted: with deposition the run-out grows by less than 0.5% from 6 to 8 sqrt(H0/g), at
