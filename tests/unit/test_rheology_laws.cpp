@@ -58,3 +58,18 @@ TEST(RheologyLaws, YieldStressFromEffectivePressure) {
 
 }  // namespace
 }  // namespace sekiryu
+
+namespace sekiryu::rheo {
+namespace {
+// The three pair means stand for mu_i + mu_j: equal to it for equal viscosities, and across a
+// 100:1 jump the harmonic one follows the softer side, the arithmetic one the stiffer.
+TEST(RheologyLaws, PairMeansAgreeForEqualViscosities) {
+  for (uint8_t m : {pair_harmonic, pair_geometric, pair_arithmetic})
+    EXPECT_FLOAT_EQ(pair_viscosity(3.0f, 3.0f, m), 6.0f) << int(m);
+  EXPECT_NEAR(pair_viscosity(1.0f, 100.0f, pair_harmonic), 400.0f / 101.0f, 1e-5f);
+  EXPECT_NEAR(pair_viscosity(1.0f, 100.0f, pair_geometric), 20.0f, 1e-5f);
+  EXPECT_NEAR(pair_viscosity(1.0f, 100.0f, pair_arithmetic), 101.0f, 1e-4f);
+  EXPECT_EQ(pair_viscosity(0.0f, 0.0f, pair_harmonic), 0.0f);
+}
+}  // namespace
+}  // namespace sekiryu::rheo

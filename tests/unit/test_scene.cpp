@@ -54,6 +54,7 @@ viscosity:
   cs: 0.1
   ci: 0.005
   boundary: false
+  pair_mean: arithmetic
 density_diffusion:
   model: molteni
   delta: 0.2
@@ -113,6 +114,7 @@ motions:
   EXPECT_DOUBLE_EQ(s.viscosity.cs, 0.1);
   EXPECT_DOUBLE_EQ(s.viscosity.ci, 0.005);
   EXPECT_FALSE(s.viscosity.boundary);
+  EXPECT_EQ(s.viscosity.pair_mean, PairMean::arithmetic);
   EXPECT_EQ(s.density_diffusion.kind, DensityDiffusionKind::molteni);
   EXPECT_DOUBLE_EQ(s.density_diffusion.delta, 0.2);
   EXPECT_EQ(s.integrator.kind, IntegratorKind::verlet);
@@ -132,7 +134,7 @@ motions:
   EXPECT_DOUBLE_EQ(s.fluid[0].max.y, 0.67);
   EXPECT_DOUBLE_EQ(s.fluid[0].velocity.x, 1);
   EXPECT_FALSE(s.fluid[0].hydrostatic);
-  EXPECT_EQ(s.fluid[0].line, "full.yaml:41");
+  EXPECT_EQ(s.fluid[0].line, "full.yaml:42");
 
   ASSERT_EQ(s.boundaries.size(), 2u);
   const BoundaryBox& tank = s.boundaries[0];
@@ -141,13 +143,13 @@ motions:
   EXPECT_FALSE(tank.faces.zmax);
   EXPECT_EQ(tank.layers, 2);
   EXPECT_TRUE(tank.motion.empty());
-  EXPECT_EQ(tank.line, "full.yaml:46");
+  EXPECT_EQ(tank.line, "full.yaml:47");
   const BoundaryBox& gate = s.boundaries[1];
   EXPECT_EQ(gate.fill, BoxFill::solid);
   EXPECT_TRUE(gate.faces.zmax);  // default: all six
   EXPECT_EQ(gate.layers, 1);
   EXPECT_EQ(gate.motion, "gate");
-  EXPECT_EQ(gate.line, "full.yaml:51");
+  EXPECT_EQ(gate.line, "full.yaml:52");
 
   ASSERT_EQ(s.motions.size(), 1u);
   EXPECT_EQ(s.motions[0].name, "gate");
@@ -175,6 +177,7 @@ TEST(Scene, DefaultsApplyWhenSectionsOmitted) {
   EXPECT_EQ(s.viscosity.alpha, d.viscosity.alpha);
   EXPECT_EQ(s.viscosity.nu, d.viscosity.nu);
   EXPECT_EQ(s.viscosity.boundary, d.viscosity.boundary);
+  EXPECT_EQ(s.viscosity.pair_mean, PairMean::harmonic);
   EXPECT_EQ(s.density_diffusion.kind, d.density_diffusion.kind);
   EXPECT_EQ(s.density_diffusion.delta, d.density_diffusion.delta);
   EXPECT_EQ(s.integrator.kind, d.integrator.kind);
@@ -273,6 +276,8 @@ TEST(SceneErrors, OutOfRangeStatesAllowedRange) {
 TEST(SceneErrors, UnknownEnumListsValidNames) {
   expect_error(kMinimal + "kernel:\n  type: gauss\n",
                {"mem.yaml:6:", "kernel.type", "'gauss'", "wendland, cubic"});
+  expect_error(kMinimal + "viscosity: {pair_mean: mean}\n",
+               {"mem.yaml:5:", "viscosity.pair_mean", "'mean'", "harmonic, geometric, arithmetic"});
   expect_error(kMinimal + "boundaries:\n  - {min: [0, 0, 0], max: [1, 1, 1], faces: [xmin, top]}\n",
                {"mem.yaml:6:", "boundaries[0].faces", "'top'", "xmin, xmax, ymin, ymax, zmin, zmax"});
 }

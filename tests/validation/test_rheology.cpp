@@ -19,6 +19,7 @@ struct Channel {
   double rho = 1000, hw = 0.05, G = 200;
   double tau_y = 5, K = 2, n = 1;  // Bingham: n = 1, K = plastic viscosity
   RheologyKind law = RheologyKind::bingham;
+  PairMean mean = PairMean::harmonic;  // scene key viscosity.pair_mean
   double y0() const { return tau_y / G; }
   // Exact plug speed and flow rate per width (HB; Bingham is n = 1).
   double plug() const {
@@ -56,6 +57,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   s.kernel.h_over_dp = h_over_dp;
   s.eos.c0 = 1.0;  // Mach ~0.05 at the plug speeds here
   s.viscosity.kind = ViscosityKind::laminar;
+  s.viscosity.pair_mean = c.mean;
   s.density_diffusion.kind = DensityDiffusionKind::none;
   Material m;
   m.name = "slurry";
@@ -147,18 +149,33 @@ TEST(RheologyPoiseuille, BinghamPlugAndFlowRate) {
   check_channel("Bingham", c, 100.0, 3.0, 0.06);
 }
 
+// The same channel with the arithmetic pair mean (viscosity.pair_mean): far worse at coarse
+// resolution (the yield surface is smeared over the rows next to it), better once it is resolved:
+// docs/validation.md has the 40- and 80-cell figures (3% still missed at 80). CI: 15% at 20 cells and the
+// convergence from 10.
+TEST(RheologyPoiseuille, BinghamArithmeticPairMean) {
+  Channel c;
+  c.mean = PairMean::arithmetic;
+  check_channel("Bingham (arithmetic pair mean)", c, 100.0, 3.0, 0.15);
+}
+
 // Speed for accuracy (a benchmark, not a CI test): the Bingham channel at 20 cells over the
 // viscosity cap and h/dp. Run with
 //   build/cpu/tests/validation_tests --gtest_also_run_disabled_tests --gtest_filter='*SpeedForAccuracy*'
 TEST(RheologyPoiseuille, DISABLED_BinghamSpeedForAccuracy) {
   Channel c;
   const double up = c.plug(), q = c.flow_rate();
-  std::printf("  %-6s %-8s %-8s | %8s %8s %8s %8s\n", "cells", "h/dp", "mu_max", "plug", "Q", "steps", "wall s");
-  struct Row { int cells; double hdp, mu_max; };
-  for (const Row r : {Row{20, 0, 50}, Row{20, 0, 100}, Row{20, 0, 200}, Row{20, 0, 400}, Row{20, 1.2, 100}}) {
-    const ChannelResult res = run_channel(c, r.cells, r.mu_max, 3.0, r.hdp);
-    std::printf("  %-6d %-8.3f %-8.0f | %+7.2f%% %+7.2f%% %8ld %8.1f\n", r.cells, r.hdp > 0 ? r.hdp : std::sqrt(2.0),
-                r.mu_max, 100 * (res.plug - up) / up, 100 * (res.q - q) / q, res.steps, res.wall);
+  std::printf("  %-6s %-8s %-8s %-10s | %8s %8s %8s %8s\n", "cells", "h/dp", "mu_max", "pair mean", "plug", "Q",
+              "steps", "wall s");
+  struct Row { int cells; double hdp, mu_max; PairMean mean = PairMean::harmonic; };
+  for (const Row r : {Row{20, 0, 50}, Row{20, 0, 100}, Row{20, 0, 200}, Row{20, 0, 400}, Row{20, 1.2, 100},
+                      Row{20, 0, 100, PairMean::arithmetic}}) {
+    Channel cr = c;
+    cr.mean = r.mean;
+    const ChannelResult res = run_channel(cr, r.cells, r.mu_max, 3.0, r.hdp);
+    std::printf("  %-6d %-8.3f %-8.0f %-10s | %+7.2f%% %+7.2f%% %8ld %8.1f\n", r.cells, r.hdp > 0 ? r.hdp : std::sqrt(2.0),
+                r.mu_max, r.mean == PairMean::harmonic ? "harmonic" : "arithmetic", 100 * (res.plug - up) / up,
+                100 * (res.q - q) / q, res.steps, res.wall);
   }
 }
 

@@ -64,10 +64,16 @@ SK_HD float effective_viscosity(const MaterialParams& mp, float gd, float tau_y)
   return fminf(mu, mp.mu_max);
 }
 
-// Pair viscosity of the Morris term, standing for mu_i + mu_j: twice the harmonic mean, so
-// that across a jump (plug edge: mu_max next to mu_p) the stress carried is set by the softer
-// side, as in a series of viscous layers; with equal viscosities it is mu_i + mu_j.
-SK_HD float pair_viscosity(float mui, float muj) {
+// Pair viscosity of the Morris term, standing for mu_i + mu_j (scene key viscosity.pair_mean;
+// all three equal mu_i + mu_j when the viscosities are equal). Harmonic (the default): across a
+// jump (plug edge: mu_max next to mu_p; a water-sediment interface) the stress carried is set
+// by the softer side, as in a series of viscous layers; the most accurate at coarse resolution.
+// Arithmetic: Morris's own mu_i + mu_j, second-order where mu varies smoothly; it converges
+// faster once the yield surface is resolved (Bingham Poiseuille: docs/validation.md).
+enum PairMeanCode : uint8_t { pair_harmonic = 0, pair_geometric = 1, pair_arithmetic = 2 };
+SK_HD float pair_viscosity(float mui, float muj, uint8_t mean = pair_harmonic) {
+  if (mean == pair_arithmetic) return mui + muj;
+  if (mean == pair_geometric) return 2.0f * sqrtf(mui * muj);
   const float s = mui + muj;
   return s > 0.0f ? 4.0f * mui * muj / s : 0.0f;
 }

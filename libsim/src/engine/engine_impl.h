@@ -287,6 +287,9 @@ class EngineT final : public Engine {
     fp_.inv_gamma = float(1.0 / s.eos.gamma);
     fp_.gravity = to_float(s.gravity);
     fp_.visc_boundary = s.viscosity.boundary;
+    static_assert(uint8_t(PairMean::geometric) == rheo::pair_geometric &&
+                  uint8_t(PairMean::arithmetic) == rheo::pair_arithmetic);
+    fp_.pair_mean = uint8_t(s.viscosity.pair_mean);
     fp_.eos = sph::Tait::make(float(s.eos.rho0), float(d_.c0), float(s.eos.gamma));
     rv_ = RheoView{};
     for (size_t m = 0; m < s.materials.size(); ++m) rv_.mat[m] = material_params(s, d_, s.materials[m]);

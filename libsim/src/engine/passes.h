@@ -240,7 +240,7 @@ struct ForcePass {
           touched = true;
           if constexpr (R) swept = swept || norm2(p.vel[j]) >= rv.mat[mat_j].deposit_speed2;
           drho += rhoi * volj * dot(vij, gw);
-          avisc += vij * (mj * rheo::pair_viscosity(mui, rv.mu[j]) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          avisc += vij * (mj * rheo::pair_viscosity(mui, rv.mu[j], f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
         }
         return;
       }
@@ -251,7 +251,7 @@ struct ForcePass {
       if constexpr (R) {
         if (!is_boundary(kind_j) || f.visc_boundary) {
           const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
-          acc += vij * (mj * rheo::pair_viscosity(mui, muj) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          acc += vij * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
           if constexpr (V == ViscosityKind::artificial)
             acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
                                              f.h, f.eta2);

@@ -103,6 +103,7 @@ struct ForceParams {
   float h, eta2, r2max, mass, c0, alpha, nu, dh_c0, rho0, inv_b, inv_gamma;
   Vec3f gravity;
   bool visc_boundary;
+  uint8_t pair_mean;  // rheo::PairMean as a byte
   sph::Tait eos;
 };
 static_assert(std::is_trivially_copyable_v<ForceParams>);

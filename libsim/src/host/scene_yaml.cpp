@@ -193,6 +193,9 @@ constexpr Name<KernelKind> kKernels[] = {{"wendland", KernelKind::wendland}, {"c
 constexpr Name<ViscosityKind> kViscosities[] = {{"artificial", ViscosityKind::artificial},
                                                 {"laminar", ViscosityKind::laminar},
                                                 {"laminar_sps", ViscosityKind::laminar_sps}};
+constexpr Name<PairMean> kPairMeans[] = {{"harmonic", PairMean::harmonic},
+                                         {"geometric", PairMean::geometric},
+                                         {"arithmetic", PairMean::arithmetic}};
 constexpr Name<DensityDiffusionKind> kDiffusions[] = {{"none", DensityDiffusionKind::none},
                                                       {"molteni", DensityDiffusionKind::molteni},
                                                       {"fourtakas", DensityDiffusionKind::fourtakas}};
@@ -346,7 +349,7 @@ SceneConfig build(const Field& top) {
   read(eos["zeta"], s.eos.zeta, kPositive);
   read(eos["h_ref"], s.eos.h_ref, kNonNegative);
 
-  const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary"});
+  const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary", "pair_mean"});
   read(visc["model"], s.viscosity.kind, kViscosities);
   read(visc["alpha"], s.viscosity.alpha, kNonNegative);
   const Field nu = visc["nu"];
@@ -354,6 +357,7 @@ SceneConfig build(const Field& top) {
   read(visc["cs"], s.viscosity.cs, kNonNegative);
   read(visc["ci"], s.viscosity.ci, kNonNegative);
   read(visc["boundary"], s.viscosity.boundary);
+  read(visc["pair_mean"], s.viscosity.pair_mean, kPairMeans);
   if (s.viscosity.kind != ViscosityKind::artificial && !(s.viscosity.nu > 0.0))
     nu.fail(text(nu.node) + " is out of range for model " + show(visc["model"].node) +
             "; allowed: > 0");

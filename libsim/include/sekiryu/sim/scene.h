@@ -2,6 +2,7 @@
 // The scene: what a user writes (YAML), validated, in SI units. Pure data; the parser
 // (scene_yaml.cpp) fills it and reports errors with file, line, key and value.
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,8 @@ struct InputError : std::runtime_error {
 
 enum class KernelKind { wendland, cubic };
 enum class ViscosityKind { artificial, laminar, laminar_sps };
+// How the Morris term combines two particles' effective viscosities (materials only).
+enum class PairMean : uint8_t { harmonic, geometric, arithmetic };
 enum class DensityDiffusionKind { none, molteni, fourtakas };
 enum class IntegratorKind { symplectic, verlet };
 
@@ -41,6 +44,7 @@ struct ViscosityConfig {
   double cs = 0.12;        // Smagorinsky constant (SPS)
   double ci = 0.0066;      // Yoshizawa constant (SPS)
   bool boundary = true;    // apply viscosity in fluid-boundary pairs
+  PairMean pair_mean = PairMean::harmonic;  // materials: mu_i + mu_j replaced by twice this mean
 };
 
 struct DensityDiffusionConfig {
