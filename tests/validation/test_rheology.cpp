@@ -20,6 +20,7 @@ struct Channel {
   double tau_y = 5, K = 2, n = 1;  // Bingham: n = 1, K = plastic viscosity
   RheologyKind law = RheologyKind::bingham;
   PairMean mean = PairMean::harmonic;  // scene key viscosity.pair_mean
+  WallVelocity walls = WallVelocity::own;  // scene key viscosity.wall_velocity
   double y0() const { return tau_y / G; }
   // Exact plug speed and flow rate per width (HB; Bingham is n = 1).
   double plug() const {
@@ -58,6 +59,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   s.eos.c0 = 1.0;  // Mach ~0.05 at the plug speeds here
   s.viscosity.kind = ViscosityKind::laminar;
   s.viscosity.pair_mean = c.mean;
+  s.viscosity.wall_velocity = c.walls;
   s.density_diffusion.kind = DensityDiffusionKind::none;
   Material m;
   m.name = "slurry";
@@ -70,18 +72,22 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   s.materials.push_back(m);
   const int nx = 8;
   const double lx = nx * s.dp, L = 2 * c.hw;
-  s.domain.min = Vec3d{0, 0, -4 * s.dp};
+  s.domain.min = Vec3d{0, 0, -5 * s.dp};
   s.domain.max = Vec3d{lx, 0, L + 4 * s.dp};
   s.domain.periodic = {true, false, false};
   // Lattice points sit at multiples of dp. As in the Morris start-up test, the plates are the
   // first wall rows, z = 0 and L (the DBC no-slip wall sits on them), fluid rows dp .. L - dp.
-  const double zc = 0.5 * L;
+  // With extrapolated wall velocities the plates lie half a spacing beyond the fluid, as in
+  // Adami et al.: fluid rows 0 .. L - dp, plates at -dp/2 and L - dp/2, wall rows beyond.
+  const bool half = c.walls == WallVelocity::extrapolated;
+  const double zc = half ? 0.5 * (L - s.dp) : 0.5 * L;
   FluidBox f;
   f.min = {0, 0, 0};
-  f.max = {lx - 0.5 * s.dp, 0, L};
+  f.max = {lx - 0.5 * s.dp, 0, half ? L - 0.5 * s.dp : L};
   f.hydrostatic = false;
   s.fluid.push_back(f);
-  for (double z0 : {-2 * s.dp, L}) {  // three rows per wall; boundaries win where they meet fluid
+  const double walls[2] = {half ? -3 * s.dp : -2 * s.dp, L};
+  for (double z0 : walls) {  // three rows per wall; boundaries win where they meet fluid
     BoundaryBox b;
     b.min = {0, 0, z0};
     b.max = {lx - 0.5 * s.dp, 0, z0 + 2 * s.dp};
@@ -96,7 +102,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
     double pl = 0;
     int np = 0;
     for (size_t i = 0; i < p.size(); ++i)
-      if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < 0.5 * c.y0()) { pl += p.vel[i].x; ++np; }
+      if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < std::max(0.5 * c.y0(), 0.6 * s.dp)) { pl += p.vel[i].x; ++np; }
     std::printf("    cells %d t %.2f s: plug %.5f m/s\n", cells, e->time(), pl / np);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
@@ -109,12 +115,12 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   double plug = 0;
   int np = 0;
   for (size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < 0.5 * c.y0()) {
+    if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < std::max(0.5 * c.y0(), 0.6 * s.dp)) {
       plug += p.vel[i].x;
       ++np;
     }
   if (std::getenv("SEKIRYU_TEST_PROFILE")) {  // row means against the exact profile, for diagnosis
-    for (int row = 1; row < cells; ++row) {
+    for (int row = half ? 0 : 1; row < cells; ++row) {
       double u = 0;
       int nr = 0;
       for (size_t i = 0; i < p.size(); ++i)
@@ -157,6 +163,25 @@ TEST(RheologyPoiseuille, BinghamArithmeticPairMean) {
   Channel c;
   c.mean = PairMean::arithmetic;
   check_channel("Bingham (arithmetic pair mean)", c, 100.0, 3.0, 0.15);
+}
+
+// Wall velocity extrapolation (viscosity.wall_velocity), a measurement (not a CI test; figures in
+// docs/validation.md): the Newtonian and Bingham channels with DBC walls and with extrapolated
+// ones, over SEKIRYU_TEST_CELLS (default 10,20). Run with --gtest_also_run_disabled_tests.
+TEST(RheologyPoiseuille, DISABLED_WallVelocitySweep) {
+  for (const bool newtonian : {true, false}) {
+    for (const WallVelocity w : {WallVelocity::own, WallVelocity::extrapolated}) {
+      Channel c;
+      c.walls = w;
+      if (newtonian) { c.law = RheologyKind::newtonian; c.tau_y = 0; }
+      const double up = c.plug(), q = c.flow_rate();
+      for (int cells : test::cells_from_env({10, 20})) {
+        const ChannelResult r = run_channel(c, cells, 100.0, 3.0);
+        std::printf("  %s walls %s cells %d: centre %+.2f%%, Q %+.2f%%; %ld steps, %.1f s\n", newtonian ? "newtonian" : "bingham",
+                    w == WallVelocity::own ? "own" : "extrapolated", cells, 100 * (r.plug - up) / up, 100 * (r.q - q) / q, r.steps, r.wall);
+      }
+    }
+  }
 }
 
 // Speed for accuracy (a benchmark, not a CI test): the Bingham channel at 20 cells over the

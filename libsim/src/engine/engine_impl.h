@@ -172,7 +172,7 @@ class EngineT final : public Engine {
                kind_.bytes() + group_.bytes() + material_.bytes() + mu_.bytes() + yield_.bytes() + deposit_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
                key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
                rho_m1_.bytes() + vel0_.bytes() +
-               rho0_.bytes() + tau_.bytes();
+               rho0_.bytes() + tau_.bytes() + wall_vel_.bytes();
     return b + backend_.scratch_bytes();
   }
 
@@ -209,6 +209,7 @@ class EngineT final : public Engine {
       B::for_each(n_, SpsPass<K>{pv, g, fp_, k, tau_.data(), float(scene_.dp),
                                  float(scene_.viscosity.cs), float(scene_.viscosity.ci)});
     }
+    if (!wall_vel_.empty()) B::for_each(n_, WallVelocityPass<K>{pv, g, fp_, k, wall_vel_.data()});
     if constexpr (R) B::for_each(n_, RheologyPass<K>{pv, g, fp_, k, rheo_view()});
     B::for_each(n_, ForcePass<K, V, D, R>{pv, g, fout(), fp_, k, tau_.data(), rheo_view()});
   }
@@ -243,6 +244,7 @@ class EngineT final : public Engine {
       vel0_.resize(n_); rho0_.resize(n_);
     }
     if (scene_.viscosity.kind == ViscosityKind::laminar_sps) tau_.resize(n_);
+    if (scene_.viscosity.wall_velocity == WallVelocity::extrapolated) wall_vel_.resize(n_);
     if (scene_.rheology_enabled()) {
       material_.resize(n_);
       mu_.resize(n_);
@@ -305,7 +307,8 @@ class EngineT final : public Engine {
 
   ParticlesView pview() {
     return {x_.data(), y_.data(), z_.data(), vel_.data(), rho_.data(), id_.data(), kind_.data(),
-            group_.data(), material_.empty() ? nullptr : material_.data()};
+            group_.data(), material_.empty() ? nullptr : material_.data(),
+            wall_vel_.empty() ? nullptr : wall_vel_.data()};
   }
   ForceOut fout() { return {acc_.data(), drho_.data(), vsig_.data()}; }
   GridView gview() const {
@@ -458,6 +461,7 @@ class EngineT final : public Engine {
   Buf<Vec3f> vel0_;  // symplectic
   Buf<float> rho0_;
   Buf<sph::Sym3> tau_;  // sps
+  Buf<Vec3f> wall_vel_;  // viscosity.wall_velocity extrapolated: the walls' viscous velocity
 };
 
 }  // namespace sekiryu::detail

@@ -63,8 +63,50 @@ SK_HD void cell_of(const GridView& g, double x, double y, double z, int& ix, int
   iz = iz >= g.nz ? g.nz - 1 : iz;
 }
 
+// The velocity particle j shows the viscous terms: a wall's extrapolated one where the scene asks.
+SK_HD Vec3f viscous_velocity(const ParticlesView& p, uint32_t j) {
+  return p.wall_vel && is_boundary(p.kind[j]) ? p.wall_vel[j] : p.vel[j];
+}
+
+// Wall velocity extrapolation (viscosity.wall_velocity: extrapolated; Adami, Hu & Adams 2012):
+// a wall particle takes 2 v_wall - v~, v~ the kernel-weighted mean velocity of the fluid around
+// it, so that the velocity interpolated across the wall surface vanishes there (relative to the
+// wall) rather than at the wall particle's centre; DBC alone lets the first fluid rows slip.
+// Fluid and held particles keep their own velocity.
+template <class K>
+struct WallVelocityPass {
+  ParticlesView p;
+  GridView g;
+  ForceParams f;
+  K k;
+  Vec3f* out;
+  SK_HD void operator()(uint32_t i) const {
+    const Vec3f vi = p.vel[i];
+    if (!is_boundary(p.kind[i])) {
+      out[i] = vi;
+      return;
+    }
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    Vec3f sv{0, 0, 0};
+    float sw = 0;
+    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
+      if (p.kind[j] != uint8_t(Kind::fluid)) return;
+      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+      const float r2 = norm2(rij);
+      if (r2 >= f.r2max) return;
+      const float w = k.w(sqrtf(r2));
+      sv += p.vel[j] * w;
+      sw += w;
+    };
+    int ix, iy, iz;
+    cell_of(g, xi, yi, zi, ix, iy, iz);
+    for_each_candidate(g, ix, iy, iz, body);
+    out[i] = sw > 0.0f ? vi * 2.0f - sv * (1.0f / sw) : vi;
+  }
+};
+
 // Strain-rate tensor D = sym(grad v) at particle i, from all neighbours (walls included, with
-// their velocity); mass_of(j) is the neighbour's mass (uniform, or per material).
+// their viscous velocity); mass_of(j) is the neighbour's mass (uniform, or per material).
 template <class K, class M>
 SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
                             uint32_t i, const M& mass_of) {
@@ -77,7 +119,7 @@ SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const For
     const float r2 = norm2(rij);
     if (r2 >= f.r2max || r2 < 1e-24f) return;
     const Vec3f gw = rij * k.fac(sqrtf(r2));
-    const Vec3f dv = (p.vel[j] - vi) * (mass_of(j) / p.rho[j]);
+    const Vec3f dv = (viscous_velocity(p, j) - vi) * (mass_of(j) / p.rho[j]);
     gxx += dv.x * gw.x; gxy += dv.x * gw.y; gxz += dv.x * gw.z;
     gyx += dv.y * gw.x; gyy += dv.y * gw.y; gyz += dv.y * gw.z;
     gzx += dv.z * gw.x; gzy += dv.z * gw.y; gzz += dv.z * gw.z;
@@ -211,6 +253,7 @@ struct ForcePass {
       const float fac = k.fac(sqrtf(r2));
       const Vec3f gw = rij * fac;
       const Vec3f vij = vi - p.vel[j];
+      const Vec3f vij_visc = p.wall_vel ? vi - viscous_velocity(p, j) : vij;
       const float rhoj = p.rho[j];
       float mj = f.mass, prj;
       uint8_t mat_j = 0;
@@ -251,7 +294,7 @@ struct ForcePass {
       if constexpr (R) {
         if (!is_boundary(kind_j) || f.visc_boundary) {
           const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
-          acc += vij * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          acc += vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
           if constexpr (V == ViscosityKind::artificial)
             acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
                                              f.h, f.eta2);
@@ -261,7 +304,7 @@ struct ForcePass {
           acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj),
                                            f.alpha, f.c0, f.h, f.eta2);
         } else {
-          acc += sph::laminar_viscosity(vij, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2);
+          acc += sph::laminar_viscosity(vij_visc, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2);
           if constexpr (V == ViscosityKind::laminar_sps) {
             const sph::Sym3 tj = fluid_j ? tau[j] : sph::Sym3{0, 0, 0, 0, 0, 0};
             acc += sph::sps_acceleration(ti, tj, rhoi, rhoj, gw, mj);

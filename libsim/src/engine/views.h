@@ -88,6 +88,7 @@ struct ParticlesView {
   uint8_t* kind;
   uint8_t* group;
   uint8_t* material;  // rheology only, else null
+  const Vec3f* wall_vel;  // viscosity.wall_velocity extrapolated only, else null
 };
 static_assert(std::is_trivially_copyable_v<ParticlesView>);
 

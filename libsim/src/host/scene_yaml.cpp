@@ -196,6 +196,8 @@ constexpr Name<ViscosityKind> kViscosities[] = {{"artificial", ViscosityKind::ar
 constexpr Name<PairMean> kPairMeans[] = {{"harmonic", PairMean::harmonic},
                                          {"geometric", PairMean::geometric},
                                          {"arithmetic", PairMean::arithmetic}};
+constexpr Name<WallVelocity> kWallVelocities[] = {{"own", WallVelocity::own},
+                                                  {"extrapolated", WallVelocity::extrapolated}};
 constexpr Name<DensityDiffusionKind> kDiffusions[] = {{"none", DensityDiffusionKind::none},
                                                       {"molteni", DensityDiffusionKind::molteni},
                                                       {"fourtakas", DensityDiffusionKind::fourtakas}};
@@ -349,7 +351,7 @@ SceneConfig build(const Field& top) {
   read(eos["zeta"], s.eos.zeta, kPositive);
   read(eos["h_ref"], s.eos.h_ref, kNonNegative);
 
-  const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary", "pair_mean"});
+  const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary", "pair_mean", "wall_velocity"});
   read(visc["model"], s.viscosity.kind, kViscosities);
   read(visc["alpha"], s.viscosity.alpha, kNonNegative);
   const Field nu = visc["nu"];
@@ -358,6 +360,7 @@ SceneConfig build(const Field& top) {
   read(visc["ci"], s.viscosity.ci, kNonNegative);
   read(visc["boundary"], s.viscosity.boundary);
   read(visc["pair_mean"], s.viscosity.pair_mean, kPairMeans);
+  read(visc["wall_velocity"], s.viscosity.wall_velocity, kWallVelocities);
   if (s.viscosity.kind != ViscosityKind::artificial && !(s.viscosity.nu > 0.0))
     nu.fail(text(nu.node) + " is out of range for model " + show(visc["model"].node) +
             "; allowed: > 0");

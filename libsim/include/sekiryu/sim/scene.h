@@ -21,6 +21,9 @@ enum class KernelKind { wendland, cubic };
 enum class ViscosityKind { artificial, laminar, laminar_sps };
 // How the Morris term combines two particles' effective viscosities (materials only).
 enum class PairMean : uint8_t { harmonic, geometric, arithmetic };
+// The velocity a wall particle shows the viscous terms: its own (DBC), or extrapolated from the
+// fluid beside it so that no-slip holds on the wall surface, half a spacing out (Adami et al. 2012).
+enum class WallVelocity : uint8_t { own, extrapolated };
 enum class DensityDiffusionKind { none, molteni, fourtakas };
 enum class IntegratorKind { symplectic, verlet };
 
@@ -45,6 +48,7 @@ struct ViscosityConfig {
   double ci = 0.0066;      // Yoshizawa constant (SPS)
   bool boundary = true;    // apply viscosity in fluid-boundary pairs
   PairMean pair_mean = PairMean::harmonic;  // materials: mu_i + mu_j replaced by twice this mean
+  WallVelocity wall_velocity = WallVelocity::own;
 };
 
 struct DensityDiffusionConfig {
