@@ -178,6 +178,7 @@ TEST(Scene, DefaultsApplyWhenSectionsOmitted) {
   EXPECT_EQ(s.viscosity.nu, d.viscosity.nu);
   EXPECT_EQ(s.viscosity.boundary, d.viscosity.boundary);
   EXPECT_EQ(s.viscosity.pair_mean, PairMean::harmonic);
+  EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::own);
   EXPECT_EQ(s.density_diffusion.kind, d.density_diffusion.kind);
   EXPECT_EQ(s.density_diffusion.delta, d.density_diffusion.delta);
   EXPECT_EQ(s.integrator.kind, d.integrator.kind);
@@ -278,6 +279,8 @@ TEST(SceneErrors, UnknownEnumListsValidNames) {
                {"mem.yaml:6:", "kernel.type", "'gauss'", "wendland, cubic"});
   expect_error(kMinimal + "viscosity: {pair_mean: mean}\n",
                {"mem.yaml:5:", "viscosity.pair_mean", "'mean'", "harmonic, geometric, arithmetic"});
+  expect_error(kMinimal + "viscosity: {wall_velocity: mirror}\n",
+               {"mem.yaml:5:", "viscosity.wall_velocity", "'mirror'", "own, extrapolated"});
   expect_error(kMinimal + "boundaries:\n  - {min: [0, 0, 0], max: [1, 1, 1], faces: [xmin, top]}\n",
                {"mem.yaml:6:", "boundaries[0].faces", "'top'", "xmin, xmax, ymin, ymax, zmin, zmax"});
 }
@@ -380,5 +383,14 @@ TEST(SceneMaterials, BadMaterialsNameKeyAndValue) {
                {"materials[0].deposit_speed", "-1"});
 }
 
+}  // namespace
+}  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+TEST(Scene, WallVelocityParses) {
+  const SceneConfig s = parse_scene(kMinimal + "viscosity: {model: laminar, wall_velocity: extrapolated}\n", "w.yaml");
+  EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::extrapolated);
+}
 }  // namespace
 }  // namespace sekiryu
