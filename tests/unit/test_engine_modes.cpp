@@ -62,7 +62,8 @@ INSTANTIATE_TEST_SUITE_P(
     mode_name);
 
 // Module fields exist only when enabled: SPS adds its 6-float stress (24 bytes); Symplectic
-// keeps v^n and rho^n, Verlet v^{n-1} and rho^{n-1} (12 + 4 bytes each, never both).
+// keeps v^n and rho^n, Verlet v^{n-1} and rho^{n-1} (12 + 4 bytes each, never both);
+// extrapolated wall velocities add 12 bytes.
 TEST(EngineMemory, DisabledModulesHoldNoField) {
   SceneConfig s = dambreak3d_scene(0.04, false);
   const ParticleSet p = build_particles(s);
@@ -80,6 +81,9 @@ TEST(EngineMemory, DisabledModulesHoldNoField) {
   EXPECT_DOUBLE_EQ(art_sym, art_ver);
   SceneConfig t = s;
   const double base = double(make_engine(t, p, Device::cpu)->device_bytes()) / n;
+  SceneConfig w = s;  // extrapolated wall velocities: one Vec3f (12 bytes), only when asked for
+  w.viscosity.wall_velocity = WallVelocity::extrapolated;
+  EXPECT_DOUBLE_EQ(double(make_engine(w, p, Device::cpu)->device_bytes()) / n - base, 12.0);
   EXPECT_LT(base, 150.0);  // the memory goal, on this small case where the grid weighs most
 }
 

@@ -205,11 +205,12 @@ class EngineT final : public Engine {
     const K k = K::make(float(d_.h), scene_.dimension);
     const ParticlesView pv = pview();
     const GridView g = gview();
+    // First: the SPS and rheology shear rates read the walls' viscous velocity too.
+    if (!wall_vel_.empty()) B::for_each(n_, WallVelocityPass<K>{pv, g, fp_, k, wall_vel_.data()});
     if constexpr (V == ViscosityKind::laminar_sps) {
       B::for_each(n_, SpsPass<K>{pv, g, fp_, k, tau_.data(), float(scene_.dp),
                                  float(scene_.viscosity.cs), float(scene_.viscosity.ci)});
     }
-    if (!wall_vel_.empty()) B::for_each(n_, WallVelocityPass<K>{pv, g, fp_, k, wall_vel_.data()});
     if constexpr (R) B::for_each(n_, RheologyPass<K>{pv, g, fp_, k, rheo_view()});
     B::for_each(n_, ForcePass<K, V, D, R>{pv, g, fout(), fp_, k, tau_.data(), rheo_view()});
   }
