@@ -21,7 +21,7 @@ struct Cloud {
   std::vector<uint32_t> id;
   std::vector<uint8_t> kind, group;
   ParticlesView view() {
-    return {x.data(), y.data(), z.data(), vel.data(), rho.data(), id.data(), kind.data(), group.data(), nullptr};
+    return {x.data(), y.data(), z.data(), vel.data(), rho.data(), id.data(), kind.data(), group.data(), nullptr, nullptr};
   }
 };
 
