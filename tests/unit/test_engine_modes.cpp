@@ -84,6 +84,9 @@ TEST(EngineMemory, DisabledModulesHoldNoField) {
   SceneConfig w = s;  // extrapolated wall velocities: one Vec3f (12 bytes), only when asked for
   w.viscosity.wall_velocity = WallVelocity::extrapolated;
   EXPECT_DOUBLE_EQ(double(make_engine(w, p, Device::cpu)->device_bytes()) / n - base, 12.0);
+  SceneConfig r = s;  // the renormalised viscous term holds no field
+  r.viscosity.renormalise = true;
+  EXPECT_DOUBLE_EQ(double(make_engine(r, p, Device::cpu)->device_bytes()) / n, base);
   EXPECT_LT(base, 150.0);  // the memory goal, on this small case where the grid weighs most
 }
 

@@ -179,6 +179,7 @@ TEST(Scene, DefaultsApplyWhenSectionsOmitted) {
   EXPECT_EQ(s.viscosity.boundary, d.viscosity.boundary);
   EXPECT_EQ(s.viscosity.pair_mean, PairMean::harmonic);
   EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::own);
+  EXPECT_FALSE(s.viscosity.renormalise);
   EXPECT_EQ(s.density_diffusion.kind, d.density_diffusion.kind);
   EXPECT_EQ(s.density_diffusion.delta, d.density_diffusion.delta);
   EXPECT_EQ(s.integrator.kind, d.integrator.kind);
@@ -389,8 +390,9 @@ TEST(SceneMaterials, BadMaterialsNameKeyAndValue) {
 namespace sekiryu {
 namespace {
 TEST(Scene, WallVelocityParses) {
-  const SceneConfig s = parse_scene(kMinimal + "viscosity: {model: laminar, wall_velocity: extrapolated}\n", "w.yaml");
+  const SceneConfig s = parse_scene(kMinimal + "viscosity: {model: laminar, wall_velocity: extrapolated, renormalise: true}\n", "w.yaml");
   EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::extrapolated);
+  EXPECT_TRUE(s.viscosity.renormalise);
 }
 }  // namespace
 }  // namespace sekiryu

@@ -28,7 +28,7 @@ double exact_centre(double t) { return exact_u(L / 2, t); }
 // plates are the first wall rows, z = 0 and L. Extrapolated wall velocities (Adami et al. 2012):
 // the plates lie half a spacing beyond the fluid rows, so the centre falls between two rows,
 // which are compared with the exact profile at their heights.
-double max_error(int cells, WallVelocity walls = WallVelocity::own) {
+double max_error(int cells, WallVelocity walls = WallVelocity::own, bool renormalise = false) {
   const bool half = walls == WallVelocity::extrapolated;
   SceneConfig s;
   s.file = "<poiseuille>";
@@ -41,6 +41,7 @@ double max_error(int cells, WallVelocity walls = WallVelocity::own) {
   s.viscosity.nu = nu;
   s.density_diffusion.kind = DensityDiffusionKind::none;
   s.viscosity.wall_velocity = walls;
+  s.viscosity.renormalise = renormalise;
   const int nx = 12;
   const double lx = nx * s.dp;
   s.domain.min = Vec3d{0, 0, -5 * s.dp};
@@ -102,6 +103,22 @@ TEST(Poiseuille, StartupWithExtrapolatedWallVelocity) {
               100 * e40);
   EXPECT_LT(e40, 0.03);
   EXPECT_LT(e40, e20);
+}
+
+// Renormalised viscous term (viscosity.renormalise), with DBC and with extrapolated walls.
+TEST(Poiseuille, StartupRenormalised) {
+  double e[3], x[3];
+  const int cells[3] = {10, 20, 40};
+  for (int k = 0; k < 3; ++k) {
+    e[k] = max_error(cells[k], WallVelocity::own, true);
+    x[k] = max_error(cells[k], WallVelocity::extrapolated, true);
+  }
+  std::printf("  renormalised, worst error L/dp 10 / 20 / 40: DBC %.2f / %.2f / %.2f%%, extrapolated walls %.2f / %.2f / %.2f%%\n",
+              100 * e[0], 100 * e[1], 100 * e[2], 100 * x[0], 100 * x[1], 100 * x[2]);
+  EXPECT_LT(e[2], 0.025);
+  EXPECT_LT(e[2], e[1]);
+  EXPECT_LT(x[2], 0.02);
+  EXPECT_LT(x[2], x[1]);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ struct Channel {
   RheologyKind law = RheologyKind::bingham;
   PairMean mean = PairMean::harmonic;  // scene key viscosity.pair_mean
   WallVelocity walls = WallVelocity::own;  // scene key viscosity.wall_velocity
+  bool renormalise = false;                // scene key viscosity.renormalise
   double y0() const { return tau_y / G; }
   // Exact plug speed and flow rate per width (HB; Bingham is n = 1).
   double plug() const {
@@ -60,6 +61,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   s.viscosity.kind = ViscosityKind::laminar;
   s.viscosity.pair_mean = c.mean;
   s.viscosity.wall_velocity = c.walls;
+  s.viscosity.renormalise = c.renormalise;
   s.density_diffusion.kind = DensityDiffusionKind::none;
   Material m;
   m.name = "slurry";
@@ -167,12 +169,14 @@ TEST(RheologyPoiseuille, BinghamArithmeticPairMean) {
 
 // Wall velocity extrapolation (viscosity.wall_velocity), a measurement (not a CI test; figures in
 // docs/validation.md): the Newtonian and Bingham channels with DBC walls and with extrapolated
-// ones, over SEKIRYU_TEST_CELLS (default 10,20). Run with --gtest_also_run_disabled_tests.
+// ones, over SEKIRYU_TEST_CELLS (default 10,20); SEKIRYU_TEST_RENORMALISE=1 turns
+// viscosity.renormalise on. Run with --gtest_also_run_disabled_tests.
 TEST(RheologyPoiseuille, DISABLED_WallVelocitySweep) {
   for (const bool newtonian : {true, false}) {
     for (const WallVelocity w : {WallVelocity::own, WallVelocity::extrapolated}) {
       Channel c;
       c.walls = w;
+      c.renormalise = std::getenv("SEKIRYU_TEST_RENORMALISE") != nullptr;
       if (newtonian) { c.law = RheologyKind::newtonian; c.tau_y = 0; }
       const double up = c.plug(), q = c.flow_rate();
       for (int cells : test::cells_from_env({10, 20})) {

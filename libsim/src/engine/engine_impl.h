@@ -293,6 +293,7 @@ class EngineT final : public Engine {
     static_assert(uint8_t(PairMean::geometric) == rheo::pair_geometric &&
                   uint8_t(PairMean::arithmetic) == rheo::pair_arithmetic);
     fp_.pair_mean = uint8_t(s.viscosity.pair_mean);
+    fp_.visc_renorm = s.viscosity.renormalise ? float(s.dimension) : 0.0f;
     fp_.eos = sph::Tait::make(float(s.eos.rho0), float(d_.c0), float(s.eos.gamma));
     rv_ = RheoView{};
     for (size_t m = 0; m < s.materials.size(); ++m) rv_.mat[m] = material_params(s, d_, s.materials[m]);

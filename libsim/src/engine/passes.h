@@ -239,6 +239,15 @@ struct ForcePass {
       if (fluid_i) ti = tau[i];
     }
     Vec3f acc{0, 0, 0}, gradp{0, 0, 0}, avisc{0, 0, 0}, apress{0, 0, 0};
+    // viscosity.renormalise: the viscous terms are summed apart and scaled by d / m2, m2 the
+    // second moment sum_j V_j r_ij . (-grad W_ij) (d on a full continuous support; 0.992 d on a
+    // square 2-D lattice at h = sqrt(2) dp), so that the Morris Laplacian of a quadratic field is
+    // exact on the particles' own arrangement. Capped at 2x where the support is truncated.
+    Vec3f vsum{0, 0, 0};
+    float m2 = 0;
+    auto add_viscous = [&](const Vec3f& a) SK_INLINE_LAMBDA {
+      if (f.visc_renorm > 0.0f) vsum += a; else acc += a;
+    };
     bool touched = false;  // held bed: a moving neighbour within the support
     bool swept = false;    // deposited: a neighbour moving faster than its deposit speed
     float drho = 0, vsig = 0;
@@ -289,12 +298,13 @@ struct ForcePass {
       }
       drho += rhoi * volj * dot(vij, gw);
       if (!fluid_i) return;
+      if (f.visc_renorm > 0.0f) m2 -= volj * fac * r2;
       vsig = fmaxf(vsig, fabsf(f.h * dot(vij, rij) / (r2 + f.eta2)));
       acc -= gw * (mj * (pri + prj) / (rhoi * rhoj));
       if constexpr (R) {
         if (!is_boundary(kind_j) || f.visc_boundary) {
           const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
-          acc += vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          add_viscous(vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2))));
           if constexpr (V == ViscosityKind::artificial)
             acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
                                              f.h, f.eta2);
@@ -304,7 +314,7 @@ struct ForcePass {
           acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj),
                                            f.alpha, f.c0, f.h, f.eta2);
         } else {
-          acc += sph::laminar_viscosity(vij_visc, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2);
+          add_viscous(sph::laminar_viscosity(vij_visc, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2));
           if constexpr (V == ViscosityKind::laminar_sps) {
             const sph::Sym3 tj = fluid_j ? tau[j] : sph::Sym3{0, 0, 0, 0, 0, 0};
             acc += sph::sps_acceleration(ti, tj, rhoi, rhoj, gw, mj);
@@ -356,6 +366,7 @@ struct ForcePass {
         if (fails) rv.yield[i] = 1;
       }
     }
+    if (f.visc_renorm > 0.0f) acc += vsum * (f.visc_renorm / fmaxf(m2, 0.5f * f.visc_renorm));
     out.acc[i] = fluid_i ? acc + f.gravity : Vec3f{0, 0, 0};
     out.drho[i] = drho;
     out.vsig[i] = vsig;

@@ -105,6 +105,7 @@ struct ForceParams {
   Vec3f gravity;
   bool visc_boundary;
   uint8_t pair_mean;  // rheo::PairMean as a byte
+  float visc_renorm;  // viscosity.renormalise: the dimension; 0: off
   sph::Tait eos;
 };
 static_assert(std::is_trivially_copyable_v<ForceParams>);

@@ -351,7 +351,7 @@ SceneConfig build(const Field& top) {
   read(eos["zeta"], s.eos.zeta, kPositive);
   read(eos["h_ref"], s.eos.h_ref, kNonNegative);
 
-  const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary", "pair_mean", "wall_velocity"});
+  const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary", "pair_mean", "wall_velocity", "renormalise"});
   read(visc["model"], s.viscosity.kind, kViscosities);
   read(visc["alpha"], s.viscosity.alpha, kNonNegative);
   const Field nu = visc["nu"];
@@ -361,6 +361,7 @@ SceneConfig build(const Field& top) {
   read(visc["boundary"], s.viscosity.boundary);
   read(visc["pair_mean"], s.viscosity.pair_mean, kPairMeans);
   read(visc["wall_velocity"], s.viscosity.wall_velocity, kWallVelocities);
+  read(visc["renormalise"], s.viscosity.renormalise);
   if (s.viscosity.kind != ViscosityKind::artificial && !(s.viscosity.nu > 0.0))
     nu.fail(text(nu.node) + " is out of range for model " + show(visc["model"].node) +
             "; allowed: > 0");

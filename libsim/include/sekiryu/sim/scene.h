@@ -49,6 +49,7 @@ struct ViscosityConfig {
   bool boundary = true;    // apply viscosity in fluid-boundary pairs
   PairMean pair_mean = PairMean::harmonic;  // materials: mu_i + mu_j replaced by twice this mean
   WallVelocity wall_velocity = WallVelocity::own;
+  bool renormalise = false;  // viscous term scaled by d / its kernel's second moment per particle
 };
 
 struct DensityDiffusionConfig {
