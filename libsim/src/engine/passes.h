@@ -245,9 +245,6 @@ struct ForcePass {
     // exact on the particles' own arrangement. Capped at 2x where the support is truncated.
     Vec3f vsum{0, 0, 0};
     float m2 = 0;
-    auto add_viscous = [&](const Vec3f& a) SK_INLINE_LAMBDA {
-      if (f.visc_renorm > 0.0f) vsum += a; else acc += a;
-    };
     bool touched = false;  // held bed: a moving neighbour within the support
     bool swept = false;    // deposited: a neighbour moving faster than its deposit speed
     float drho = 0, vsig = 0;
@@ -304,7 +301,12 @@ struct ForcePass {
       if constexpr (R) {
         if (!is_boundary(kind_j) || f.visc_boundary) {
           const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
-          add_viscous(vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2))));
+          // Each branch keeps its own product: the off path then compiles (fused multiply-adds
+          // included) as before the option existed, bit for bit.
+          if (f.visc_renorm > 0.0f)
+            vsum += vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          else
+            acc += vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
           if constexpr (V == ViscosityKind::artificial)
             acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
                                              f.h, f.eta2);
@@ -314,7 +316,10 @@ struct ForcePass {
           acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj),
                                            f.alpha, f.c0, f.h, f.eta2);
         } else {
-          add_viscous(sph::laminar_viscosity(vij_visc, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2));
+          if (f.visc_renorm > 0.0f)
+            vsum += sph::laminar_viscosity(vij_visc, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2);
+          else
+            acc += sph::laminar_viscosity(vij_visc, r2, fac, mj, rhoi, rhoj, f.nu, f.eta2);
           if constexpr (V == ViscosityKind::laminar_sps) {
             const sph::Sym3 tj = fluid_j ? tau[j] : sph::Sym3{0, 0, 0, 0, 0, 0};
             acc += sph::sps_acceleration(ti, tj, rhoi, rhoj, gw, mj);
