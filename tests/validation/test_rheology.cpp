@@ -96,6 +96,8 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
     b.fill = BoxFill::solid;
     s.boundaries.push_back(b);
   }
+  // The plug: the inner half of the plug, or the rows beside the centre where it is thin.
+  auto in_plug = [&](double z) { return std::abs(z - zc) < std::max(0.5 * c.y0(), 0.6 * s.dp); };
   auto e = make_engine(s, build_particles(s), test::device_from_env());
   const auto w0 = std::chrono::steady_clock::now();
   for (int k = 1; k <= 4; ++k) {  // the plug's history shows whether the flow is steady
@@ -104,7 +106,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
     double pl = 0;
     int np = 0;
     for (size_t i = 0; i < p.size(); ++i)
-      if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < std::max(0.5 * c.y0(), 0.6 * s.dp)) { pl += p.vel[i].x; ++np; }
+      if (p.kind[i] == uint8_t(Kind::fluid) && in_plug(p.pos[i].z)) { pl += p.vel[i].x; ++np; }
     std::printf("    cells %d t %.2f s: plug %.5f m/s\n", cells, e->time(), pl / np);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
@@ -117,7 +119,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   double plug = 0;
   int np = 0;
   for (size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == uint8_t(Kind::fluid) && std::abs(p.pos[i].z - zc) < std::max(0.5 * c.y0(), 0.6 * s.dp)) {
+    if (p.kind[i] == uint8_t(Kind::fluid) && in_plug(p.pos[i].z)) {
       plug += p.vel[i].x;
       ++np;
     }

@@ -72,7 +72,7 @@ SK_HD Vec3f viscous_velocity(const ParticlesView& p, uint32_t j) {
 // a wall particle takes 2 v_wall - v~, v~ the kernel-weighted mean velocity of the fluid around
 // it, so that the velocity interpolated across the wall surface vanishes there (relative to the
 // wall) rather than at the wall particle's centre; DBC alone lets the first fluid rows slip.
-// Fluid and held particles keep their own velocity.
+// Only wall entries are written: viscous_velocity() reads no other.
 template <class K>
 struct WallVelocityPass {
   ParticlesView p;
@@ -81,11 +81,8 @@ struct WallVelocityPass {
   K k;
   Vec3f* out;
   SK_HD void operator()(uint32_t i) const {
+    if (!is_boundary(p.kind[i])) return;
     const Vec3f vi = p.vel[i];
-    if (!is_boundary(p.kind[i])) {
-      out[i] = vi;
-      return;
-    }
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     Vec3f sv{0, 0, 0};
     float sw = 0;
