@@ -37,10 +37,14 @@ size_t entrained(const ParticleSet& p) {
   return n;
 }
 
-void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0) {
+void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
   SceneConfig s = erosion ? erosion_dambreak3d_scene(0.02) : dambreak3d_scene(0.02, dualsphysics);
   for (Material& m : s.materials) m.deposit_speed = deposit_speed;
+  if (wall_options) {
+    s.viscosity.wall_velocity = WallVelocity::extrapolated;
+    s.viscosity.renormalise = true;
+  }
   const ParticleSet p0 = build_particles(s);
   auto cpu = make_engine(s, p0, Device::cpu);
   auto gpu = make_engine(s, p0, Device::cuda);
@@ -92,6 +96,9 @@ TEST(CpuVsCuda, DamBreak3DDefaults) { compare(false); }
 TEST(CpuVsCuda, ErosionDamBreak3D) { compare(false, true); }
 // The same with deposition on both materials: the slow tail behind the surge comes to rest.
 TEST(CpuVsCuda, ErosionDamBreak3DDeposition) { compare(false, true, 1.0); }
+// The same erosion case with extrapolated wall velocities and the renormalised viscous term
+// (viscosity.wall_velocity, viscosity.renormalise): the wall sweep and the second moment on both.
+TEST(CpuVsCuda, ErosionDamBreak3DWallVelocityRenormalised) { compare(false, true, 0, true); }
 
 }  // namespace
 }  // namespace sekiryu

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <chrono>
 #include <cstdlib>
+#include <string>
 
 #include "support/sim_helpers.h"
 
@@ -187,6 +188,27 @@ TEST(RheologyPoiseuille, DISABLED_WallVelocitySweep) {
                     w == WallVelocity::own ? "own" : "extrapolated", cells, 100 * (r.plug - up) / up, 100 * (r.q - q) / q, r.steps, r.wall);
       }
     }
+  }
+}
+
+// The Bingham channel with viscosity.renormalise on, a measurement (not a CI test; figures in
+// docs/validation.md): SEKIRYU_TEST_PAIR_MEAN = harmonic (default) | geometric | arithmetic,
+// SEKIRYU_TEST_WALLS = own (default) | extrapolated, over SEKIRYU_TEST_CELLS (default 10,20).
+// Run with --gtest_also_run_disabled_tests.
+TEST(RheologyPoiseuille, DISABLED_BinghamRenormalised) {
+  Channel c;
+  c.renormalise = true;
+  const char* mean = std::getenv("SEKIRYU_TEST_PAIR_MEAN");
+  const std::string m = mean ? mean : "harmonic";
+  c.mean = m == "arithmetic" ? PairMean::arithmetic : m == "geometric" ? PairMean::geometric : PairMean::harmonic;
+  const char* walls = std::getenv("SEKIRYU_TEST_WALLS");
+  if (walls && std::string(walls) == "extrapolated") c.walls = WallVelocity::extrapolated;
+  const std::string name = "Bingham renormalised, " + m + " mean, " + (walls ? walls : "own") + " walls";
+  const double up = c.plug(), q = c.flow_rate();
+  for (int cells : test::cells_from_env({10, 20})) {
+    const ChannelResult r = run_channel(c, cells, 100.0, 3.0);
+    std::printf("  %s cells %d: plug %.5f (%+.2f%%), Q %.5e (%+.2f%%); %ld steps, %.1f s wall\n", name.c_str(), cells, r.plug,
+                100 * (r.plug - up) / up, r.q, 100 * (r.q - q) / q, r.steps, r.wall);
   }
 }
 
