@@ -37,10 +37,21 @@ size_t entrained(const ParticleSet& p) {
   return n;
 }
 
-void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false) {
+void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false,
+             bool elastoplastic = false) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
   SceneConfig s = erosion ? erosion_dambreak3d_scene(0.02) : dambreak3d_scene(0.02, dualsphysics);
   for (Material& m : s.materials) m.deposit_speed = deposit_speed;
+  if (elastoplastic) {  // the dam-break column as dry sand on extrapolated-pressure walls
+    Material sand;
+    sand.name = "sand";
+    sand.rho0 = 2600;
+    sand.rheology = RheologyKind::elastoplastic;
+    sand.yield = YieldKind::mohr_coulomb;
+    sand.phi = 30;
+    s.materials = {sand};
+    s.walls.pressure = WallPressure::extrapolated;
+  }
   if (wall_options) {
     s.viscosity.wall_velocity = WallVelocity::extrapolated;
     s.viscosity.renormalise = true;
@@ -80,7 +91,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     EXPECT_NEAR(double(rb), double(ra), 0.05 * double(ra) + 2.0);
   }
   std::printf("  %s: %zu particles; CPU t %.4f s (%ld steps), CUDA t %.4f s (%ld steps)\n",
-              erosion ? "erosion (HBP + DP bed)" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
+              erosion ? "erosion (HBP + DP bed)" : elastoplastic ? "elastoplastic sand" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
               gpu->time(), gpu->steps());
   std::printf("  front CPU %.4f m, CUDA %.4f m (%.3f%%); mean x CPU %.4f, CUDA %.4f m\n", fa.front, fb.front,
               100 * (fb.front - fa.front) / fa.front, fa.mean_x, fb.mean_x);
@@ -99,6 +110,9 @@ TEST(CpuVsCuda, ErosionDamBreak3DDeposition) { compare(false, true, 1.0); }
 // The same erosion case with extrapolated wall velocities and the renormalised viscous term
 // (viscosity.wall_velocity, viscosity.renormalise): the wall sweep and the second moment on both.
 TEST(CpuVsCuda, ErosionDamBreak3DWallVelocityRenormalised) { compare(false, true, 0, true); }
+// Dry sand (rheology: elastoplastic) collapsing from the dam-break column onto walls whose
+// pressure is extrapolated from the flow (walls.pressure): the stress field and the wall pass on both.
+TEST(CpuVsCuda, ElastoplasticCollapse3D) { compare(false, false, 0, false, true); }
 
 }  // namespace
 }  // namespace sekiryu

@@ -87,6 +87,19 @@ TEST(EngineMemory, DisabledModulesHoldNoField) {
   SceneConfig r = s;  // the renormalised viscous term holds no field
   r.viscosity.renormalise = true;
   EXPECT_DOUBLE_EQ(double(make_engine(r, p, Device::cpu)->device_bytes()) / n, base);
+  SceneConfig wp = s;  // extrapolated wall pressure holds no field
+  wp.walls.pressure = WallPressure::extrapolated;
+  EXPECT_DOUBLE_EQ(double(make_engine(wp, p, Device::cpu)->device_bytes()) / n, base);
+  // Rheology on (a Bingham material), then the same material elastoplastic: one Sym3 (24 bytes).
+  SceneConfig rb = s;
+  Material m;
+  m.name = "m";
+  m.rheology = RheologyKind::bingham;
+  m.tau_y = 1;
+  rb.materials = {m};
+  const double rheo = double(make_engine(rb, p, Device::cpu)->device_bytes()) / n;
+  rb.materials[0].rheology = RheologyKind::elastoplastic;
+  EXPECT_DOUBLE_EQ(double(make_engine(rb, p, Device::cpu)->device_bytes()) / n - rheo, 24.0);
   EXPECT_LT(base, 150.0);  // the memory goal, on this small case where the grid weighs most
 }
 

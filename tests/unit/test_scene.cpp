@@ -389,6 +389,35 @@ TEST(SceneMaterials, BadMaterialsNameKeyAndValue) {
 
 namespace sekiryu {
 namespace {
+TEST(Scene, ElastoplasticAndWallPressureParse) {
+  const std::string box = "fluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n";
+  const SceneConfig s = parse_scene("dp: 0.01\ntime: {end: 1}\nwalls: {pressure: extrapolated}\nmaterials:\n  - {name: sand, rho0: 2600, "
+                                    "rheology: elastoplastic, yield: mohr_coulomb, phi: 30, shear_modulus: 2e5}\n" + box, "e.yaml");
+  EXPECT_EQ(s.walls.pressure, WallPressure::extrapolated);
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].rheology, RheologyKind::elastoplastic);
+  EXPECT_DOUBLE_EQ(s.materials[0].shear_modulus, 2e5);
+  EXPECT_TRUE(s.has_elastoplastic());
+}
+
+TEST(Scene, ElastoplasticBadInput) {
+  const std::string base = "dp: 0.01\ntime: {end: 1}\n";
+  const std::string box = "fluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n";
+  const std::string ep = "rheology: elastoplastic, yield: mohr_coulomb, phi: 30";
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", erodible: true}\n" + box,
+               {"materials[0].erodible", "elastoplastic material carries its own stress"});
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", deposit_speed: 0.1}\n" + box,
+               {"materials[0].deposit_speed", "comes to rest by itself"});
+  expect_error(base + "materials:\n  - {name: a, rheology: elastoplastic}\n" + box,
+               {"materials[0].tau_y", "elastoplastic needs a yield stress"});
+  expect_error(base + "materials:\n  - {name: a, rheology: bingham, tau_y: 1, shear_modulus: 1e5}\n" + box,
+               {"materials[0].shear_modulus", "elastoplastic only"});
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", shear_modulus: -3}\n" + box,
+               {"materials[0].shear_modulus", "-3"});
+  expect_error(base + "walls: {pressure: mirrored}\n" + box, {"walls.pressure", "unknown name 'mirrored'", "dbc, extrapolated"});
+  expect_error(base + "walls: {friction: 0.3}\n" + box, {"walls", "friction"});
+}
+
 TEST(Scene, WallVelocityParses) {
   const SceneConfig s = parse_scene(kMinimal + "viscosity: {model: laminar, wall_velocity: extrapolated, renormalise: true}\n", "w.yaml");
   EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::extrapolated);

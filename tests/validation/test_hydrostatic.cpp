@@ -1,9 +1,11 @@
 // Still water in a 2-D tank (reference: p = rho0 g d, thesis 2.33 hydrostatics; reference
 // README "Hydrostatics"). After >= 20,000 steps the pressure at depths d = H/4, H/2, 3H/4
 // (tank centre) is within 2% of rho0 g d, kinetic energy has decayed from its start-up peak,
-// and nothing blew up. Both integrators.
+// and nothing blew up. Both integrators; and with the walls' pressure extrapolated from the fluid
+// (walls.pressure: extrapolated), where the bottom wall row must also read rho0 g d within 3%.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "support/sim_helpers.h"
@@ -11,8 +13,9 @@
 namespace sekiryu {
 namespace {
 
-void check(IntegratorKind integ) {
-  const SceneConfig s = test::hydrostatic_tank_scene(integ);
+void check(IntegratorKind integ, WallPressure walls = WallPressure::dbc) {
+  SceneConfig s = test::hydrostatic_tank_scene(integ);
+  s.walls.pressure = walls;
   const ParticleSet p0 = build_particles(s);
   auto e = make_engine(s, p0, Device::cpu);
   const long steps = 20000;
@@ -40,6 +43,22 @@ void check(IntegratorKind integ) {
                 exact, 100 * (pr - exact) / exact);
     EXPECT_NEAR(pr, exact, 0.02 * exact) << "depth " << d;
   }
+  if (walls == WallPressure::extrapolated) {  // the bottom wall row under the tank's centre
+    const double b = e->derived().b;
+    double pw = 0;
+    int n = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] != 0 && std::abs(p.pos[i].x - 0.3) < 0.1 && std::abs(p.pos[i].z) < 0.25 * s.dp) {
+        pw += b * (std::pow(p.rho[i] / rho0, s.eos.gamma) - 1.0);
+        ++n;
+      }
+    ASSERT_GT(n, 0);
+    pw /= n;
+    const double exact = rho0 * g * top;
+    std::printf("  bottom wall row (z = 0, %d particles): p = %.1f Pa, rho g d = %.1f Pa, error %.2f%%\n", n, pw, exact,
+                100 * (pw - exact) / exact);
+    EXPECT_NEAR(pw, exact, 0.03 * exact);
+  }
   std::printf("  kinetic energy: start-up peak %.3e J/m, last quarter max %.3e J/m\n", ke_peak, ke_late);
   EXPECT_LT(ke_late, 0.5 * ke_peak);
   // Settled: particle speeds far below the wave speed sqrt(gH).
@@ -50,6 +69,7 @@ void check(IntegratorKind integ) {
 
 TEST(Hydrostatic, SymplecticTankPressureWithin2Percent) { check(IntegratorKind::symplectic); }
 TEST(Hydrostatic, VerletTankPressureWithin2Percent) { check(IntegratorKind::verlet); }
+TEST(Hydrostatic, ExtrapolatedWallPressureWithin3Percent) { check(IntegratorKind::symplectic, WallPressure::extrapolated); }
 
 }  // namespace
 }  // namespace sekiryu

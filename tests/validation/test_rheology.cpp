@@ -403,7 +403,7 @@ struct Collapse {
 // 2.5 sqrt(H0/g) and again at 3 sqrt(H0/g) (the capped viscosity lets the deposit creep). The column is an erodible material: it stands held until
 // the stability test fails it (its free face first), then flows with the capped MC viscosity.
 // deposit_speed > 0 turns deposition on (scene key materials[].deposit_speed).
-Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, double late = 3) {
+Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, double late = 3, bool elastoplastic = false) {
   const double L0 = H0 / a, dp = H0 / rows, g = 9.81;
   SceneConfig s;
   s.file = "<granular-collapse>";
@@ -422,6 +422,13 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
   m.phi = 30;
   m.erodible = true;
   m.deposit_speed = deposit_speed;
+  if (elastoplastic) {  // the column stands by its own elastic stress: no hold, released at once
+    m.rheology = RheologyKind::elastoplastic;
+    m.erodible = false;
+    s.viscosity.kind = ViscosityKind::artificial;
+    s.viscosity.alpha = 0.1;
+    s.walls.pressure = WallPressure::extrapolated;  // DBC walls pump up under a sliding flow
+  }
   s.materials.push_back(m);
   const double len = L0 * (2 + 4 * a) + 0.1;  // room for the run-out band's top
   FluidBox f;
@@ -443,7 +450,10 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
   const ParticleSet p0 = build_particles(s);
   double x0 = 0, z0 = 0;
   for (size_t i = 0; i < p0.size(); ++i)
-    if (p0.kind[i] == uint8_t(Kind::bed)) { x0 = std::max(x0, p0.pos[i].x); z0 = std::max(z0, p0.pos[i].z); }
+    if (p0.kind[i] == uint8_t(Kind::bed) || p0.kind[i] == uint8_t(Kind::fluid)) {
+      x0 = std::max(x0, p0.pos[i].x);
+      z0 = std::max(z0, p0.pos[i].z);
+    }
   auto e = make_engine(s, p0, test::device_from_env());
   const double L0m = x0 + 0.5 * dp, H0m = z0 + 0.5 * dp;
   Collapse out{};
@@ -461,6 +471,23 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
         zt = std::max(zt, p.pos[i].z);
       }
     const double r = (xf + 0.5 * dp - L0m) / L0m;
+    if (std::getenv("SEKIRYU_TEST_PROFILE")) {  // deposit height and speed over x, for diagnosis
+      const int nb = 12;
+      std::vector<double> zt_b(nb, 0), v_b(nb, 0), p_b(nb, 0);
+      std::vector<int> n_b(nb, 0);
+      for (size_t i = 0; i < p.size(); ++i)
+        if (p.kind[i] == uint8_t(Kind::bed) || p.kind[i] == uint8_t(Kind::fluid)) {
+          const int b = std::min(nb - 1, int(p.pos[i].x / (xf + dp) * nb));
+          zt_b[b] = std::max(zt_b[b], p.pos[i].z);
+          v_b[b] += std::sqrt(norm2(p.vel[i]));
+          p_b[b] += 2600.0 * s.eos.c0 * s.eos.c0 / 7.0 * (std::pow(p.rho[i] / 2600.0, 7.0) - 1.0);
+          ++n_b[b];
+        }
+      for (int b = 0; b < nb; ++b)
+        std::printf("    t %.3f x %.3f..%.3f: %d particles, top %.4f m, mean speed %.4f m/s, mean p %.1f Pa\n", e->time(),
+                    b * (xf + dp) / nb, (b + 1) * (xf + dp) / nb, n_b[b], zt_b[b], n_b[b] ? v_b[b] / n_b[b] : 0.0,
+                    n_b[b] ? p_b[b] / n_b[b] : 0.0);
+    }
     if (out.t == 0) {
       out = {r, (zt + 0.5 * dp) / H0m, e->time(), 0};
     } else if (tt < s.t_end) {
@@ -508,6 +535,31 @@ TEST(GranularCollapse, DISABLED_StoppedDepositInPublishedBand) {
                   b.a, n, c.runout_late, b.lo, b.hi, c.runout_mid, c.height, wall);
       EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";
       EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
+      if (b.a < 1) {
+        EXPECT_GT(c.height, 1.0 - 1.0 / n) << "the top stays undisturbed";
+      }
+    }
+  }
+}
+
+// The same columns as an elastoplastic material (rheology: elastoplastic, Mohr-Coulomb phi 30):
+// the column stands on its own elastic stress, so nothing holds it and nothing creeps; the
+// deposit at 8 sqrt(H0/g) against the published band, for SEKIRYU_TEST_CELLS rows (default 20).
+TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) {
+  const std::vector<int> rows = test::cells_from_env({20});
+  struct Band { double a, lo, hi; };
+  for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
+    for (const int n : rows) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Collapse c = collapse(b.a, 0.1, n, 0, 8, true);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double growth = (c.runout_late - c.runout_mid) / c.runout_mid;
+      std::printf("  elastoplastic a = %.1f, %d rows: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (band %.1f-%.1f; "
+                  "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5; %.1f s wall\n",
+                  b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi, 100 * growth, c.height, wall);
+      EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";
+      EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
+      EXPECT_LT(std::abs(growth), 0.01) << "a = " << b.a << ": the deposit must have stopped";
       if (b.a < 1) {
         EXPECT_GT(c.height, 1.0 - 1.0 / n) << "the top stays undisturbed";
       }

@@ -11,10 +11,11 @@
 
 #include "sekiryu/sim/hd.h"
 #include "../sph/eos.h"
+#include "../sph/viscosity.h"
 
 namespace sekiryu::rheo {
 
-enum Law : uint8_t { newtonian = 0, bingham = 1, cross = 2, herschel_bulkley = 3, hbp = 4 };
+enum Law : uint8_t { newtonian = 0, bingham = 1, cross = 2, herschel_bulkley = 3, hbp = 4, elastoplastic = 5 };
 
 // One material, as the particle loops need it (float, by value).
 struct MaterialParams {
@@ -27,6 +28,7 @@ struct MaterialParams {
   float yield_a, yield_k;  // tau_y = max(0, yield_a p' + yield_k)
   float p_eff;             // p' = p_eff p (1 - rho_w/rho_sat when saturated, else 1)
   float deposit_speed2;    // deposition speed squared (m2/s2); 0: off
+  float two_g;             // elastoplastic: twice the shear modulus (Pa)
 };
 
 // Yield stress on the particle's effective pressure (compression positive); clamped >= 0 in
@@ -76,6 +78,44 @@ SK_HD float pair_viscosity(float mui, float muj, uint8_t mean = pair_harmonic) {
   if (mean == pair_geometric) return 2.0f * sqrtf(mui * muj);
   const float s = mui + muj;
   return s > 0.0f ? 4.0f * mui * muj / s : 0.0f;
+}
+
+// Elastoplastic deviatoric stress (rheology: elastoplastic; docs/rheology.md#elastoplastic), one
+// explicit step of dt: the Jaumann rate of a hypoelastic solid, ds/dt = 2G dev(D) + W s - s W
+// (D, W the symmetric and skew parts of grad v, L[a][b] = d v_a / d x_b), then perfect plasticity
+// by radial return: where sqrt(J2) exceeds the yield stress the deviator is scaled back onto the
+// yield surface (no dilatancy). The pressure stays the EOS's, so in simple shear the stress
+// carried is at most tau_y = yield_a p' + yield_k, the same yield stress the viscoplastic laws use.
+SK_HD sph::Sym3 elastoplastic_stress(const sph::Sym3& s, const float (&L)[3][3], float two_g, float dt, float tau_y) {
+  const float dxx = L[0][0], dyy = L[1][1], dzz = L[2][2];
+  const float dxy = 0.5f * (L[0][1] + L[1][0]), dxz = 0.5f * (L[0][2] + L[2][0]), dyz = 0.5f * (L[1][2] + L[2][1]);
+  const float wxy = 0.5f * (L[0][1] - L[1][0]), wxz = 0.5f * (L[0][2] - L[2][0]), wyz = 0.5f * (L[1][2] - L[2][1]);
+  const float tr3 = (dxx + dyy + dzz) / 3.0f;
+  // (W s - s W)_ab with W skew: W = [[0, wxy, wxz], [-wxy, 0, wyz], [-wxz, -wyz, 0]].
+  const float rxx = 2.0f * (wxy * s.xy + wxz * s.xz);
+  const float ryy = 2.0f * (-wxy * s.xy + wyz * s.yz);
+  const float rzz = -2.0f * (wxz * s.xz + wyz * s.yz);
+  const float rxy = wxy * (s.yy - s.xx) + wxz * s.yz + wyz * s.xz;
+  const float rxz = wxz * (s.zz - s.xx) + wxy * s.yz - wyz * s.xy;
+  const float ryz = wyz * (s.zz - s.yy) - wxy * s.xz - wxz * s.xy;
+  sph::Sym3 t{s.xx + dt * (two_g * (dxx - tr3) + rxx), s.xy + dt * (two_g * dxy + rxy),
+              s.xz + dt * (two_g * dxz + rxz),       s.yy + dt * (two_g * (dyy - tr3) + ryy),
+              s.yz + dt * (two_g * dyz + ryz),       s.zz + dt * (two_g * (dzz - tr3) + rzz)};
+  const float t3 = (t.xx + t.yy + t.zz) / 3.0f;  // keep it deviatoric against rounding drift
+  t.xx -= t3; t.yy -= t3; t.zz -= t3;
+  const float j2 = 0.5f * (t.xx * t.xx + t.yy * t.yy + t.zz * t.zz) + t.xy * t.xy + t.xz * t.xz + t.yz * t.yz;
+  const float q = sqrtf(j2);
+  if (q > tau_y) {
+    const float f = q > 0.0f ? tau_y / q : 0.0f;
+    t = {t.xx * f, t.xy * f, t.xz * f, t.yy * f, t.yz * f, t.zz * f};
+  }
+  return t;
+}
+
+// The traction (s . n) of a symmetric tensor on a vector.
+SK_HD Vec3f sym_dot(const sph::Sym3& s, const Vec3f& n) {
+  return {s.xx * n.x + s.xy * n.y + s.xz * n.z, s.xy * n.x + s.yy * n.y + s.yz * n.z,
+          s.xz * n.x + s.yz * n.y + s.zz * n.z};
 }
 
 }  // namespace sekiryu::rheo

@@ -52,6 +52,15 @@ void dispatch_physics(const SceneConfig& s, F&& f) {
   }
 }
 
+// Elastoplastic shear modulus: the scene's, or Poisson's ratio 0.3 on the EOS bulk modulus
+// rho0 c0^2 (like c0, a numerical stiffness: docs/rheology.md#elastoplastic). 0 for other laws.
+inline double elastic_shear_modulus(const Derived& d, const Material& m) {
+  if (m.rheology != RheologyKind::elastoplastic) return 0.0;
+  if (m.shear_modulus > 0) return m.shear_modulus;
+  const double nu = 0.3;
+  return 3.0 * m.rho0 * d.c0 * d.c0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu));
+}
+
 // One material's constants for the particle loops (docs/rheology.md).
 inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived& d, const Material& m) {
   rheo::MaterialParams mp{};
@@ -62,7 +71,8 @@ inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived&
                    : m.rheology == RheologyKind::bingham ? rheo::bingham
                    : m.rheology == RheologyKind::cross   ? rheo::cross
                    : m.rheology == RheologyKind::herschel_bulkley ? rheo::herschel_bulkley
-                                                                  : rheo::hbp);
+                   : m.rheology == RheologyKind::hbp ? rheo::hbp
+                                                     : rheo::elastoplastic);
   mp.erodible = m.erodible;
   mp.mu = float(m.mu);
   mp.mu_inf = float(m.mu_inf);
@@ -90,6 +100,8 @@ inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived&
   }
   mp.p_eff = float(m.saturated ? 1.0 - m.pore_fluid_rho0 / m.rho0 : 1.0);
   mp.deposit_speed2 = float(m.deposit_speed * m.deposit_speed);
+  mp.two_g = float(2.0 * elastic_shear_modulus(d, m));
+  if (m.rheology == RheologyKind::elastoplastic) mp.mu = 0.0f;
   return mp;
 }
 
@@ -111,7 +123,9 @@ class EngineT final : public Engine {
     auto t1 = lap(t0, times_.sort);
     build_cells();
     auto t2 = lap(t1, times_.neighbours);
+    stress_dt_ = float(dt_);  // the elastoplastic stress catches up with the time since the last step
     compute_forces();
+    stress_dt_ = 0.0f;
     if (!deposit_.empty())
       B::for_each(n_, RestPass{vel_.data(), vel_m1_.empty() ? nullptr : vel_m1_.data(), kind_.data(), deposit_.data()});
     const double dt = next_dt();
@@ -172,7 +186,7 @@ class EngineT final : public Engine {
                kind_.bytes() + group_.bytes() + material_.bytes() + mu_.bytes() + yield_.bytes() + deposit_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
                key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
                rho_m1_.bytes() + vel0_.bytes() +
-               rho0_.bytes() + tau_.bytes() + wall_vel_.bytes();
+               rho0_.bytes() + tau_.bytes() + wall_vel_.bytes() + stress_.bytes();
     return b + backend_.scratch_bytes();
   }
 
@@ -205,7 +219,10 @@ class EngineT final : public Engine {
     const K k = K::make(float(d_.h), scene_.dimension);
     const ParticlesView pv = pview();
     const GridView g = gview();
-    // First: the SPS and rheology shear rates read the walls' viscous velocity too.
+    // First the walls: their pressure (walls.pressure: extrapolated) and viscous velocity, which
+    // the SPS and rheology passes read too.
+    if (scene_.walls.pressure == WallPressure::extrapolated)
+      B::for_each(n_, WallPressurePass<K>{pv, g, fp_, k, rheo_view()});
     if (!wall_vel_.empty()) B::for_each(n_, WallVelocityPass<K>{pv, g, fp_, k, wall_vel_.data()});
     if constexpr (V == ViscosityKind::laminar_sps) {
       B::for_each(n_, SpsPass<K>{pv, g, fp_, k, tau_.data(), float(scene_.dp),
@@ -250,6 +267,10 @@ class EngineT final : public Engine {
       material_.resize(n_);
       mu_.resize(n_);
       if (scene_.has_erodible() || scene_.has_deposition()) yield_.resize(n_);
+      if (scene_.has_elastoplastic()) {
+        stress_.resize(n_);
+        B::for_each(n_, FillPass<sph::Sym3>{stress_.data(), sph::Sym3{0, 0, 0, 0, 0, 0}});
+      }
       if (scene_.has_deposition()) {
         deposit_.resize(n_);
         B::for_each(n_, FillPass<uint8_t>{deposit_.data(), 0});
@@ -297,6 +318,11 @@ class EngineT final : public Engine {
     fp_.eos = sph::Tait::make(float(s.eos.rho0), float(d_.c0), float(s.eos.gamma));
     rv_ = RheoView{};
     for (size_t m = 0; m < s.materials.size(); ++m) rv_.mat[m] = material_params(s, d_, s.materials[m]);
+    // An elastic solid carries a P wave faster than the EOS's sound: sqrt(c0^2 + 4 G / (3 rho0)).
+    c_signal_ = d_.c0;
+    for (const Material& m : s.materials)
+      if (m.rheology == RheologyKind::elastoplastic)
+        c_signal_ = std::max(c_signal_, std::sqrt(d_.c0 * d_.c0 + 4.0 * elastic_shear_modulus(d_, m) / (3.0 * m.rho0)));
   }
 
   RheoView rheo_view() {
@@ -304,6 +330,8 @@ class EngineT final : public Engine {
     v.mu = mu_.data();
     v.yield = yield_.empty() ? nullptr : yield_.data();
     v.deposit = deposit_.empty() ? nullptr : deposit_.data();
+    v.stress = stress_.empty() ? nullptr : stress_.data();
+    v.stress_dt = stress_dt_;
     return v;
   }
 
@@ -347,6 +375,15 @@ class EngineT final : public Engine {
     reorder(kind_); reorder(group_);
     if (!material_.empty()) reorder(material_);
     if (!deposit_.empty()) reorder(deposit_);
+    if (!stress_.empty()) {  // 24 bytes: in two halves through the 12-byte scratch
+      static_assert(sizeof(sph::Sym3) == 6 * sizeof(float));
+      float* f = reinterpret_cast<float*>(stress_.data());
+      float* t = reinterpret_cast<float*>(tmp_.data());
+      for (int k = 0; k < 2; ++k) {
+        B::for_each(n_, GatherSym3HalfPass{t, f, perm_.data(), k});
+        B::for_each(n_, PutSym3HalfPass{f, t, k});
+      }
+    }
     if (scene_.integrator.kind == IntegratorKind::verlet) { reorder(vel_m1_); reorder(rho_m1_); }
   }
 
@@ -370,7 +407,7 @@ class EngineT final : public Engine {
         DtSignalOf{fout(), mu_.empty() ? nullptr : mu_.data(), rho_.data(), kind_.data()}, DtSignalMax{});
     const double h = d_.h;
     const double dt_f = sig.amax > 0 ? std::sqrt(h / sig.amax) : 1e30;
-    const double dt_cv = h / (d_.c0 + sig.vmax);
+    const double dt_cv = h / (c_signal_ + sig.vmax);
     double dt = ic.cfl * std::min(dt_f, dt_cv);
     const bool viscous = scene_.viscosity.kind != ViscosityKind::artificial && scene_.viscosity.nu > 0;
     if (scene_.rheology_enabled()) {
@@ -464,6 +501,9 @@ class EngineT final : public Engine {
   Buf<float> rho0_;
   Buf<sph::Sym3> tau_;  // sps
   Buf<Vec3f> wall_vel_;  // viscosity.wall_velocity extrapolated: the walls' viscous velocity
+  Buf<sph::Sym3> stress_;  // elastoplastic materials: deviatoric stress (persistent, reordered)
+  float stress_dt_ = 0.0f;
+  double c_signal_ = 0.0;  // the acoustic limit's wave speed
 };
 
 }  // namespace sekiryu::detail

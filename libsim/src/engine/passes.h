@@ -54,6 +54,28 @@ struct GatherPass {
   SK_HD void operator()(uint32_t i) const { dst[i] = src[perm[i]]; }
 };
 
+// A Sym3 field reordered in two 12-byte halves through the 12-byte scratch: gather half k into
+// the scratch, then put it back in place.
+struct GatherSym3HalfPass {
+  float* dst;        // scratch, 3 floats per particle
+  const float* src;  // the Sym3 field as 6 floats per particle
+  const uint32_t* perm;
+  int half;
+  SK_HD void operator()(uint32_t i) const {
+    const float* s = src + 6 * size_t(perm[i]) + 3 * half;
+    dst[3 * size_t(i)] = s[0]; dst[3 * size_t(i) + 1] = s[1]; dst[3 * size_t(i) + 2] = s[2];
+  }
+};
+struct PutSym3HalfPass {
+  float* field;
+  const float* src;
+  int half;
+  SK_HD void operator()(uint32_t i) const {
+    float* d = field + 6 * size_t(i) + 3 * half;
+    d[0] = src[3 * size_t(i)]; d[1] = src[3 * size_t(i) + 1]; d[2] = src[3 * size_t(i) + 2];
+  }
+};
+
 SK_HD void cell_of(const GridView& g, double x, double y, double z, int& ix, int& iy, int& iz) {
   ix = GridView::axis_cell(x, g.ox, g.cx, g.nx);
   iy = GridView::axis_cell(y, g.oy, g.cy, g.ny);
@@ -127,6 +149,41 @@ SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const For
   return {gxx, 0.5f * (gxy + gyx), 0.5f * (gxz + gzx), gyy, 0.5f * (gyz + gzy), gzz};
 }
 
+// Full velocity gradient L[a][b] = d v_a / d x_b at particle i (as strain_rate, unsymmetrised),
+// and the kernel-weighted mean of the compressive pressure of i and its non-wall neighbours
+// (pressure_of(j) >= 0), which the elastoplastic yield stress reads.
+template <class K, class M, class P>
+SK_HD float velocity_gradient(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
+                              uint32_t i, const M& mass_of, const P& pressure_of, float (&L)[3][3]) {
+  const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+  const Vec3f vi = p.vel[i];
+  for (auto& row : L) row[0] = row[1] = row[2] = 0.0f;
+  const float w0 = k.w(0.0f) * (mass_of(i) / p.rho[i]);
+  float pw = w0 * pressure_of(i), sw = w0;
+  auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
+    if (j == i) return;
+    const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+    const float r2 = norm2(rij);
+    if (r2 >= f.r2max || r2 < 1e-24f) return;
+    const float r = sqrtf(r2);
+    const float vj = mass_of(j) / p.rho[j];
+    if (!is_boundary(p.kind[j])) {
+      const float vw = k.w(r) * vj;
+      pw += vw * pressure_of(j);
+      sw += vw;
+    }
+    const Vec3f gw = rij * k.fac(r);
+    const Vec3f dv = (viscous_velocity(p, j) - vi) * vj;
+    L[0][0] += dv.x * gw.x; L[0][1] += dv.x * gw.y; L[0][2] += dv.x * gw.z;
+    L[1][0] += dv.y * gw.x; L[1][1] += dv.y * gw.y; L[1][2] += dv.y * gw.z;
+    L[2][0] += dv.z * gw.x; L[2][1] += dv.z * gw.y; L[2][2] += dv.z * gw.z;
+  };
+  int ix, iy, iz;
+  cell_of(g, xi, yi, zi, ix, iy, iz);
+  for_each_candidate(g, ix, iy, iz, body);
+  return pw / sw;
+}
+
 // SPS pre-pass: strain rate from the velocity gradient, then tau/rho (2.44-2.45).
 template <class K>
 struct SpsPass {
@@ -152,6 +209,39 @@ SK_HD bool is_deposited(const RheoView& rv, uint8_t kind, uint32_t i) {
   return rv.deposit && kind == uint8_t(Kind::fluid) && rv.deposit[i] == 2;
 }
 
+// Wall pressure from the fluid (Adami, Hu & Adams 2012): p_w = (sum_f p_f W + g . sum_f rho_f
+// r_wf W) / sum_f W, written as the wall's density through the wall EOS, so that a flow sliding
+// over a wall cannot pump the wall's pressure up (DBC integrates it and clamps it at rho0).
+template <class K>
+struct WallPressurePass {
+  ParticlesView p;
+  GridView g;
+  ForceParams f;
+  K k;
+  RheoView rv;
+  SK_HD void operator()(uint32_t i) const {
+    if (!is_boundary(p.kind[i])) return;
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    float sp = 0, sw = 0;
+    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
+      if (p.kind[j] != uint8_t(Kind::fluid)) return;
+      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+      const float r2 = norm2(rij);
+      if (r2 >= f.r2max) return;
+      const float w = k.w(sqrtf(r2));
+      const float rhoj = p.rho[j];
+      const float pj = p.material ? rv.mat[p.material[j]].eos.pressure(rhoj) : f.eos.pressure(rhoj);
+      sp += w * (pj + rhoj * dot(f.gravity, rij));
+      sw += w;
+    };
+    int ix, iy, iz;
+    cell_of(g, xi, yi, zi, ix, iy, iz);
+    for_each_candidate(g, ix, iy, iz, body);
+    const float pw = sw > 0.0f ? fmaxf(sp / sw, 0.0f) : 0.0f;
+    p.rho[i] = f.eos.rho0 * powf(1.0f + pw / f.eos.b, 1.0f / f.eos.gamma);
+  }
+};
+
 // Rheology pre-pass: shear rate from the velocity gradient (all neighbours, walls included),
 // yield stress from the particle's own pressure, effective viscosity (3.1-3.12). A held bed
 // particle also runs the strain test of 3.13: it yields when the stress its shear rate would
@@ -170,6 +260,27 @@ struct RheologyPass {
       return;
     }
     const rheo::MaterialParams& mi = rv.mat[p.material[i]];
+    if (rv.stress && mi.law == rheo::elastoplastic) {
+      // No viscosity: the stress is carried elastically up to the yield stress. It advances once
+      // per step (the first evaluation), with the velocity the integrator has just produced.
+      rv.mu[i] = 0.0f;
+      if (rv.yield) rv.yield[i] = 0;
+      if (!(rv.stress_dt > 0.0f)) return;
+      // The yield stress reads the neighbourhood's compressive pressure, walls included: a thin
+      // layer spreading over the floor is stretched into (numerical) tension, and its own
+      // pressure would leave it frictionless; the floor's carries its weight.
+      float L[3][3];
+      const float pbar = velocity_gradient(
+          p, g, f, k, i,
+          [&](uint32_t j) SK_INLINE_LAMBDA { return is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass; },
+          [&](uint32_t j) SK_INLINE_LAMBDA {
+            return fmaxf(0.0f, is_boundary(p.kind[j]) ? f.eos.pressure(p.rho[j]) : rv.mat[p.material[j]].eos.pressure(p.rho[j]));
+          },
+          L);
+      const float tau_y = rheo::yield_stress(mi, pbar);
+      rv.stress[i] = rheo::elastoplastic_stress(rv.stress[i], L, mi.two_g, rv.stress_dt, tau_y);
+      return;
+    }
     const sph::Sym3 d = strain_rate(p, g, f, k, i, [&](uint32_t j) SK_INLINE_LAMBDA {
       return is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass;
     });
@@ -232,6 +343,9 @@ struct ForcePass {
       pri = f.eos.pressure(rhoi);
     }
     sph::Sym3 ti{0, 0, 0, 0, 0, 0};
+    if constexpr (R) {
+      if (rv.stress && fluid_i) ti = rv.stress[i];  // elastoplastic deviatoric stress (zero if not)
+    }
     if constexpr (V == ViscosityKind::laminar_sps) {
       if (fluid_i) ti = tau[i];
     }
@@ -296,6 +410,14 @@ struct ForcePass {
       vsig = fmaxf(vsig, fabsf(f.h * dot(vij, rij) / (r2 + f.eta2)));
       acc -= gw * (mj * (pri + prj) / (rhoi * rhoj));
       if constexpr (R) {
+        if (rv.stress) {  // sigma = -p I + s: the deviatoric part in the same symmetric form
+          // A wall shows the particle's own deviator (zero gradient into the wall, as DBC gives
+          // the wall a pressure): with a stress-free wall the shear stress would fall to zero at
+          // the floor and the floor would carry no friction.
+          const sph::Sym3 sj = is_boundary(kind_j) ? ti : rv.stress[j];
+          const sph::Sym3 ss{ti.xx + sj.xx, ti.xy + sj.xy, ti.xz + sj.xz, ti.yy + sj.yy, ti.yz + sj.yz, ti.zz + sj.zz};
+          acc += rheo::sym_dot(ss, gw) * (mj / (rhoi * rhoj));
+        }
         if (!is_boundary(kind_j) || f.visc_boundary) {
           const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
           // Each branch keeps its own product: the off path then compiles (fused multiply-adds

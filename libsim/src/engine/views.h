@@ -122,6 +122,8 @@ struct RheoView {
                      // depositing scenes only)
   uint8_t* deposit;  // deposition state of a fluid particle: 0 not yet flowed faster than its
                      // material's deposit speed, 1 flowing, 2 deposited (held like a bed)
+  sph::Sym3* stress;  // elastoplastic materials only: deviatoric stress (Pa), zero on all others
+  float stress_dt;    // the time the stress advances in this evaluation (0: it is read only)
 };
 static_assert(std::is_trivially_copyable_v<RheoView>);
 

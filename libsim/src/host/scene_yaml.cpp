@@ -198,6 +198,8 @@ constexpr Name<PairMean> kPairMeans[] = {{"harmonic", PairMean::harmonic},
                                          {"arithmetic", PairMean::arithmetic}};
 constexpr Name<WallVelocity> kWallVelocities[] = {{"own", WallVelocity::own},
                                                   {"extrapolated", WallVelocity::extrapolated}};
+constexpr Name<WallPressure> kWallPressures[] = {{"dbc", WallPressure::dbc},
+                                                 {"extrapolated", WallPressure::extrapolated}};
 constexpr Name<DensityDiffusionKind> kDiffusions[] = {{"none", DensityDiffusionKind::none},
                                                       {"molteni", DensityDiffusionKind::molteni},
                                                       {"fourtakas", DensityDiffusionKind::fourtakas}};
@@ -211,7 +213,8 @@ constexpr Name<RheologyKind> kRheologies[] = {{"newtonian", RheologyKind::newton
                                               {"bingham", RheologyKind::bingham},
                                               {"cross", RheologyKind::cross},
                                               {"herschel_bulkley", RheologyKind::herschel_bulkley},
-                                              {"hbp", RheologyKind::hbp}};
+                                              {"hbp", RheologyKind::hbp},
+                                              {"elastoplastic", RheologyKind::elastoplastic}};
 constexpr Name<YieldKind> kYields[] = {{"constant", YieldKind::constant},
                                        {"mohr_coulomb", YieldKind::mohr_coulomb},
                                        {"drucker_prager", YieldKind::drucker_prager}};
@@ -254,7 +257,7 @@ void read_materials(const Field& list, SceneConfig& s) {
   for (const Field& item : items(list)) {
     const Map m(item, {"name", "rho0", "rheology", "mu", "mu_inf", "n", "m", "mu_max", "yield", "tau_y",
                        "cohesion", "phi", "erodible", "porosity", "water_content", "saturated",
-                       "pore_fluid_rho0", "deposit_speed"});
+                       "pore_fluid_rho0", "deposit_speed", "shear_modulus"});
     if (s.materials.size() == size_t(kMaxMaterials))
       item.fail("at most " + std::to_string(kMaxMaterials) + " materials");
     Material& mat = s.materials.emplace_back();
@@ -284,6 +287,8 @@ void read_materials(const Field& list, SceneConfig& s) {
     read(m["saturated"], mat.saturated);
     read(m["pore_fluid_rho0"], mat.pore_fluid_rho0, kPositive);
     read(m["deposit_speed"], mat.deposit_speed, kNonNegative);
+    const Field gmod = m["shear_modulus"];
+    read(gmod, mat.shear_modulus, kNonNegative);
     if (mat.water_content > mat.porosity)
       wc.fail(num(mat.water_content) + " exceeds porosity = " + num(mat.porosity) +
               " (the water fills at most the pores)");
@@ -298,11 +303,22 @@ void read_materials(const Field& list, SceneConfig& s) {
                        " (Cross: mu is the zero-shear viscosity, mu_inf the high-shear one)");
     if (mat.rheology != RheologyKind::newtonian && mat.yield == YieldKind::constant && mat.tau_y == 0 &&
         mat.rheology != RheologyKind::herschel_bulkley && mat.rheology != RheologyKind::hbp &&
-        mat.rheology != RheologyKind::cross)
+        mat.rheology != RheologyKind::cross && mat.rheology != RheologyKind::elastoplastic)
       m["tau_y"].fail("bingham needs tau_y > 0 (use newtonian for a plain viscous fluid)");
     if (mat.deposit_speed > 0 && mat.rheology == RheologyKind::newtonian)
       m["deposit_speed"].fail("deposition needs a yield-stress rheology (a newtonian fluid never comes to rest "
                               "on a slope), not newtonian");
+    const bool ep = mat.rheology == RheologyKind::elastoplastic;
+    if (gmod.present() && !ep)
+      gmod.fail("shear_modulus is for rheology: elastoplastic only (this material's rheology is viscous)");
+    if (ep && mat.erodible)
+      m["erodible"].fail("an elastoplastic material carries its own stress and needs no hold; "
+                         "erodible is for the viscoplastic laws (bingham, herschel_bulkley, hbp, cross)");
+    if (ep && mat.deposit_speed > 0)
+      m["deposit_speed"].fail("an elastoplastic material comes to rest by itself; deposit_speed is for the "
+                              "viscoplastic laws");
+    if (ep && mat.yield == YieldKind::constant && mat.tau_y == 0)
+      m["tau_y"].fail("elastoplastic needs a yield stress: tau_y > 0, or yield: mohr_coulomb / drucker_prager");
     if (mat.saturated && mat.pore_fluid_rho0 >= mat.rho0)
       m["pore_fluid_rho0"].fail(num(mat.pore_fluid_rho0) + " must be below rho0 = " + num(mat.rho0) +
                                 " of the saturated mixture");
@@ -325,7 +341,7 @@ int material_index(const Field& f, const SceneConfig& s, std::string& name) {
 SceneConfig build(const Field& top) {
   SceneConfig s;
   s.file = top.file;
-  const Map root(top, {"name", "dimension", "dp", "gravity", "time", "kernel", "eos", "viscosity",
+  const Map root(top, {"name", "dimension", "dp", "gravity", "time", "kernel", "eos", "viscosity", "walls",
                        "density_diffusion", "integrator", "neighbours", "domain", "output", "fluid",
                        "boundaries", "motions", "materials", "particles", "georef",
                        // read by libpost (post::load_gauges), not by the solver
@@ -350,6 +366,9 @@ SceneConfig build(const Field& top) {
   read(eos["c0"], s.eos.c0, kNonNegative);
   read(eos["zeta"], s.eos.zeta, kPositive);
   read(eos["h_ref"], s.eos.h_ref, kNonNegative);
+
+  const Map walls(root["walls"], {"pressure"});
+  read(walls["pressure"], s.walls.pressure, kWallPressures);
 
   const Map visc(root["viscosity"], {"model", "alpha", "nu", "cs", "ci", "boundary", "pair_mean", "wall_velocity", "renormalise"});
   read(visc["model"], s.viscosity.kind, kViscosities);

@@ -24,6 +24,12 @@ enum class PairMean : uint8_t { harmonic, geometric, arithmetic };
 // The velocity a wall particle shows the viscous terms: its own (DBC), or extrapolated from the
 // fluid beside it so that no-slip holds on the wall surface, half a spacing out (Adami et al. 2012).
 enum class WallVelocity : uint8_t { own, extrapolated };
+// dbc: wall density integrated by continuity (clamped at rho0); extrapolated: set from the fluid
+// around each wall particle (Adami, Hu & Adams 2012).
+enum class WallPressure : uint8_t { dbc, extrapolated };
+struct WallsConfig {
+  WallPressure pressure = WallPressure::dbc;
+};
 enum class DensityDiffusionKind { none, molteni, fourtakas };
 enum class IntegratorKind { symplectic, verlet };
 
@@ -74,7 +80,9 @@ struct BoxFaces {  // which faces a surface box draws
 
 // Effective-viscosity laws (thesis 3.1-3.8, in the simple-shear-consistent form of
 // docs/rheology.md): tau = 2 mu_eff D, gamma_dot = sqrt(2 D:D).
-enum class RheologyKind { newtonian, bingham, cross, herschel_bulkley, hbp };
+// elastoplastic: no effective viscosity; an elastic deviatoric stress limited by the yield
+// stress (perfect plasticity, docs/rheology.md#elastoplastic).
+enum class RheologyKind { newtonian, bingham, cross, herschel_bulkley, hbp, elastoplastic };
 // Where the yield stress comes from: a constant, or the effective pressure p' (3.9-3.12).
 enum class YieldKind { constant, mohr_coulomb, drucker_prager };
 
@@ -101,6 +109,7 @@ struct Material {
   double pore_fluid_rho0 = 1000.0;  // kg/m3, the pore water's reference density (3.16)
   double deposit_speed = 0.0;  // m/s; > 0: a particle that has flowed faster and is back below
                                // it comes to rest, held like a bed (deposition); 0: off
+  double shear_modulus = 0.0;  // Pa, elastoplastic; 0: automatic (Poisson 0.3 on the EOS bulk modulus)
   std::string line;          // "file:line" where it was defined
 };
 constexpr int kMaxMaterials = 8;
@@ -165,6 +174,7 @@ struct SceneConfig {
   KernelConfig kernel;
   EosConfig eos;
   ViscosityConfig viscosity;
+  WallsConfig walls;
   DensityDiffusionConfig density_diffusion;
   IntegratorConfig integrator;
   NeighbourConfig neighbours;
@@ -180,6 +190,11 @@ struct SceneConfig {
   bool has_erodible() const {
     for (const Material& m : materials)
       if (m.erodible) return true;
+    return false;
+  }
+  bool has_elastoplastic() const {
+    for (const Material& m : materials)
+      if (m.rheology == RheologyKind::elastoplastic) return true;
     return false;
   }
   bool has_deposition() const {
