@@ -396,6 +396,7 @@ struct Collapse {
   double t;
   double runout_late;  // at t_late (default 3 sqrt(H0/g)): what the regularised creep adds after the stop
   double runout_mid = 0;  // at t_late - 2 sqrt(H0/g) when t_late > 5 sqrt(H0/g)
+  double height_late = 0;  // H / H0 at t_late
 };
 
 // Dry granular column (Mohr-Coulomb, phi 30, no water) of height H0 and aspect ratio a against
@@ -494,6 +495,7 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
       out.runout_mid = r;
     } else {
       out.runout_late = r;
+      out.height_late = (zt + 0.5 * dp) / H0m;
     }
   }
   return out;
@@ -555,13 +557,13 @@ TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double growth = (c.runout_late - c.runout_mid) / c.runout_mid;
       std::printf("  elastoplastic a = %.1f, %d rows: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (band %.1f-%.1f; "
-                  "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5; %.1f s wall\n",
-                  b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi, 100 * growth, c.height, wall);
+                  "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5, %.3f at 8; %.1f s wall\n",
+                  b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi, 100 * growth, c.height, c.height_late, wall);
       EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";
       EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
       EXPECT_LT(std::abs(growth), 0.01) << "a = " << b.a << ": the deposit must have stopped";
       if (b.a < 1) {
-        EXPECT_GT(c.height, 1.0 - 1.0 / n) << "the top stays undisturbed";
+        EXPECT_GT(c.height_late, 1.0 - 1.0 / n) << "the top stays undisturbed";
       }
     }
   }
