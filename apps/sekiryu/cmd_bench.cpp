@@ -29,7 +29,7 @@ struct BenchArgs {
   double t_solution = 1.5;
   bool no_output = false;
   int cells_per_support = 0;
-  std::string scene_case = "dambreak";  // or "erosion": rheology + erodible bed
+  std::string scene_case = "dambreak";  // "erosion": rheology + erodible bed; "granular": elastoplastic
 };
 
 std::string cpu_model() {
@@ -42,7 +42,9 @@ std::string cpu_model() {
 
 nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   using clk = std::chrono::steady_clock;
-  SceneConfig scene = a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp) : dambreak3d_scene(dp, ds);
+  SceneConfig scene = a.scene_case == "erosion"    ? erosion_dambreak3d_scene(dp)
+                      : a.scene_case == "granular" ? granular_dambreak3d_scene(dp)
+                                                   : dambreak3d_scene(dp, ds);
   if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
   const auto tb = clk::now();
   const ParticleSet p = build_particles(scene);
@@ -114,7 +116,7 @@ int bench_main(const BenchArgs& a) {
   if (dps.empty()) dps.push_back(0.0085);
   std::vector<bool> settings;
   if (a.settings != "defaults" && a.scene_case == "dambreak") settings.push_back(true);
-  if (a.settings != "dualsphysics" || a.scene_case == "erosion") settings.push_back(false);
+  if (a.settings != "dualsphysics" || a.scene_case != "dambreak") settings.push_back(false);
 
   nlohmann::json doc;
   char date[32];
@@ -164,8 +166,9 @@ std::function<int()> add_bench(CLI::App& app) {
   c->add_option("--t-solution", a->t_solution, "Simulated time for time-to-solution (s)");
   c->add_option("--json", a->json, "Write the machine-readable results here");
   c->add_option("--case", a->scene_case,
-                 "dambreak (water) or erosion (HBP debris column over an erodible Drucker-Prager bed)")
-      ->check(CLI::IsMember({"dambreak", "erosion"}));
+                 "dambreak (water), erosion (HBP debris column over an erodible Drucker-Prager bed) or granular "
+                 "(the column as elastoplastic dry sand)")
+      ->check(CLI::IsMember({"dambreak", "erosion", "granular"}));
   c->add_flag("--no-output", a->no_output, "Skip timing a snapshot write");
   c->add_option("--cells-per-support", a->cells_per_support, "Override neighbours.cells_per_support")
       ->check(CLI::Range(1, 3));

@@ -40,18 +40,10 @@ size_t entrained(const ParticleSet& p) {
 void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false,
              bool elastoplastic = false) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
-  SceneConfig s = erosion ? erosion_dambreak3d_scene(0.02) : dambreak3d_scene(0.02, dualsphysics);
+  SceneConfig s = erosion        ? erosion_dambreak3d_scene(0.02)
+                  : elastoplastic ? granular_dambreak3d_scene(0.02)
+                                  : dambreak3d_scene(0.02, dualsphysics);
   for (Material& m : s.materials) m.deposit_speed = deposit_speed;
-  if (elastoplastic) {  // the dam-break column as dry sand on extrapolated-pressure walls
-    Material sand;
-    sand.name = "sand";
-    sand.rho0 = 2600;
-    sand.rheology = RheologyKind::elastoplastic;
-    sand.yield = YieldKind::mohr_coulomb;
-    sand.phi = 30;
-    s.materials = {sand};
-    s.walls.pressure = WallPressure::extrapolated;
-  }
   if (wall_options) {
     s.viscosity.wall_velocity = WallVelocity::extrapolated;
     s.viscosity.renormalise = true;

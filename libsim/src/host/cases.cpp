@@ -81,6 +81,21 @@ SceneConfig erosion_dambreak3d_scene(double dp) {
   return s;
 }
 
+SceneConfig granular_dambreak3d_scene(double dp) {
+  SceneConfig s = dambreak3d_scene(dp, false);
+  s.file = "<built-in granular-dambreak-3d>";
+  s.name = "granular-dambreak-3d";
+  Material sand;
+  sand.name = "sand";
+  sand.rho0 = 2600;
+  sand.rheology = RheologyKind::elastoplastic;
+  sand.yield = YieldKind::mohr_coulomb;
+  sand.phi = 30;
+  s.materials = {sand};
+  s.walls.pressure = WallPressure::extrapolated;
+  return s;
+}
+
 double dambreak3d_dp_for(double n) {
   auto count = [](double dp) {
     const double r = 0.0085 / dp;
