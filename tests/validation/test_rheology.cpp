@@ -193,7 +193,8 @@ TEST(RheologyPoiseuille, DISABLED_WallVelocitySweep) {
 
 // The Bingham channel with viscosity.renormalise on, a measurement (not a CI test; figures in
 // docs/validation.md): SEKIRYU_TEST_PAIR_MEAN = harmonic (default) | geometric | arithmetic,
-// SEKIRYU_TEST_WALLS = own (default) | extrapolated, over SEKIRYU_TEST_CELLS (default 10,20).
+// SEKIRYU_TEST_WALLS = own (default) | extrapolated, over SEKIRYU_TEST_CELLS (default 10,20),
+// to SEKIRYU_TEST_T_END (default 3 s).
 // Run with --gtest_also_run_disabled_tests.
 TEST(RheologyPoiseuille, DISABLED_BinghamRenormalised) {
   Channel c;
@@ -204,9 +205,11 @@ TEST(RheologyPoiseuille, DISABLED_BinghamRenormalised) {
   const char* walls = std::getenv("SEKIRYU_TEST_WALLS");
   if (walls && std::string(walls) == "extrapolated") c.walls = WallVelocity::extrapolated;
   const std::string name = "Bingham renormalised, " + m + " mean, " + (walls ? walls : "own") + " walls";
+  const char* te = std::getenv("SEKIRYU_TEST_T_END");  // 3 s by default; the 80-cell channel is steady by 2.25 s
+  const double t_end = te ? std::atof(te) : 3.0;
   const double up = c.plug(), q = c.flow_rate();
   for (int cells : test::cells_from_env({10, 20})) {
-    const ChannelResult r = run_channel(c, cells, 100.0, 3.0);
+    const ChannelResult r = run_channel(c, cells, 100.0, t_end);
     std::printf("  %s cells %d: plug %.5f (%+.2f%%), Q %.5e (%+.2f%%); %ld steps, %.1f s wall\n", name.c_str(), cells, r.plug,
                 100 * (r.plug - up) / up, r.q, 100 * (r.q - q) / q, r.steps, r.wall);
   }
