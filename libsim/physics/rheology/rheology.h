@@ -80,7 +80,7 @@ SK_HD float pair_viscosity(float mui, float muj, uint8_t mean = pair_harmonic) {
   return s > 0.0f ? 4.0f * mui * muj / s : 0.0f;
 }
 
-// Elastoplastic deviatoric stress (rheology: elastoplastic; docs/rheology.md#elastoplastic), one
+// Elastoplastic deviatoric stress (rheology: elastoplastic; docs/rheology.md#elastoplastic-granular-material), one
 // explicit step of dt: the Jaumann rate of a hypoelastic solid, ds/dt = 2G dev(D) + W s - s W
 // (D, W the symmetric and skew parts of grad v, L[a][b] = d v_a / d x_b), then perfect plasticity
 // by radial return: where sqrt(J2) exceeds the yield stress the deviator is scaled back onto the

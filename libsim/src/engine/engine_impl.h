@@ -53,7 +53,7 @@ void dispatch_physics(const SceneConfig& s, F&& f) {
 }
 
 // Elastoplastic shear modulus: the scene's, or Poisson's ratio 0.3 on the EOS bulk modulus
-// rho0 c0^2 (like c0, a numerical stiffness: docs/rheology.md#elastoplastic). 0 for other laws.
+// rho0 c0^2 (like c0, a numerical stiffness: docs/rheology.md#elastoplastic-granular-material). 0 for other laws.
 inline double elastic_shear_modulus(const Derived& d, const Material& m) {
   if (m.rheology != RheologyKind::elastoplastic) return 0.0;
   if (m.shear_modulus > 0) return m.shear_modulus;

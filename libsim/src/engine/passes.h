@@ -266,16 +266,14 @@ struct RheologyPass {
       rv.mu[i] = 0.0f;
       if (rv.yield) rv.yield[i] = 0;
       if (!(rv.stress_dt > 0.0f)) return;
-      // The yield stress reads the neighbourhood's compressive pressure, walls included: a thin
-      // layer spreading over the floor is stretched into (numerical) tension, and its own
-      // pressure would leave it frictionless; the floor's carries its weight.
+      // The yield stress reads the kernel mean of the compressive pressure of the particle and
+      // its non-wall neighbours: a layer spreading over the floor is stretched into (numerical)
+      // tension, and its own pressure alone would leave it frictionless.
       float L[3][3];
       const float pbar = velocity_gradient(
           p, g, f, k, i,
           [&](uint32_t j) SK_INLINE_LAMBDA { return is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass; },
-          [&](uint32_t j) SK_INLINE_LAMBDA {
-            return fmaxf(0.0f, is_boundary(p.kind[j]) ? f.eos.pressure(p.rho[j]) : rv.mat[p.material[j]].eos.pressure(p.rho[j]));
-          },
+          [&](uint32_t j) SK_INLINE_LAMBDA { return fmaxf(0.0f, rv.mat[p.material[j]].eos.pressure(p.rho[j])); },  // j not a wall
           L);
       const float tau_y = rheo::yield_stress(mi, pbar);
       rv.stress[i] = rheo::elastoplastic_stress(rv.stress[i], L, mi.two_g, rv.stress_dt, tau_y);

@@ -17,12 +17,12 @@ SceneConfig dambreak3d_scene(double dp, bool dualsphysics_settings);
 // against dambreak3d_scene(dp, false) is the benchmark's Newtonian baseline.
 SceneConfig erosion_dambreak3d_scene(double dp);
 
-// dp at which dambreak3d_scene holds about n particles (128,310 fluid + 43,186 boundary
-// at dp = 0.0085 m in DualSPHysics; fluid scales as dp^-3, boundary as dp^-2).
 // The dam-break column as dry sand (rheology: elastoplastic, Mohr-Coulomb phi 30, rho0 2600)
 // on walls with extrapolated pressure: the granular module's benchmark and CPU-vs-CUDA case.
 SceneConfig granular_dambreak3d_scene(double dp);
 
+// dp at which dambreak3d_scene holds about n particles (128,310 fluid + 43,186 boundary
+// at dp = 0.0085 m in DualSPHysics; fluid scales as dp^-3, boundary as dp^-2).
 double dambreak3d_dp_for(double n);
 
 }  // namespace sekiryu

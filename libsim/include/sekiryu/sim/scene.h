@@ -81,7 +81,7 @@ struct BoxFaces {  // which faces a surface box draws
 // Effective-viscosity laws (thesis 3.1-3.8, in the simple-shear-consistent form of
 // docs/rheology.md): tau = 2 mu_eff D, gamma_dot = sqrt(2 D:D).
 // elastoplastic: no effective viscosity; an elastic deviatoric stress limited by the yield
-// stress (perfect plasticity, docs/rheology.md#elastoplastic).
+// stress (perfect plasticity, docs/rheology.md#elastoplastic-granular-material).
 enum class RheologyKind { newtonian, bingham, cross, herschel_bulkley, hbp, elastoplastic };
 // Where the yield stress comes from: a constant, or the effective pressure p' (3.9-3.12).
 enum class YieldKind { constant, mohr_coulomb, drucker_prager };
