@@ -12,14 +12,18 @@ nproc; grep -m1 "model name" /proc/cpuinfo
 "$B/sekiryu" info
 for step in "$@"; do
   case $step in
-    gputests) "$B/gpu_tests" 2>&1 | tee "$OUT/gpu_tests.log" ;;
+    gputests) "$B/gpu_tests" --gtest_filter="${GPU_FILTER:-*}" 2>&1 | tee "$OUT/gpu_tests.log" ;;
+    binghamrenorm)  # the renormalised Bingham channel; PAIR_MEAN harmonic|arithmetic, BINGHAM_CELLS (80)
+      SEKIRYU_TEST_PROFILE=1 SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${BINGHAM_CELLS:-80} SEKIRYU_TEST_PAIR_MEAN=${PAIR_MEAN:-harmonic} \
+        SEKIRYU_TEST_T_END=${BINGHAM_T_END:-2.25} stdbuf -oL "$B/validation_tests" --gtest_also_run_disabled_tests \
+        --gtest_filter=RheologyPoiseuille.DISABLED_BinghamRenormalised 2>&1 | tee "$OUT/bingham_${PAIR_MEAN:-harmonic}.log" ;;
     benchref) "$B/sekiryu" bench --device cuda --steps 200 --json "$OUT/bench_cuda_171k.json" 2>&1 | tee "$OUT/bench_cuda_171k.log"
               "$B/sekiryu" bench --device cuda --steps 200 --cells-per-support 1 --json "$OUT/bench_cuda_171k_cps1.json" 2>&1 | tee -a "$OUT/bench_cuda_171k.log" ;;
     benchsizes) "$B/sekiryu" bench --device cuda --particles 1e6 4e6 16e6 64e6 --steps 50 --no-output --json "$OUT/bench_cuda_sizes.json" 2>&1 | tee "$OUT/bench_cuda_sizes.log" ;;
     benchcpu) "$B/sekiryu" bench --device cpu --steps 20 --json "$OUT/bench_cpu_host.json" 2>&1 | tee "$OUT/bench_cpu_host.log" ;;
     rheosweep) SEKIRYU_TEST_PROFILE=1 SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${SWEEP_CELLS:-10,20,40,80} "$B/validation_tests" --gtest_filter='RheologyPoiseuille.*' 2>&1 | tee "$OUT/rheosweep.log" ;;
     collapsesweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${COLLAPSE_ROWS:-20,40,80,160} "$B/validation_tests" --gtest_also_run_disabled_tests --gtest_filter='GranularCollapse.DISABLED_StoppedDeposit*' 2>&1 | tee "$OUT/collapsesweep.log" ;;
-    epsweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${COLLAPSE_ROWS:-20,40,80,160} "$B/validation_tests" --gtest_filter='GranularCollapse.Elastoplastic*' 2>&1 | tee "$OUT/epsweep.log" ;;
+    epsweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${COLLAPSE_ROWS:-20,40,80,160} stdbuf -oL "$B/validation_tests" --gtest_filter='GranularCollapse.Elastoplastic*' 2>&1 | tee "$OUT/epsweep.log" ;;
     rheotests) SEKIRYU_TEST_DEVICE=cuda "$B/validation_tests" --gtest_filter='RheologyIncline*:BedStability*:Granular*' 2>&1 | tee "$OUT/rheotests.log" ;;
     benchrheo) "$B/sekiryu" bench --device cuda --case erosion --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_erosion.json" 2>&1 | tee "$OUT/bench_cuda_erosion.log"
                "$B/sekiryu" bench --device cuda --settings defaults --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_newtonian.json" 2>&1 | tee -a "$OUT/bench_cuda_erosion.log" ;;

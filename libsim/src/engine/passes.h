@@ -124,42 +124,16 @@ struct WallVelocityPass {
   }
 };
 
-// Strain-rate tensor D = sym(grad v) at particle i, from all neighbours (walls included, with
-// their viscous velocity); mass_of(j) is the neighbour's mass (uniform, or per material).
-template <class K, class M>
-SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
-                            uint32_t i, const M& mass_of) {
-  const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
-  const Vec3f vi = p.vel[i];
-  float gxx = 0, gxy = 0, gxz = 0, gyx = 0, gyy = 0, gyz = 0, gzx = 0, gzy = 0, gzz = 0;
-  auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
-    if (j == i) return;
-    const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
-    const float r2 = norm2(rij);
-    if (r2 >= f.r2max || r2 < 1e-24f) return;
-    const Vec3f gw = rij * k.fac(sqrtf(r2));
-    const Vec3f dv = (viscous_velocity(p, j) - vi) * (mass_of(j) / p.rho[j]);
-    gxx += dv.x * gw.x; gxy += dv.x * gw.y; gxz += dv.x * gw.z;
-    gyx += dv.y * gw.x; gyy += dv.y * gw.y; gyz += dv.y * gw.z;
-    gzx += dv.z * gw.x; gzy += dv.z * gw.y; gzz += dv.z * gw.z;
-  };
-  int ix, iy, iz;
-  cell_of(g, xi, yi, zi, ix, iy, iz);
-  for_each_candidate(g, ix, iy, iz, body);
-  return {gxx, 0.5f * (gxy + gyx), 0.5f * (gxz + gzx), gyy, 0.5f * (gyz + gzy), gzz};
-}
-
-// Full velocity gradient L[a][b] = d v_a / d x_b at particle i (as strain_rate, unsymmetrised),
-// and the kernel-weighted mean of the compressive pressure of i and its non-wall neighbours
-// (pressure_of(j) >= 0), which the elastoplastic yield stress reads.
-template <class K, class M, class P>
-SK_HD float velocity_gradient(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
-                              uint32_t i, const M& mass_of, const P& pressure_of, float (&L)[3][3]) {
+// Velocity gradient L[a][b] = d v_a / d x_b at particle i, from all neighbours (walls included,
+// with their viscous velocity); mass_of(j) is the neighbour's mass (uniform, or per material).
+// on_pair(j, r, vol_j) sees every neighbour of the sweep, so that a caller gathering something
+// else over the same neighbours (the elastoplastic yield pressure) needs no second sweep.
+template <class K, class M, class C>
+SK_HD void velocity_gradient(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
+                             uint32_t i, const M& mass_of, const C& on_pair, float (&L)[3][3]) {
   const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
   const Vec3f vi = p.vel[i];
   for (auto& row : L) row[0] = row[1] = row[2] = 0.0f;
-  const float w0 = k.w(0.0f) * (mass_of(i) / p.rho[i]);
-  float pw = w0 * pressure_of(i), sw = w0;
   auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
     if (j == i) return;
     const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
@@ -167,11 +141,7 @@ SK_HD float velocity_gradient(const ParticlesView& p, const GridView& g, const F
     if (r2 >= f.r2max || r2 < 1e-24f) return;
     const float r = sqrtf(r2);
     const float vj = mass_of(j) / p.rho[j];
-    if (!is_boundary(p.kind[j])) {
-      const float vw = k.w(r) * vj;
-      pw += vw * pressure_of(j);
-      sw += vw;
-    }
+    on_pair(j, r, vj);
     const Vec3f gw = rij * k.fac(r);
     const Vec3f dv = (viscous_velocity(p, j) - vi) * vj;
     L[0][0] += dv.x * gw.x; L[0][1] += dv.x * gw.y; L[0][2] += dv.x * gw.z;
@@ -181,7 +151,16 @@ SK_HD float velocity_gradient(const ParticlesView& p, const GridView& g, const F
   int ix, iy, iz;
   cell_of(g, xi, yi, zi, ix, iy, iz);
   for_each_candidate(g, ix, iy, iz, body);
-  return pw / sw;
+}
+
+// Strain-rate tensor D = sym(grad v) at particle i.
+template <class K, class M>
+SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
+                            uint32_t i, const M& mass_of) {
+  float L[3][3];
+  velocity_gradient(p, g, f, k, i, mass_of, [](uint32_t, float, float) SK_INLINE_LAMBDA {}, L);
+  return {L[0][0], 0.5f * (L[0][1] + L[1][0]), 0.5f * (L[0][2] + L[2][0]),
+          L[1][1], 0.5f * (L[1][2] + L[2][1]), L[2][2]};
 }
 
 // SPS pre-pass: strain rate from the velocity gradient, then tau/rho (2.44-2.45).
@@ -270,11 +249,21 @@ struct RheologyPass {
       // its non-wall neighbours: a layer spreading over the floor is stretched into (numerical)
       // tension, and its own pressure alone would leave it frictionless.
       float L[3][3];
-      const float pbar = velocity_gradient(
-          p, g, f, k, i,
-          [&](uint32_t j) SK_INLINE_LAMBDA { return is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass; },
-          [&](uint32_t j) SK_INLINE_LAMBDA { return fmaxf(0.0f, rv.mat[p.material[j]].eos.pressure(p.rho[j])); },  // j not a wall
-          L);
+      const auto mass_of = [&](uint32_t j) SK_INLINE_LAMBDA {
+        return is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass;
+      };
+      const auto pressure_of = [&](uint32_t j) SK_INLINE_LAMBDA {  // j not a wall
+        return fmaxf(0.0f, rv.mat[p.material[j]].eos.pressure(p.rho[j]));
+      };
+      const float w0 = k.w(0.0f) * (mi.mass / p.rho[i]);
+      float pw = w0 * pressure_of(i), sw = w0;
+      velocity_gradient(p, g, f, k, i, mass_of, [&](uint32_t j, float r, float vj) SK_INLINE_LAMBDA {
+        if (is_boundary(p.kind[j])) return;
+        const float vw = k.w(r) * vj;
+        pw += vw * pressure_of(j);
+        sw += vw;
+      }, L);
+      const float pbar = pw / sw;
       const float tau_y = rheo::yield_stress(mi, pbar);
       rv.stress[i] = rheo::elastoplastic_stress(rv.stress[i], L, mi.two_g, rv.stress_dt, tau_y);
       return;
