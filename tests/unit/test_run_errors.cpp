@@ -2,6 +2,9 @@
 // good snapshot: a particle leaving the domain, a collapsing dt, a NaN.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "sekiryu/sim/run.h"
@@ -131,6 +134,91 @@ TEST(RunRestart, ContinuesFromCheckpointToTheSameState) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("snap_0001.h5"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace sekiryu
+
+namespace sekiryu {
+namespace {
+
+// The elastoplastic deviatoric stress is state the particles do not show: a run continued from
+// a checkpoint must carry it on (snapshot dataset 'stress') to reach the uninterrupted run's
+// state. The same checkpoint with its stress dropped is the control: it must land far off.
+TEST(RunRestart, ElastoplasticStressCarriesOver) {
+  const double dp = 0.01, H0 = 0.1;
+  SceneConfig s;
+  s.file = "sand.yaml";
+  s.name = "sand";
+  s.dimension = 2;
+  s.dp = dp;
+  s.t_end = 0.1;
+  s.output.every = 0.05;
+  s.eos.c0 = 20 * std::sqrt(9.81 * H0);
+  s.viscosity.kind = ViscosityKind::artificial;
+  s.viscosity.alpha = 0.1;
+  s.walls.pressure = WallPressure::extrapolated;
+  Material m;
+  m.name = "sand";
+  m.rho0 = 2600;
+  m.rheology = RheologyKind::elastoplastic;
+  m.yield = YieldKind::mohr_coulomb;
+  m.phi = 30;
+  s.materials.push_back(m);
+  FluidBox f;  // a column against the wall at x = 0, released at t = 0
+  f.min = {dp, 0, dp};
+  f.max = {0.05, 0, H0};
+  s.fluid.push_back(f);
+  BoundaryBox floor;
+  floor.min = {-2 * dp, 0, -2 * dp};
+  floor.max = {0.3, 0, 0};
+  floor.fill = BoxFill::solid;
+  s.boundaries.push_back(floor);
+  BoundaryBox wall;
+  wall.min = {-2 * dp, 0, 0};
+  wall.max = {0, 0, 1.5 * H0};
+  wall.fill = BoxFill::solid;
+  s.boundaries.push_back(wall);
+  s.domain.min = Vec3d{-4 * dp, 0, -4 * dp};
+  s.domain.max = Vec3d{0.34, 0, 2 * H0};
+
+  RunOptions a;
+  a.out_dir = fresh_dir("sekiryu_test_ep_restart_a");
+  a.device = Device::cpu;
+  const RunResult ra = run_scene(s, a, {});
+  ASSERT_TRUE(ra.ok) << ra.error;
+  const std::string mid = a.out_dir + "/snapshots/snap_0001.h5";
+  SnapshotMeta mm;
+  ParticleSet checkpoint = read_snapshot(mid, &mm);
+  ASSERT_EQ(checkpoint.stress.size(), checkpoint.size());
+  double smax = 0;
+  for (const DeviatoricStress& t : checkpoint.stress) smax = std::max({smax, std::abs(double(t.xx)), std::abs(double(t.xz))});
+  EXPECT_GT(smax, 100.0) << "the column carries its weight (rho0 g H0 = 2.6 kPa) partly as deviatoric stress";
+
+  auto continued = [&](const char* name, const ParticleSet& from) {
+    RunOptions b = a;
+    b.out_dir = fresh_dir(name);
+    std::filesystem::create_directories(b.out_dir + "/snapshots");
+    write_snapshot(b.out_dir + "/snapshots/snap_0001.h5", from, mm);
+    b.restart = b.out_dir + "/snapshots/snap_0001.h5";
+    const RunResult rb = run_scene(s, b, {});
+    EXPECT_TRUE(rb.ok) << rb.error;
+    return read_snapshot(b.out_dir + "/snapshots/snap_0002.h5", nullptr);
+  };
+  const ParticleSet end = read_snapshot(a.out_dir + "/snapshots/snap_0002.h5", nullptr);
+  auto worst = [&](const ParticleSet& p) {
+    double w = 0;
+    for (size_t i = 0; i < p.size(); ++i) w = std::max(w, std::sqrt(norm2(p.pos[i] - end.pos[i])));
+    return w;
+  };
+  const double with = worst(continued("sekiryu_test_ep_restart_b", checkpoint));
+  ParticleSet unstressed = checkpoint;
+  unstressed.stress.clear();
+  const double without = worst(continued("sekiryu_test_ep_restart_c", unstressed));
+  std::printf("  largest distance from the uninterrupted run at %.2f s: stress carried %.3e m, dropped %.3e m (dp %.2f)\n",
+              s.t_end, with, without, dp);
+  EXPECT_LT(with, 1e-4 * dp);
+  EXPECT_GT(without, 1e-3 * dp);  // ten times the tolerance: the column relaxes elastically
 }
 
 }  // namespace

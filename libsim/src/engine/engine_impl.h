@@ -160,9 +160,10 @@ class EngineT final : public Engine {
   Device device() const override { return dev_; }
   void set_profiling(bool on) override { profile_ = on; }
   void synchronize() const override { B::sync(); }
-  void resume_at(double t, long steps) override {
+  void resume_at(double t, long steps, double dt) override {
     time_ = t;
     steps_ = steps;
+    dt_ = dt;  // the elastoplastic stress's first advance covers the step before the checkpoint
     fresh_start_ = true;
     // The deposition state is not in the snapshot: rebuilt from the velocities (a source still
     // at rest behind a gate would count as deposited too: restart such a scene from before its
@@ -209,6 +210,16 @@ class EngineT final : public Engine {
       out.pos[k] = {x[i], y[i], z[i]};
       out.vel[k] = s.vel[i]; out.rho[k] = s.rho[i]; out.id[k] = k;
       out.kind[k] = s.kind[i]; out.group[k] = s.group[i]; out.material[k] = s.material[i];
+    }
+    out.stress.clear();
+    if (!stress_.empty()) {
+      std::vector<sph::Sym3> t(n_);
+      B::download(t.data(), stress_.data(), n_);
+      out.stress.resize(n_);
+      for (uint32_t i = 0; i < n_; ++i) {
+        const sph::Sym3& a = t[i];
+        out.stress[s.id[i]] = DeviatoricStress{a.xx, a.xy, a.xz, a.yy, a.yz, a.zz};
+      }
     }
   }
 
@@ -267,10 +278,7 @@ class EngineT final : public Engine {
       material_.resize(n_);
       mu_.resize(n_);
       if (scene_.has_erodible() || scene_.has_deposition()) yield_.resize(n_);
-      if (scene_.has_elastoplastic()) {
-        stress_.resize(n_);
-        B::for_each(n_, FillPass<sph::Sym3>{stress_.data(), sph::Sym3{0, 0, 0, 0, 0, 0}});
-      }
+      if (scene_.has_elastoplastic()) stress_.resize(n_);  // filled by upload()
       if (scene_.has_deposition()) {
         deposit_.resize(n_);
         B::for_each(n_, FillPass<uint8_t>{deposit_.data(), 0});
@@ -290,6 +298,18 @@ class EngineT final : public Engine {
     B::upload(kind_.data(), ps.kind.data(), n_);
     B::upload(group_.data(), ps.group.data(), n_);
     if (!material_.empty()) B::upload(material_.data(), ps.material.data(), n_);
+    if (!stress_.empty()) {  // a snapshot's stress (a restart), else an unstressed start
+      if (ps.stress.size() == n_) {
+        std::vector<sph::Sym3> s(n_);
+        for (uint32_t i = 0; i < n_; ++i) {
+          const DeviatoricStress& t = ps.stress[i];
+          s[i] = sph::Sym3{t.xx, t.xy, t.xz, t.yy, t.yz, t.zz};
+        }
+        B::upload(stress_.data(), s.data(), n_);
+      } else {
+        B::for_each(n_, FillPass<sph::Sym3>{stress_.data(), sph::Sym3{0, 0, 0, 0, 0, 0}});
+      }
+    }
     if (scene_.integrator.kind == IntegratorKind::verlet) {
       B::copy(vel_m1_.data(), vel_.data(), n_);
       B::copy(rho_m1_.data(), rho_.data(), n_);

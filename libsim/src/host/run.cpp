@@ -38,7 +38,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   }
   const ParticleSet& initial = opt.restart.empty() ? built : resumed;
   auto engine = make_engine(sc, initial, opt.device);
-  if (!opt.restart.empty()) engine->resume_at(resumed_meta.time, resumed_meta.step);
+  if (!opt.restart.empty()) engine->resume_at(resumed_meta.time, resumed_meta.step, resumed_meta.dt);
   const fs::path snapdir = fs::path(opt.out_dir) / "snapshots";
   fs::create_directories(snapdir);
 

@@ -18,6 +18,7 @@ namespace sekiryu {
 namespace {
 
 constexpr const char* kFormat = "sekiryu-snapshot-1";
+constexpr const char* kStress = "stress";  // optional dataset: elastoplastic materials only
 constexpr size_t kChunkMin = 4096;          // smaller sets: chunk index and filter cost outweigh the gain
 constexpr size_t kChunkBytes = 512 * 1024;  // well inside HDF5's default 1 MiB chunk cache for partial reads
 
@@ -197,6 +198,8 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     c.fail("field '" #m "' has " + std::to_string(p.m.size()) + " entries, pos has " + std::to_string(p.size()));
   SEKIRYU_PARTICLE_FIELDS(SK_CHECK_SIZE)
 #undef SK_CHECK_SIZE
+  if (!p.stress.empty() && p.stress.size() != p.size())
+    c.fail("field 'stress' has " + std::to_string(p.stress.size()) + " entries, pos has " + std::to_string(p.size()));
 
   const std::string tmp = path + ".tmp";
   QuietHdf5 quiet;
@@ -209,6 +212,9 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
 #define SK_PUT_FIELD(m, T, C, unit, desc) write_field<T, C>(c, f, #m, p.m, unit, desc);
     SEKIRYU_PARTICLE_FIELDS(SK_PUT_FIELD)
 #undef SK_PUT_FIELD
+    if (!p.stress.empty())
+      write_field<float, 6>(c, f, kStress, p.stress, "Pa",
+                            "elastoplastic deviatoric stress xx xy xz yy yz zz (only with an elastoplastic material)");
     c.check(f.close(), "H5Fclose", tmp);
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);  // replaces an existing snapshot atomically
@@ -241,6 +247,8 @@ ParticleSet read_snapshot(const std::string& path, SnapshotMeta* meta) {
 #define SK_GET_FIELD(m, T, C, unit, desc) read_field<T, C>(c, f, #m, p.m, n, first);
   SEKIRYU_PARTICLE_FIELDS(SK_GET_FIELD)
 #undef SK_GET_FIELD
+  if (c.check(H5Lexists(f, kStress, H5P_DEFAULT), "H5Lexists", kStress) > 0)
+    read_field<float, 6>(c, f, kStress, p.stress, n, first);
   if (meta) {
     SnapshotMeta m;
 #define SK_GET_META(x) get_value(c, f, #x, m.x);

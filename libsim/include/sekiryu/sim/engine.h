@@ -51,9 +51,9 @@ class Engine {
   virtual const Derived& derived() const = 0;
   virtual Device device() const = 0;
   virtual void synchronize() const = 0;         // wait for queued device work
-  // Continue from a checkpoint taken at (time, steps); the next step starts the integrator
-  // afresh (Verlet takes an Euler step).
-  virtual void resume_at(double time, long steps) = 0;
+  // Continue from a checkpoint taken at (time, steps) after a step of dt; the next step starts
+  // the integrator afresh (Verlet takes an Euler step).
+  virtual void resume_at(double time, long steps, double dt) = 0;
   virtual void set_profiling(bool on) = 0;       // per-phase timing (synchronises phases)
   virtual PhaseTimes phase_times() const = 0;
   virtual void reset_phase_times() = 0;

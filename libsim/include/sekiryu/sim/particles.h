@@ -24,6 +24,11 @@ enum class Kind : uint8_t { fluid = 0, boundary_fixed = 1, boundary_moving = 2, 
   X(group, uint8_t, 1, "1", "index of the prescribed motion of a moving boundary")          \
   X(material, uint8_t, 1, "1", "index into the scene's materials (0 without materials)")
 
+// Deviatoric stress of an elastoplastic material (Pa), symmetric: six components.
+struct DeviatoricStress {
+  float xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+};
+
 struct ParticleSet {
   std::vector<Vec3d> pos;
   std::vector<Vec3f> vel;
@@ -32,6 +37,9 @@ struct ParticleSet {
   std::vector<uint8_t> kind;
   std::vector<uint8_t> group;
   std::vector<uint8_t> material;
+  // Optional (not in SEKIRYU_PARTICLE_FIELDS): empty unless a material is elastoplastic, so that
+  // a restart carries on from the stress the run had reached (snapshot dataset 'stress').
+  std::vector<DeviatoricStress> stress;
 
   size_t size() const { return pos.size(); }
   void resize(size_t n) {
