@@ -170,6 +170,16 @@ TEST(RheologyPoiseuille, BinghamArithmeticPairMean) {
   check_channel("Bingham (arithmetic pair mean)", c, 100.0, 3.0, 0.15);
 }
 
+// The channel with viscosity.renormalise and the arithmetic pair mean: the combination that
+// meets 3% at 80 cells (docs/validation.md: plug +1.95%, Q +1.11%; -1.44 / -2.16% at 40). 20 cells
+// are far too coarse for it (about -15%): CI asserts 20% there and the convergence from 10.
+TEST(RheologyPoiseuille, BinghamRenormalisedArithmetic) {
+  Channel c;
+  c.renormalise = true;
+  c.mean = PairMean::arithmetic;
+  check_channel("Bingham (renormalised, arithmetic pair mean)", c, 100.0, 3.0, 0.20);
+}
+
 // Wall velocity extrapolation (viscosity.wall_velocity), a measurement (not a CI test; figures in
 // docs/validation.md): the Newtonian and Bingham channels with DBC walls and with extrapolated
 // ones, over SEKIRYU_TEST_CELLS (default 10,20); SEKIRYU_TEST_RENORMALISE=1 turns
