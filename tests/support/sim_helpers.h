@@ -119,6 +119,21 @@ inline SceneConfig hydrostatic_tank_scene(IntegratorKind integ) {
   return s;
 }
 
+// The granular collapse's channel: a solid floor two spacings thick (top at z = 0) from the wall
+// to x = len, and a solid wall (face at x = 0) of height h.
+inline void add_floor_and_wall(SceneConfig& s, double dp, double len, double h) {
+  BoundaryBox floor;
+  floor.min = {-2 * dp, 0, -2 * dp};
+  floor.max = {len, 0, 0};
+  floor.fill = BoxFill::solid;
+  s.boundaries.push_back(floor);
+  BoundaryBox wall;
+  wall.min = {-2 * dp, 0, 0};
+  wall.max = {0, 0, h};
+  wall.fill = BoxFill::solid;
+  s.boundaries.push_back(wall);
+}
+
 // "quick" under sanitizers: fewer steps where a test says so.
 inline bool quick() {
   const char* s = std::getenv("SEKIRYU_TEST_SCALE");

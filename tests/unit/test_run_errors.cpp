@@ -169,16 +169,7 @@ TEST(RunRestart, ElastoplasticStressCarriesOver) {
   f.min = {dp, 0, dp};
   f.max = {0.05, 0, H0};
   s.fluid.push_back(f);
-  BoundaryBox floor;
-  floor.min = {-2 * dp, 0, -2 * dp};
-  floor.max = {0.3, 0, 0};
-  floor.fill = BoxFill::solid;
-  s.boundaries.push_back(floor);
-  BoundaryBox wall;
-  wall.min = {-2 * dp, 0, 0};
-  wall.max = {0, 0, 1.5 * H0};
-  wall.fill = BoxFill::solid;
-  s.boundaries.push_back(wall);
+  test::add_floor_and_wall(s, dp, 0.3, 1.5 * H0);
   s.domain.min = Vec3d{-4 * dp, 0, -4 * dp};
   s.domain.max = Vec3d{0.34, 0, 2 * H0};
 

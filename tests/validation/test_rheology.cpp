@@ -449,16 +449,7 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
   f.min = {dp, 0, dp};
   f.max = {L0, 0, H0};
   s.fluid.push_back(f);
-  BoundaryBox floor;
-  floor.min = {-2 * dp, 0, -2 * dp};
-  floor.max = {len, 0, 0};
-  floor.fill = BoxFill::solid;
-  s.boundaries.push_back(floor);
-  BoundaryBox wall;
-  wall.min = {-2 * dp, 0, 0};
-  wall.max = {0, 0, 1.5 * H0};
-  wall.fill = BoxFill::solid;
-  s.boundaries.push_back(wall);
+  test::add_floor_and_wall(s, dp, len, 1.5 * H0);
   s.domain.min = Vec3d{-4 * dp, 0, -4 * dp};
   s.domain.max = Vec3d{len + 4 * dp, 0, 2 * H0};
   const ParticleSet p0 = build_particles(s);
