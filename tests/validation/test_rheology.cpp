@@ -440,7 +440,8 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
     m.rheology = RheologyKind::elastoplastic;
     m.erodible = false;
     s.viscosity.kind = ViscosityKind::artificial;
-    s.viscosity.alpha = 0.1;
+    const char* alpha = std::getenv("SEKIRYU_TEST_ALPHA");  // a measurement knob: the damping's share
+    s.viscosity.alpha = alpha ? std::atof(alpha) : 0.1;
     s.walls.pressure = WallPressure::extrapolated;  // DBC walls pump up under a sliding flow
   }
   s.materials.push_back(m);
