@@ -38,6 +38,18 @@ std::string fresh_dir(const char* name) {
   return d.string();
 }
 
+// The options of run a continued from a checkpoint in a fresh folder `name`: place(path) puts
+// the checkpoint at path, the series' first snapshot there.
+template <class F>
+RunOptions restart_options(const RunOptions& a, const char* name, const F& place) {
+  RunOptions b = a;
+  b.out_dir = fresh_dir(name);
+  std::filesystem::create_directories(b.out_dir + "/snapshots");
+  b.restart = b.out_dir + "/snapshots/snap_0001.h5";
+  place(b.restart);
+  return b;
+}
+
 TEST(RunErrors, ParticleLeavingDomainStopsAndKeepsLastGoodSnapshot) {
   RunOptions opt;
   opt.out_dir = fresh_dir("sekiryu_test_leaving");
@@ -107,11 +119,8 @@ TEST(RunRestart, ContinuesFromCheckpointToTheSameState) {
   const RunResult ra = run_scene(s, a, {});
   ASSERT_TRUE(ra.ok) << ra.error;
   const std::string mid = a.out_dir + "/snapshots/snap_0001.h5";
-  RunOptions b = a;
-  b.out_dir = fresh_dir("sekiryu_test_restart_b");
-  std::filesystem::create_directories(b.out_dir + "/snapshots");
-  std::filesystem::copy_file(mid, b.out_dir + "/snapshots/snap_0001.h5");
-  b.restart = b.out_dir + "/snapshots/snap_0001.h5";
+  const RunOptions b = restart_options(a, "sekiryu_test_restart_b",
+                                       [&](const std::string& to) { std::filesystem::copy_file(mid, to); });
   const RunResult rb = run_scene(s, b, {});
   ASSERT_TRUE(rb.ok) << rb.error;
   SnapshotMeta ma, mb;
@@ -135,12 +144,6 @@ TEST(RunRestart, ContinuesFromCheckpointToTheSameState) {
     EXPECT_NE(std::string(e.what()).find("snap_0001.h5"), std::string::npos) << e.what();
   }
 }
-
-}  // namespace
-}  // namespace sekiryu
-
-namespace sekiryu {
-namespace {
 
 // The elastoplastic deviatoric stress is state the particles do not show: a run continued from
 // a checkpoint must carry it on (snapshot dataset 'stress') to reach the uninterrupted run's
@@ -187,11 +190,7 @@ TEST(RunRestart, ElastoplasticStressCarriesOver) {
   EXPECT_GT(smax, 100.0) << "the column carries its weight (rho0 g H0 = 2.6 kPa) partly as deviatoric stress";
 
   auto continued = [&](const char* name, const ParticleSet& from) {
-    RunOptions b = a;
-    b.out_dir = fresh_dir(name);
-    std::filesystem::create_directories(b.out_dir + "/snapshots");
-    write_snapshot(b.out_dir + "/snapshots/snap_0001.h5", from, mm);
-    b.restart = b.out_dir + "/snapshots/snap_0001.h5";
+    const RunOptions b = restart_options(a, name, [&](const std::string& to) { write_snapshot(to, from, mm); });
     const RunResult rb = run_scene(s, b, {});
     EXPECT_TRUE(rb.ok) << rb.error;
     return read_snapshot(b.out_dir + "/snapshots/snap_0002.h5", nullptr);
