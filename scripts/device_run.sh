@@ -24,6 +24,10 @@ for step in "$@"; do
     rheosweep) SEKIRYU_TEST_PROFILE=1 SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${SWEEP_CELLS:-10,20,40,80} "$B/validation_tests" --gtest_filter='RheologyPoiseuille.*' 2>&1 | tee "$OUT/rheosweep.log" ;;
     collapsesweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${COLLAPSE_ROWS:-20,40,80,160} "$B/validation_tests" --gtest_also_run_disabled_tests --gtest_filter='GranularCollapse.DISABLED_StoppedDeposit*' 2>&1 | tee "$OUT/collapsesweep.log" ;;
     epsweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${COLLAPSE_ROWS:-20,40,80,160} stdbuf -oL "$B/validation_tests" --gtest_filter='GranularCollapse.Elastoplastic*' 2>&1 | tee "$OUT/epsweep.log" ;;
+    muisweep) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${COLLAPSE_ROWS:-20,40,80,160} stdbuf -oL "$B/validation_tests" --gtest_filter='GranularCollapse.MuI*' 2>&1 | tee "$OUT/muisweep.log" ;;
+    epext)  # the rate-independent control of muisweep: same no-slip floor (wall_velocity extrapolated)
+      SEKIRYU_TEST_WALL_VELOCITY=extrapolated SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${COLLAPSE_ROWS:-20,40,80,160} stdbuf -oL "$B/validation_tests" --gtest_filter='GranularCollapse.Elastoplastic*' 2>&1 | tee "$OUT/epext.log" ;;
+    bagnold) SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${BAGNOLD_ROWS:-10,20,40,80} SEKIRYU_TEST_T_END=${BAGNOLD_T_END:-6} stdbuf -oL "$B/validation_tests" --gtest_filter='RheologyIncline.MuI*' 2>&1 | tee "$OUT/bagnold.log" ;;
     rheotests) SEKIRYU_TEST_DEVICE=cuda "$B/validation_tests" --gtest_filter='RheologyIncline*:BedStability*:Granular*' 2>&1 | tee "$OUT/rheotests.log" ;;
     benchrheo) "$B/sekiryu" bench --device cuda --case erosion --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_erosion.json" 2>&1 | tee "$OUT/bench_cuda_erosion.log"
                "$B/sekiryu" bench --device cuda --settings defaults --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_newtonian.json" 2>&1 | tee -a "$OUT/bench_cuda_erosion.log" ;;

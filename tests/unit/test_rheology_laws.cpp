@@ -56,6 +56,30 @@ TEST(RheologyLaws, YieldStressFromEffectivePressure) {
   EXPECT_NEAR(rheo::yield_stress(mc, 1000.0f), 10.0f + 288.68f, 0.05f);
 }
 
+// mu(I) (Jop, Forterre & Pouliquen 2006, glass beads: mu_s = tan 20.9, mu_2 = tan 32.76,
+// I0 = 0.279, d = 0.5 mm, rho_s = 2450): the friction is mu_s at rest, (mu_s + mu_2) / 2 at
+// I = I0, tends to mu_2, and is mu_2 where p' = 0 and the material shears.
+TEST(RheologyLaws, InertialFrictionIsJopsLaw) {
+  auto mp = law(rheo::elastoplastic, 0.0f, 1.0f, 0.0f, 1e9f);
+  const float mus = std::tan(20.9f * 3.14159265f / 180.0f), mu2 = std::tan(32.76f * 3.14159265f / 180.0f);
+  const float d = 5e-4f, rhos = 2450.0f, p = 800.0f;
+  mp.yield_a = mus;
+  mp.yield_a2 = mu2;
+  mp.grain_dq = d * std::sqrt(rhos);
+  mp.i0 = 0.279f;
+  const auto gd_at = [&](float I) { return I * std::sqrt(p / rhos) / d; };  // I = gd d / sqrt(p / rho_s)
+  EXPECT_NEAR(rheo::inertial_yield_stress(mp, p, 0.0f), mus * p, 1e-3f);
+  EXPECT_NEAR(rheo::inertial_yield_stress(mp, p, gd_at(0.279f)), 0.5f * (mus + mu2) * p, 1e-3f * p);
+  for (float I : {0.01f, 0.1f, 1.0f})
+    EXPECT_NEAR(rheo::inertial_yield_stress(mp, p, gd_at(I)), (mus + (mu2 - mus) / (0.279f / I + 1.0f)) * p, 1e-4f * p) << I;
+  EXPECT_NEAR(rheo::inertial_yield_stress(mp, p, gd_at(1e4f)), mu2 * p, 1e-3f * p);
+  EXPECT_FLOAT_EQ(rheo::inertial_yield_stress(mp, -10.0f, 5.0f), 0.0f);  // tension: no friction
+  mp.yield_k = 7.0f;
+  EXPECT_FLOAT_EQ(rheo::inertial_yield_stress(mp, 0.0f, 0.0f), 7.0f);  // cohesion alone, no 0/0
+  mp.yield_a2 = mus;  // off: the rate-independent yield stress
+  EXPECT_FLOAT_EQ(rheo::inertial_yield_stress(mp, p, gd_at(1.0f)), rheo::yield_stress(mp, p));
+}
+
 }  // namespace
 }  // namespace sekiryu
 

@@ -398,6 +398,14 @@ TEST(Scene, ElastoplasticAndWallPressureParse) {
   EXPECT_EQ(s.materials[0].rheology, RheologyKind::elastoplastic);
   EXPECT_DOUBLE_EQ(s.materials[0].shear_modulus, 2e5);
   EXPECT_TRUE(s.has_elastoplastic());
+  EXPECT_EQ(s.materials[0].phi_2, 0.0);  // mu(I) off unless asked for
+  const SceneConfig mi = parse_scene("dp: 0.01\ntime: {end: 1}\nmaterials:\n  - {name: beads, rho0: 1500, rheology: elastoplastic, "
+                                     "yield: mohr_coulomb, phi: 20.9, phi_2: 32.76, i0: 0.279, grain_diameter: 5e-4, "
+                                     "grain_density: 2450}\n" + box, "mi.yaml");
+  EXPECT_DOUBLE_EQ(mi.materials[0].phi_2, 32.76);
+  EXPECT_DOUBLE_EQ(mi.materials[0].i0, 0.279);
+  EXPECT_DOUBLE_EQ(mi.materials[0].grain_diameter, 5e-4);
+  EXPECT_DOUBLE_EQ(mi.materials[0].grain_density, 2450);
 }
 
 TEST(Scene, ElastoplasticBadInput) {
@@ -414,6 +422,19 @@ TEST(Scene, ElastoplasticBadInput) {
                {"materials[0].shear_modulus", "elastoplastic only"});
   expect_error(base + "materials:\n  - {name: a, " + ep + ", shear_modulus: -3}\n" + box,
                {"materials[0].shear_modulus", "-3"});
+  // mu(I): phi_2 above phi, a grain size, on an elastoplastic pressure yield only.
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", phi_2: 25, grain_diameter: 1e-3}\n" + box,
+               {"materials[0].phi_2", "25", "must exceed phi = 30"});
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", phi_2: 40}\n" + box,
+               {"materials[0].phi_2", "grain_diameter > 0"});
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", phi_2: 40, grain_diameter: 0}\n" + box,
+               {"materials[0].grain_diameter", "grain_diameter > 0"});
+  expect_error(base + "materials:\n  - {name: a, rheology: bingham, yield: mohr_coulomb, phi: 30, phi_2: 40, "
+                      "grain_diameter: 1e-3}\n" + box,
+               {"materials[0].phi_2", "rheology: elastoplastic"});
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", i0: 0.3}\n" + box, {"materials[0].i0", "needs phi_2"});
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", phi_2: 40, grain_diameter: 1e-3, i0: 0}\n" + box,
+               {"materials[0].i0", "0"});
   expect_error(base + "walls: {pressure: mirrored}\n" + box, {"walls.pressure", "unknown name 'mirrored'", "dbc, extrapolated"});
   expect_error(base + "walls: {friction: 0.3}\n" + box, {"walls", "friction"});
 }

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "support/sim_helpers.h"
 
@@ -215,7 +217,7 @@ TEST(RheologyPoiseuille, DISABLED_BinghamRenormalised) {
   const char* walls = std::getenv("SEKIRYU_TEST_WALLS");
   if (walls && std::string(walls) == "extrapolated") c.walls = WallVelocity::extrapolated;
   const std::string name = "Bingham renormalised, " + m + " mean, " + (walls ? walls : "own") + " walls";
-  const char* te = std::getenv("SEKIRYU_TEST_T_END");  // 3 s by default; the 80-cell channel is steady by 2.25 s
+  const char* te = std::getenv("SEKIRYU_TEST_T_END");  // 6 s by default: steady by then at 10 rows; the 80-cell channel is steady by 2.25 s
   const double t_end = te ? std::atof(te) : 3.0;
   const double up = c.plug(), q = c.flow_rate();
   for (int cells : test::cells_from_env({10, 20})) {
@@ -348,6 +350,114 @@ TEST(RheologyIncline, BinghamLayerStaysBelowYieldAndFlowsAbove) {
   EXPECT_GT(speed[1], 3 * speed[0]);
 }
 
+// Steady dense granular flow down an incline with mu(I) (Jop, Forterre & Pouliquen 2006; GDR
+// MiDi 2004): with tan(theta) between mu_s and mu_2 the inertial number is the same at every
+// depth, I = I0 (tan(theta) - mu_s) / (mu_2 - tan(theta)), and the velocity is Bagnold's,
+// u(z) = (2/3) (I / d) sqrt(rho g cos(theta) / rho_s) (H^1.5 - (H - z)^1.5). Jop's glass beads
+// (phi 20.9 -> 32.76, I0 0.279, d 0.5 mm, rho_s 2450, bulk 1470) at theta 25 degrees, H = 20 d,
+// elastoplastic on Mohr-Coulomb (tan(phi) on p'). Returns the measured and exact surface speeds.
+struct Bagnold {
+  double surface, exact, profile_err, accel;  // accel: surface speed change over the last 1 s / surface
+  long steps;
+  double wall;
+};
+Bagnold bagnold_layer(int rows, double alpha, double t_end, bool mu_i = true,
+                      WallVelocity wall_velocity = WallVelocity::extrapolated) {
+  const double theta = 25, H = 0.01;
+  Material m;
+  m.name = "glass beads";
+  m.rho0 = 1470;
+  m.rheology = RheologyKind::elastoplastic;
+  m.yield = YieldKind::mohr_coulomb;
+  m.phi = 20.9;
+  if (mu_i) {
+    m.phi_2 = 32.76;
+    m.i0 = 0.279;
+    m.grain_diameter = 5e-4;
+    m.grain_density = 2450;
+  }
+  SceneConfig s = slope_scene(theta, H, rows, m);
+  s.viscosity.kind = ViscosityKind::artificial;
+  s.viscosity.alpha = alpha;
+  s.walls.pressure = WallPressure::extrapolated;
+  s.viscosity.wall_velocity = wall_velocity;
+  s.t_end = t_end;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto e = make_engine(s, build_particles(s), test::device_from_env());
+  const auto surface_speed = [&](const ParticleSet& p, double* err) {
+    const double th = theta * M_PI / 180.0, mus = std::tan(20.9 * M_PI / 180.0), mu2 = std::tan(32.76 * M_PI / 180.0);
+    const double I = 0.279 * (std::tan(th) - mus) / (mu2 - std::tan(th));
+    const double k = 2.0 / 3.0 * I / 5e-4 * std::sqrt(1470 * 9.81 * std::cos(th) / 2450);
+    double z_top = -1;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == 0) z_top = std::max(z_top, p.pos[i].z);
+    // The wall surface is half a spacing below the first row (z = 0), the free surface half a
+    // spacing above the top one.
+    const double Hm = z_top + s.dp;
+    double top = 0, e2 = 0, u2 = 0;
+    int n = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != 0) continue;
+      const double ue = k * (std::pow(Hm, 1.5) - std::pow(std::max(0.0, z_top + 0.5 * s.dp - p.pos[i].z), 1.5));
+      e2 += std::pow(p.vel[i].x - ue, 2);
+      u2 += ue * ue;
+      if (p.pos[i].z > z_top - 0.5 * s.dp) { top += p.vel[i].x; ++n; }
+    }
+    if (err) *err = std::sqrt(e2 / u2);
+    if (err && std::getenv("SEKIRYU_TEST_PROFILE")) {  // row means against Bagnold, for diagnosis
+      for (int r = 0; r < rows; ++r) {
+        double su = 0, sxz = 0, sxx = 0, pr = 0;
+        int nr = 0;
+        for (size_t i = 0; i < p.size(); ++i)
+          if (p.kind[i] == 0 && std::abs(p.pos[i].z - r * s.dp) < 0.5 * s.dp) {
+            su += p.vel[i].x;
+            if (!p.stress.empty()) { sxz += p.stress[i].xz; sxx += p.stress[i].xx; }
+            pr += 1470 * s.eos.c0 * s.eos.c0 / 7 * (std::pow(p.rho[i] / 1470, 7.0) - 1);
+            ++nr;
+          }
+        nr = std::max(nr, 1);
+        const double depth = z_top + 0.5 * s.dp - r * s.dp;
+        const double ue = k * (std::pow(Hm, 1.5) - std::pow(std::max(0.0, depth), 1.5));
+        std::printf("    row %d z %.4f: u %.4f m/s, Bagnold %.4f; s_xz %.1f Pa (rho g sin depth %.1f), s_xx %.1f, p %.1f Pa, "
+                    "s_xz/p %.3f\n", r, r * s.dp, su / nr, ue, sxz / nr, 1470 * 9.81 * std::sin(theta * M_PI / 180) * depth,
+                    sxx / nr, pr / nr, sxz / pr);
+      }
+    }
+    return std::pair{top / n, k * std::pow(Hm, 1.5)};
+  };
+  test::run_until(*e, t_end - 1.0);
+  const double u1 = surface_speed(test::snapshot(*e), nullptr).first;
+  test::run_until(*e, t_end);
+  Bagnold b{};
+  std::tie(b.surface, b.exact) = surface_speed(test::snapshot(*e), &b.profile_err);
+  b.accel = (b.surface - u1) / b.surface;
+  b.steps = e->steps();
+  b.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return b;
+}
+
+// Asserted at SEKIRYU_TEST_CELLS rows (default 10): the layer is steady (surface speed changes by
+// less than 2% over the last second) and its surface speed is Bagnold's within 15%; without mu(I)
+// (phi 20.9 on a 25 degree slope) the same layer keeps accelerating.
+TEST(RheologyIncline, MuIGranularLayerFlowsAtBagnoldsProfile) {
+  const char* alpha_env = std::getenv("SEKIRYU_TEST_ALPHA");
+  const double alpha = alpha_env ? std::atof(alpha_env) : 0.02;
+  const char* te = std::getenv("SEKIRYU_TEST_T_END");  // 6 s by default: steady by then at 10 rows
+  for (const int rows : test::cells_from_env({10})) {
+    const Bagnold b = bagnold_layer(rows, alpha, te ? std::atof(te) : 6.0);
+    std::printf("  mu(I) incline, %d rows, alpha %.3f: surface %.4f m/s, Bagnold %.4f m/s (%+.2f%%), profile rms %.2f%%, "
+                "%+.2f%% over the last 1 s; %ld steps, %.1f s wall\n",
+                rows, alpha, b.surface, b.exact, 100 * (b.surface - b.exact) / b.exact, 100 * b.profile_err,
+                100 * b.accel, b.steps, b.wall);
+    EXPECT_LT(std::abs(b.accel), 0.02) << rows << " rows: the layer must be steady";
+    EXPECT_NEAR(b.surface, b.exact, 0.15 * b.exact) << rows << " rows";
+  }
+  const Bagnold c = bagnold_layer(10, alpha, 2.0, false);
+  std::printf("  rate-independent phi 20.9 on 25 degrees: surface %.4f m/s, %+.2f%% over the last 1 s\n", c.surface,
+              100 * c.accel);
+  EXPECT_GT(c.accel, 0.2) << "without mu(I) the layer must keep accelerating";
+}
+
 // An erodible bed on a 30 degree slope, nothing flowing on it: with phi 35 no particle moves
 // more than 0.1 dp in 5 s; with phi 10 the bed fails (held particles yield and slide).
 TEST(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
@@ -417,7 +527,10 @@ struct Collapse {
 // 2.5 sqrt(H0/g) and again at 3 sqrt(H0/g) (the capped viscosity lets the deposit creep). The column is an erodible material: it stands held until
 // the stability test fails it (its free face first), then flows with the capped MC viscosity.
 // deposit_speed > 0 turns deposition on (scene key materials[].deposit_speed).
-Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, double late = 3, bool elastoplastic = false) {
+// mu_i (elastoplastic only): the glass beads whose mu(I) Jop, Forterre & Pouliquen (2006) measured
+// (phi 20.9 -> 32.76 degrees, I0 0.279, d 0.5 mm, rho_s 2450, bulk 0.6 rho_s) instead of phi 30.
+Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, double late = 3, bool elastoplastic = false,
+                  bool mu_i = false) {
   const double L0 = H0 / a, dp = H0 / rows, g = 9.81;
   SceneConfig s;
   s.file = "<granular-collapse>";
@@ -443,6 +556,24 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
     const char* alpha = std::getenv("SEKIRYU_TEST_ALPHA");  // a measurement knob: the damping's share
     s.viscosity.alpha = alpha ? std::atof(alpha) : 0.1;
     s.walls.pressure = WallPressure::extrapolated;  // DBC walls pump up under a sliding flow
+    if (mu_i) {
+      // phi 30 as the other columns, with the rate dependence Jop et al. measured on glass beads
+      // (phi_2 - phi = 32.76 - 20.9 degrees, I0, d, rho_s); SEKIRYU_TEST_GLASS_BEADS=1 takes their
+      // beads whole (phi 20.9).
+      const bool beads = std::getenv("SEKIRYU_TEST_GLASS_BEADS") != nullptr;
+      m.name = beads ? "glass beads" : "phi 30 with glass-bead mu(I)";
+      m.phi = beads ? 20.9 : 30.0;
+      m.phi_2 = m.phi + (32.76 - 20.9);
+      m.i0 = 0.279;
+      m.grain_diameter = 5e-4;
+      m.grain_density = 2450;
+      m.rho0 = 0.6 * 2450;
+    }
+    // mu(I): no-slip on the floor's surface, as on the incline (Bagnold test). A measurement knob,
+    // SEKIRYU_TEST_WALL_VELOCITY=own|extrapolated, overrides it for either material.
+    const char* wv = std::getenv("SEKIRYU_TEST_WALL_VELOCITY");
+    s.viscosity.wall_velocity = wv ? (std::string(wv) == "own" ? WallVelocity::own : WallVelocity::extrapolated)
+                                   : (mu_i ? WallVelocity::extrapolated : WallVelocity::own);
   }
   s.materials.push_back(m);
   const double len = L0 * (2 + 4 * a) + 0.1;  // room for the run-out band's top
@@ -486,7 +617,7 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
           const int b = std::min(nb - 1, int(p.pos[i].x / (xf + dp) * nb));
           zt_b[b] = std::max(zt_b[b], p.pos[i].z);
           v_b[b] += std::sqrt(norm2(p.vel[i]));
-          p_b[b] += 2600.0 * s.eos.c0 * s.eos.c0 / 7.0 * (std::pow(p.rho[i] / 2600.0, 7.0) - 1.0);
+          p_b[b] += m.rho0 * s.eos.c0 * s.eos.c0 / 7.0 * (std::pow(p.rho[i] / m.rho0, 7.0) - 1.0);
           ++n_b[b];
         }
       for (int b = 0; b < nb; ++b)
@@ -562,6 +693,31 @@ TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double growth = (c.runout_late - c.runout_mid) / c.runout_mid;
       std::printf("  elastoplastic a = %.1f, %d rows: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (band %.1f-%.1f; "
+                  "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5, %.3f at 8; %.1f s wall\n",
+                  b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi, 100 * growth, c.height, c.height_late, wall);
+      EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";
+      EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
+      EXPECT_LT(std::abs(growth), 0.01) << "a = " << b.a << ": the deposit must have stopped";
+      if (b.a < 1) {
+        EXPECT_GT(c.height_late, 1.0 - 1.0 / n) << "the top stays undisturbed";
+      }
+    }
+  }
+}
+
+// The same elastoplastic columns with the rate-dependent friction mu(I) of Jop et al.'s glass
+// beads (collapse(): phi 20.9 -> 32.76, I0 0.279, d 0.5 mm): the deposit at 8 sqrt(H0/g) against
+// the published band for SEKIRYU_TEST_CELLS rows (default 20; docs/validation.md has the sweep).
+TEST(GranularCollapse, MuIDepositInPublishedBand) {
+  const std::vector<int> rows = test::cells_from_env({20});
+  struct Band { double a, lo, hi; };
+  for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
+    for (const int n : rows) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Collapse c = collapse(b.a, 0.1, n, 0, 8, true, true);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double growth = (c.runout_late - c.runout_mid) / c.runout_mid;
+      std::printf("  mu(I) a = %.1f, %d rows: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (band %.1f-%.1f; "
                   "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5, %.3f at 8; %.1f s wall\n",
                   b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi, 100 * growth, c.height, c.height_late, wall);
       EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";

@@ -29,12 +29,27 @@ struct MaterialParams {
   float p_eff;             // p' = p_eff p (1 - rho_w/rho_sat when saturated, else 1)
   float deposit_speed2;    // deposition speed squared (m2/s2); 0: off
   float two_g;             // elastoplastic: twice the shear modulus (Pa)
+  float yield_a2;          // mu(I): yield_a at I -> infinity (phi_2); == yield_a: rate-independent
+  float grain_dq;          // mu(I): d sqrt(rho_s), so that I = gamma_dot grain_dq / sqrt(p')
+  float i0;                // mu(I): I at which the friction is half-way from yield_a to yield_a2
 };
 
 // Yield stress on the particle's effective pressure (compression positive); clamped >= 0 in
 // tension.
 SK_HD float yield_stress(const MaterialParams& mp, float p) {
   return fmaxf(0.0f, mp.yield_a * (mp.p_eff * p) + mp.yield_k);
+}
+
+// Yield stress with the rate-dependent friction mu(I) of Jop, Forterre & Pouliquen (2006),
+// mu = mu_s + (mu_2 - mu_s) / (I0 / I + 1), I = gamma_dot d / sqrt(p' / rho_s), applied to the
+// friction coefficient of the scene's yield criterion (yield_a at I = 0, yield_a2 at I -> infinity).
+// Written as I / (I0 + I) = x / (x + I0 sqrt(p')) with x = gamma_dot d sqrt(rho_s), so p' -> 0
+// (the free surface) gives mu_2 without a division by zero.
+SK_HD float inertial_yield_stress(const MaterialParams& mp, float p, float gd) {
+  const float pe = fmaxf(0.0f, mp.p_eff * p);
+  const float x = gd * mp.grain_dq, den = x + mp.i0 * sqrtf(pe);
+  const float a = mp.yield_a + (den > 0.0f ? (mp.yield_a2 - mp.yield_a) * x / den : 0.0f);
+  return fmaxf(0.0f, a * pe + mp.yield_k);
 }
 
 // (1 - exp(-x)) / x without cancellation near 0 (its limit is 1).

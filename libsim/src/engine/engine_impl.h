@@ -83,21 +83,30 @@ inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived&
   const auto& ic = s.integrator;
   const double cap = m.mu_max > 0 ? m.mu_max : m.rho0 * ic.viscous_dt_coef * d.h * d.c0 / ic.cfl;
   mp.mu_max = float(m.rheology == RheologyKind::newtonian ? std::max(cap, m.mu) : cap);
+  const auto friction = [&](double phi_deg) {  // yield_a for a friction angle, in the scene's criterion
+    const double phi = phi_deg * M_PI / 180.0;
+    switch (m.yield) {
+      case YieldKind::constant: return 0.0;
+      case YieldKind::mohr_coulomb: return std::tan(phi);
+      case YieldKind::drucker_prager:
+        return s.dimension == 3 ? 2.0 * std::sqrt(3.0) * std::sin(phi) / (3.0 - std::sin(phi))  // plane strain:
+                                : 3.0 * std::tan(phi) / std::sqrt(9.0 + 12.0 * std::tan(phi) * std::tan(phi));
+    }
+    return 0.0;
+  };
   const double phi = m.phi * M_PI / 180.0, c = m.cohesion;
+  mp.yield_a = float(friction(m.phi));
   switch (m.yield) {
-    case YieldKind::constant: mp.yield_a = 0.0f; mp.yield_k = float(m.tau_y); break;
-    case YieldKind::mohr_coulomb: mp.yield_a = float(std::tan(phi)); mp.yield_k = float(c); break;
+    case YieldKind::constant: mp.yield_k = float(m.tau_y); break;
+    case YieldKind::mohr_coulomb: mp.yield_k = float(c); break;
     case YieldKind::drucker_prager:
-      if (s.dimension == 3) {
-        mp.yield_a = float(2.0 * std::sqrt(3.0) * std::sin(phi) / (3.0 - std::sin(phi)));
-        mp.yield_k = float(2.0 * std::sqrt(3.0) * c * std::cos(phi) / (3.0 - std::sin(phi)));
-      } else {  // plane strain
-        const double q = std::sqrt(9.0 + 12.0 * std::tan(phi) * std::tan(phi));
-        mp.yield_a = float(3.0 * std::tan(phi) / q);
-        mp.yield_k = float(3.0 * c / q);
-      }
+      mp.yield_k = float(s.dimension == 3 ? 2.0 * std::sqrt(3.0) * c * std::cos(phi) / (3.0 - std::sin(phi))
+                                          : 3.0 * c / std::sqrt(9.0 + 12.0 * std::tan(phi) * std::tan(phi)));
       break;
   }
+  mp.yield_a2 = m.phi_2 > 0 ? float(friction(m.phi_2)) : mp.yield_a;
+  mp.grain_dq = float(m.grain_diameter * std::sqrt(m.grain_density > 0 ? m.grain_density : m.rho0));
+  mp.i0 = float(m.i0);
   mp.p_eff = float(m.saturated ? 1.0 - m.pore_fluid_rho0 / m.rho0 : 1.0);
   mp.deposit_speed2 = float(m.deposit_speed * m.deposit_speed);
   mp.two_g = float(2.0 * elastic_shear_modulus(d, m));

@@ -257,7 +257,8 @@ void read_materials(const Field& list, SceneConfig& s) {
   for (const Field& item : items(list)) {
     const Map m(item, {"name", "rho0", "rheology", "mu", "mu_inf", "n", "m", "mu_max", "yield", "tau_y",
                        "cohesion", "phi", "erodible", "porosity", "water_content", "saturated",
-                       "pore_fluid_rho0", "deposit_speed", "shear_modulus"});
+                       "pore_fluid_rho0", "deposit_speed", "shear_modulus", "phi_2", "i0",
+                       "grain_diameter", "grain_density"});
     if (s.materials.size() == size_t(kMaxMaterials))
       item.fail("at most " + std::to_string(kMaxMaterials) + " materials");
     Material& mat = s.materials.emplace_back();
@@ -289,6 +290,11 @@ void read_materials(const Field& list, SceneConfig& s) {
     read(m["deposit_speed"], mat.deposit_speed, kNonNegative);
     const Field gmod = m["shear_modulus"];
     read(gmod, mat.shear_modulus, kNonNegative);
+    const Field phi2 = m["phi_2"], i0 = m["i0"], dg = m["grain_diameter"], rhos = m["grain_density"];
+    read(phi2, mat.phi_2, {.lo = 0, .hi = 89});
+    read(i0, mat.i0, kPositive);
+    read(dg, mat.grain_diameter, kNonNegative);
+    read(rhos, mat.grain_density, kNonNegative);
     if (mat.water_content > mat.porosity)
       wc.fail(num(mat.water_content) + " exceeds porosity = " + num(mat.porosity) +
               " (the water fills at most the pores)");
@@ -317,6 +323,17 @@ void read_materials(const Field& list, SceneConfig& s) {
     if (ep && mat.deposit_speed > 0)
       m["deposit_speed"].fail("an elastoplastic material comes to rest by itself; deposit_speed is for the "
                               "viscoplastic laws");
+    if (phi2.present()) {  // mu(I): a rate-dependent friction on an elastoplastic pressure yield
+      if (!ep || !pressure_yield)
+        phi2.fail("phi_2 (mu(I) friction) needs rheology: elastoplastic with yield: mohr_coulomb or drucker_prager");
+      if (!(mat.phi_2 > mat.phi))
+        phi2.fail(num(mat.phi_2) + " must exceed phi = " + num(mat.phi) + " (the friction rises with the inertial number)");
+      if (!(mat.grain_diameter > 0))
+        (dg.present() ? dg : phi2).fail("phi_2 needs grain_diameter > 0 (the d of the inertial number)");
+    } else {
+      for (const Field& f : {i0, dg, rhos})
+        if (f.present()) f.fail("is a mu(I) parameter and needs phi_2 (the friction angle at high inertial number)");
+    }
     if (ep && mat.yield == YieldKind::constant && mat.tau_y == 0)
       m["tau_y"].fail("elastoplastic needs a yield stress: tau_y > 0, or yield: mohr_coulomb / drucker_prager");
     if (mat.saturated && mat.pore_fluid_rho0 >= mat.rho0)

@@ -110,6 +110,13 @@ struct Material {
   double deposit_speed = 0.0;  // m/s; > 0: a particle that has flowed faster and is back below
                                // it comes to rest, held like a bed (deposition); 0: off
   double shear_modulus = 0.0;  // Pa, elastoplastic; 0: automatic (Poisson 0.3 on the EOS bulk modulus)
+  // mu(I) (elastoplastic with a pressure yield; docs/rheology.md#rate-dependent-friction-mui):
+  // the friction angle rises from phi at rest to phi_2 as the inertial number
+  // I = gamma_dot d / sqrt(p' / rho_s) passes i0. phi_2 = 0: off (rate-independent).
+  double phi_2 = 0.0;          // degrees, friction angle at I -> infinity (> phi)
+  double i0 = 0.279;           // inertial number at which the friction is half-way (Jop et al. 2006)
+  double grain_diameter = 0.0; // m, d
+  double grain_density = 0.0;  // kg/m3, rho_s of the grains; 0: rho0
   std::string line;          // "file:line" where it was defined
 };
 constexpr int kMaxMaterials = 8;
