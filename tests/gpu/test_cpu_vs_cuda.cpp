@@ -38,12 +38,19 @@ size_t entrained(const ParticleSet& p) {
 }
 
 void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false,
-             bool elastoplastic = false) {
+             bool elastoplastic = false, bool mu_i = false) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
   SceneConfig s = erosion        ? erosion_dambreak3d_scene(0.02)
                   : elastoplastic ? granular_dambreak3d_scene(0.02)
                                   : dambreak3d_scene(0.02, dualsphysics);
-  for (Material& m : s.materials) m.deposit_speed = deposit_speed;
+  for (Material& m : s.materials) {
+    m.deposit_speed = deposit_speed;
+    if (mu_i) {  // the glass-bead rate dependence of the validation tests (Jop et al. 2006)
+      m.phi_2 = m.phi + (32.76 - 20.9);
+      m.grain_diameter = 5e-4;
+      m.grain_density = 2450;
+    }
+  }
   if (wall_options) {
     s.viscosity.wall_velocity = WallVelocity::extrapolated;
     s.viscosity.renormalise = true;
@@ -83,7 +90,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     EXPECT_NEAR(double(rb), double(ra), 0.05 * double(ra) + 2.0);
   }
   std::printf("  %s: %zu particles; CPU t %.4f s (%ld steps), CUDA t %.4f s (%ld steps)\n",
-              erosion ? "erosion (HBP + DP bed)" : elastoplastic ? "elastoplastic sand" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
+              erosion ? "erosion (HBP + DP bed)" : mu_i ? "mu(I) sand" : elastoplastic ? "elastoplastic sand" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
               gpu->time(), gpu->steps());
   std::printf("  front CPU %.4f m, CUDA %.4f m (%.3f%%); mean x CPU %.4f, CUDA %.4f m\n", fa.front, fb.front,
               100 * (fb.front - fa.front) / fa.front, fa.mean_x, fb.mean_x);
@@ -105,6 +112,9 @@ TEST(CpuVsCuda, ErosionDamBreak3DWallVelocityRenormalised) { compare(false, true
 // Dry sand (rheology: elastoplastic) collapsing from the dam-break column onto walls whose
 // pressure is extrapolated from the flow (walls.pressure): the stress field and the wall pass on both.
 TEST(CpuVsCuda, ElastoplasticCollapse3D) { compare(false, false, 0, false, true); }
+// The same sand with the rate-dependent friction mu(I) on a no-slip floor (wall_velocity
+// extrapolated), as the mu(I) validation tests run it: the inertial-number branch on both.
+TEST(CpuVsCuda, ElastoplasticMuICollapse3D) { compare(false, false, 0, true, true, true); }
 
 }  // namespace
 }  // namespace sekiryu
