@@ -42,9 +42,16 @@ std::string cpu_model() {
 
 nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   using clk = std::chrono::steady_clock;
-  SceneConfig scene = a.scene_case == "erosion"    ? erosion_dambreak3d_scene(dp)
-                      : a.scene_case == "granular" ? granular_dambreak3d_scene(dp)
-                                                   : dambreak3d_scene(dp, ds);
+  const bool granular = a.scene_case == "granular" || a.scene_case == "granular-mui";
+  SceneConfig scene = a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp)
+                      : granular                ? granular_dambreak3d_scene(dp)
+                                                : dambreak3d_scene(dp, ds);
+  if (a.scene_case == "granular-mui")  // the mu(I) branch: glass-bead rate dependence (docs/rheology.md)
+    for (Material& m : scene.materials) {
+      m.phi_2 = m.phi + (32.76 - 20.9);
+      m.grain_diameter = 5e-4;
+      m.grain_density = 2450;
+    }
   if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
   const auto tb = clk::now();
   const ParticleSet p = build_particles(scene);
@@ -166,9 +173,9 @@ std::function<int()> add_bench(CLI::App& app) {
   c->add_option("--t-solution", a->t_solution, "Simulated time for time-to-solution (s)");
   c->add_option("--json", a->json, "Write the machine-readable results here");
   c->add_option("--case", a->scene_case,
-                 "dambreak (water), erosion (HBP debris column over an erodible Drucker-Prager bed) or granular "
-                 "(the column as elastoplastic dry sand)")
-      ->check(CLI::IsMember({"dambreak", "erosion", "granular"}));
+                 "dambreak (water), erosion (HBP debris column over an erodible Drucker-Prager bed), granular "
+                 "(the column as elastoplastic dry sand) or granular-mui (the same with mu(I) friction)")
+      ->check(CLI::IsMember({"dambreak", "erosion", "granular", "granular-mui"}));
   c->add_flag("--no-output", a->no_output, "Skip timing a snapshot write");
   c->add_option("--cells-per-support", a->cells_per_support, "Override neighbours.cells_per_support")
       ->check(CLI::Range(1, 3));

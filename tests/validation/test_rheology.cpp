@@ -705,10 +705,10 @@ TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) {
 // The same elastoplastic columns with a rate-dependent friction mu(I) (collapse(): phi 30, with
 // the rise to phi_2, I0, d and rho_s of Jop et al.'s glass beads) on a no-slip floor: the deposit
 // at 8 sqrt(H0/g) against the published band for SEKIRYU_TEST_CELLS rows (default 20;
-// docs/validation.md has the sweep). a = 0.5: in the band, stopped, top undisturbed. a = 2: the
-// deposit converges onto the band's lower edge and just below it (2.388 at 20 rows, 2.380 at 40,
-// against 2.4 = Lajeunesse's 1.2 a): a measured miss of 1%, so asserted as what it is, within 2%
-// of the edge and stopped, not as "in the band".
+// docs/validation.md has the sweep). a = 0.5: in the band, stopped, top undisturbed. a = 2: just
+// below the band's lower edge at 20 and 40 rows (2.388, 2.380 against 2.4 = Lajeunesse's 1.2 a;
+// in it at 80 rows, 2.506): a measured miss of under 1%, so asserted as what it is, within 2% of
+// the edge and stopped, not as "in the band".
 TEST(GranularCollapse, MuIDepositInPublishedBand) {
   const std::vector<int> rows = test::cells_from_env({20});
   struct Band { double a, lo, hi; };
