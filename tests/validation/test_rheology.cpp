@@ -465,6 +465,69 @@ TEST(RheologyIncline, MuIGranularLayerFlowsAtBagnoldsProfile) {
   EXPECT_GT(c.accel, 0.2) << "without mu(I) the layer must keep accelerating";
 }
 
+// A granular layer sliding on a level floor stops by Coulomb friction: decelerated at g tan(phi)
+// by the basal stress tan(phi) p, it comes to rest after v0^2 / (2 g tan(phi)). Elastoplastic
+// Mohr-Coulomb phi 30, rate-independent, a layer of H = rows dp = 0.02 m set moving at v0 = 0.5 m/s
+// (exact stop 0.0221 m after 0.088 s), periodic along x. The distance is the time integral of the
+// mean speed (sampled every 0.5 ms).
+struct Slide {
+  double distance, exact, speed_end;
+};
+Slide sliding_layer(int rows, WallVelocity wall_velocity, double H = 0.02) {
+  const double v0 = 0.5, phi = 30, g = 9.81;
+  Material m = glass_bead_mu_i(phi);
+  m.phi_2 = 0;  // rate-independent: the exact answer is Coulomb's
+  SceneConfig s = slope_scene(0, H, rows, m);
+  s.viscosity.kind = ViscosityKind::artificial;
+  s.viscosity.alpha = 0.1;
+  s.walls.pressure = WallPressure::extrapolated;
+  s.viscosity.wall_velocity = wall_velocity;
+  s.fluid[0].velocity = {v0, 0, 0};
+  s.t_end = 0.2;
+  auto e = make_engine(s, build_particles(s), test::device_from_env());
+  const auto mean_u = [&] {
+    const ParticleSet p = test::snapshot(*e);
+    double u = 0;
+    int n = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == 0) { u += p.vel[i].x; ++n; }
+    return u / n;
+  };
+  double x = 0, u_prev = v0, t_prev = 0;
+  for (double t = 5e-4; t <= s.t_end + 1e-9; t += 5e-4) {
+    test::run_until(*e, t);
+    const double u = mean_u();
+    x += 0.5 * (u + u_prev) * (e->time() - t_prev);
+    u_prev = u;
+    t_prev = e->time();
+  }
+  return {x, v0 * v0 / (2 * g * std::tan(phi * M_PI / 180)), u_prev};
+}
+
+// Asserted (both wall velocities): the overshoot falls with dp (2 -> 4 -> 8 -> 16 rows) and at 16
+// rows the stop is Coulomb's within 3%; a layer twice as thick at the same dp (32 rows of 0.04 m)
+// stops at the same distance, within 3%, as rigid sliding must.
+TEST(GranularSliding, LayerStopsAtCoulombDistance) {
+  for (const WallVelocity wv : {WallVelocity::own, WallVelocity::extrapolated}) {
+    double prev = 1e9;
+    for (const int rows : {2, 4, 8, 16}) {
+      const Slide r = sliding_layer(rows, wv);
+      const double err = (r.distance - r.exact) / r.exact;
+      std::printf("  sliding layer, %d rows, wall velocity %s: stops after %.4f m (Coulomb %.4f m, %+.1f%%), mean speed %.4f m/s at 0.2 s\n",
+                  rows, wv == WallVelocity::own ? "own" : "extrapolated", r.distance, r.exact, 100 * err, r.speed_end);
+      EXPECT_LT(std::abs(err), prev) << rows << " rows: the error must fall with dp";
+      prev = std::abs(err);
+      if (rows == 16) {
+        EXPECT_NEAR(r.distance, r.exact, 0.03 * r.exact);
+      }
+    }
+    const Slide thick = sliding_layer(32, wv, 0.04);
+    std::printf("  sliding layer 0.04 m, 32 rows: stops after %.4f m (%+.1f%%)\n", thick.distance,
+                100 * (thick.distance - thick.exact) / thick.exact);
+    EXPECT_NEAR(thick.distance, thick.exact, 0.03 * thick.exact);
+  }
+}
+
 // An erodible bed on a 30 degree slope, nothing flowing on it: with phi 35 no particle moves
 // more than 0.1 dp in 5 s; with phi 10 the bed fails (held particles yield and slide).
 TEST(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
