@@ -794,6 +794,43 @@ TEST(GranularCollapse, MuIDepositInPublishedBand) {
   }
 }
 
+// The bundled example data/scenes/granular-collapse-2d.yaml is the a = 0.5, 20-row column of the
+// test above, so the deposit validation.md gives for it is this scene's: same material, settings,
+// walls and particles.
+TEST(GranularCollapse, ExampleSceneIsTheTestedColumn) {
+  const SceneConfig s = load_scene(std::string(SEKIRYU_DATA_DIR) + "/scenes/granular-collapse-2d.yaml");
+  const Material want = glass_bead_mu_i(30);
+  ASSERT_EQ(s.materials.size(), 1u);
+  const Material& m = s.materials[0];
+  EXPECT_EQ(m.rheology, want.rheology);
+  EXPECT_EQ(m.yield, want.yield);
+  EXPECT_DOUBLE_EQ(m.phi, want.phi);
+  EXPECT_NEAR(m.phi_2, want.phi_2, 1e-9);
+  EXPECT_DOUBLE_EQ(m.i0, want.i0);
+  EXPECT_DOUBLE_EQ(m.grain_diameter, want.grain_diameter);
+  EXPECT_DOUBLE_EQ(m.grain_density, want.grain_density);
+  EXPECT_DOUBLE_EQ(m.rho0, want.rho0);
+  EXPECT_EQ(s.dimension, 2);
+  EXPECT_DOUBLE_EQ(s.dp, 0.005);
+  EXPECT_NEAR(s.t_end, 8 * std::sqrt(0.1 / 9.81), 1e-3);
+  EXPECT_NEAR(s.eos.c0, 20 * std::sqrt(9.81 * 0.1), 1e-2);
+  EXPECT_EQ(s.viscosity.kind, ViscosityKind::artificial);
+  EXPECT_DOUBLE_EQ(s.viscosity.alpha, 0.1);
+  EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::extrapolated);
+  EXPECT_EQ(s.walls.pressure, WallPressure::extrapolated);
+  EXPECT_EQ(s.density_diffusion.kind, DensityDiffusionKind::fourtakas);
+  const ParticleSet p = build_particles(s);
+  EXPECT_EQ(p.count(Kind::fluid), 20u * 40u);  // H0 / dp rows of L0 / dp
+  double x0 = 0, z0 = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == uint8_t(Kind::fluid)) {
+      x0 = std::max(x0, p.pos[i].x);
+      z0 = std::max(z0, p.pos[i].z);
+    }
+  EXPECT_NEAR(x0, 0.2, 1e-9);  // the column's last particles at L0 and H0, as collapse() builds them
+  EXPECT_NEAR(z0, 0.1, 1e-9);
+}
+
 // Deposition (scene key materials[].deposit_speed): with a deposit speed of 0.1 sqrt(g H0) the
 // collapsed column comes to rest; without it the capped law lets the deposit creep on.
 // Asserted: with deposition the run-out grows by less than 0.5% from 6 to 8 sqrt(H0/g), at
