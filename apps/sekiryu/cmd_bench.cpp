@@ -46,12 +46,8 @@ nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   SceneConfig scene = a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp)
                       : granular                ? granular_dambreak3d_scene(dp)
                                                 : dambreak3d_scene(dp, ds);
-  if (a.scene_case == "granular-mui")  // the mu(I) branch: glass-bead rate dependence (docs/rheology.md)
-    for (Material& m : scene.materials) {
-      m.phi_2 = m.phi + (32.76 - 20.9);
-      m.grain_diameter = 5e-4;
-      m.grain_density = 2450;
-    }
+  if (a.scene_case == "granular-mui")  // the mu(I) branch (docs/rheology.md)
+    for (Material& m : scene.materials) add_glass_bead_mu_i(m);
   if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
   const auto tb = clk::now();
   const ParticleSet p = build_particles(scene);

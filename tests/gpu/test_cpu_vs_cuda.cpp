@@ -45,11 +45,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
                                   : dambreak3d_scene(0.02, dualsphysics);
   for (Material& m : s.materials) {
     m.deposit_speed = deposit_speed;
-    if (mu_i) {  // the glass-bead rate dependence of the validation tests (Jop et al. 2006)
-      m.phi_2 = m.phi + (32.76 - 20.9);
-      m.grain_diameter = 5e-4;
-      m.grain_density = 2450;
-    }
+    if (mu_i) add_glass_bead_mu_i(m);  // the rate dependence of the validation tests
   }
   if (wall_options) {
     s.viscosity.wall_velocity = WallVelocity::extrapolated;

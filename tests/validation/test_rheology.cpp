@@ -12,6 +12,7 @@
 #include <tuple>
 #include <utility>
 
+#include "sekiryu/sim/cases.h"
 #include "support/sim_helpers.h"
 
 namespace sekiryu {
@@ -362,8 +363,8 @@ struct Bagnold {
   double wall;
 };
 // An elastoplastic Mohr-Coulomb material of static friction angle phi with the rate dependence
-// Jop, Forterre & Pouliquen (2006) measured on glass beads: phi_2 - phi = 32.76 - 20.9 degrees,
-// I0 0.279, d 0.5 mm, rho_s 2450, bulk rho0 0.6 rho_s. phi = 20.9 is their beads.
+// Jop, Forterre & Pouliquen (2006) measured on glass beads (add_glass_bead_mu_i), bulk rho0 0.6
+// rho_s. phi = 20.9 is their beads.
 Material glass_bead_mu_i(double phi) {
   Material m;
   m.name = "glass-bead mu(I)";
@@ -371,10 +372,7 @@ Material glass_bead_mu_i(double phi) {
   m.rheology = RheologyKind::elastoplastic;
   m.yield = YieldKind::mohr_coulomb;
   m.phi = phi;
-  m.phi_2 = phi + (32.76 - 20.9);
-  m.i0 = 0.279;
-  m.grain_diameter = 5e-4;
-  m.grain_density = 2450;
+  add_glass_bead_mu_i(m);
   return m;
 }
 
@@ -740,22 +738,23 @@ TEST(GranularCollapse, DISABLED_StoppedDepositInPublishedBand) {
   }
 }
 
-// The same columns as an elastoplastic material (rheology: elastoplastic, Mohr-Coulomb phi 30):
-// the column stands on its own elastic stress, so nothing holds it and nothing creeps; the
-// deposit at 8 sqrt(H0/g) against the published band, for SEKIRYU_TEST_CELLS rows (default 20).
-TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) {
+// Stopped elastoplastic deposits (deposit at 8 sqrt(H0/g), growth from 6 to 8 sqrt(H0/g)) against
+// the published band for SEKIRYU_TEST_CELLS rows (default 20): a = 0.5 -> 0.6-0.8 with the top
+// undisturbed, a = 2 -> 2.4-3.5, its lower edge scaled by a2_lo.
+void expect_stopped_deposits_in_band(bool mu_i, double a2_lo = 1.0) {
   const std::vector<int> rows = test::cells_from_env({20});
   struct Band { double a, lo, hi; };
   for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
     for (const int n : rows) {
       const auto t0 = std::chrono::steady_clock::now();
-      const Collapse c = collapse(b.a, 0.1, n, 0, 8, true);
+      const Collapse c = collapse(b.a, 0.1, n, 0, 8, true, mu_i);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double growth = (c.runout_late - c.runout_mid) / c.runout_mid;
-      std::printf("  elastoplastic a = %.1f, %d rows: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (band %.1f-%.1f; "
+      std::printf("  %s a = %.1f, %d rows: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (band %.1f-%.1f; "
                   "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5, %.3f at 8; %.1f s wall\n",
-                  b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi, 100 * growth, c.height, c.height_late, wall);
-      EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";
+                  mu_i ? "mu(I)" : "elastoplastic", b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi,
+                  100 * growth, c.height, c.height_late, wall);
+      EXPECT_GT(c.runout_late, b.a < 1 ? b.lo : a2_lo * b.lo) << "a = " << b.a << ", " << n << " rows";
       EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
       EXPECT_LT(std::abs(growth), 0.01) << "a = " << b.a << ": the deposit must have stopped";
       if (b.a < 1) {
@@ -765,34 +764,17 @@ TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) {
   }
 }
 
+// The same columns as an elastoplastic material (rheology: elastoplastic, Mohr-Coulomb phi 30):
+// the column stands on its own elastic stress, so nothing holds it and nothing creeps.
+TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) { expect_stopped_deposits_in_band(false); }
+
 // The same elastoplastic columns with a rate-dependent friction mu(I) (collapse(): phi 30, with
-// the rise to phi_2, I0, d and rho_s of Jop et al.'s glass beads) on a no-slip floor: the deposit
-// at 8 sqrt(H0/g) against the published band for SEKIRYU_TEST_CELLS rows (default 20;
-// docs/validation.md has the sweep). a = 0.5: in the band, stopped, top undisturbed. a = 2: just
+// the rise to phi_2, I0, d and rho_s of Jop et al.'s glass beads) on a no-slip floor
+// (docs/validation.md has the sweep). a = 0.5: in the band, stopped, top undisturbed. a = 2: just
 // below the band's lower edge at 20 and 40 rows (2.388, 2.380 against 2.4 = Lajeunesse's 1.2 a;
 // in it at 80 rows, 2.506): a measured miss of under 1%, so asserted as what it is, within 2% of
 // the edge and stopped, not as "in the band".
-TEST(GranularCollapse, MuIDepositInPublishedBand) {
-  const std::vector<int> rows = test::cells_from_env({20});
-  struct Band { double a, lo, hi; };
-  for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
-    for (const int n : rows) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const Collapse c = collapse(b.a, 0.1, n, 0, 8, true, true);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double growth = (c.runout_late - c.runout_mid) / c.runout_mid;
-      std::printf("  mu(I) a = %.1f, %d rows: dL/L0 %.3f at 2.5, %.3f at 6, %.3f at 8 sqrt(H0/g) (band %.1f-%.1f; "
-                  "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5, %.3f at 8; %.1f s wall\n",
-                  b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi, 100 * growth, c.height, c.height_late, wall);
-      EXPECT_GT(c.runout_late, b.a < 1 ? b.lo : 0.98 * b.lo) << "a = " << b.a << ", " << n << " rows";
-      EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
-      EXPECT_LT(std::abs(growth), 0.01) << "a = " << b.a << ": the deposit must have stopped";
-      if (b.a < 1) {
-        EXPECT_GT(c.height_late, 1.0 - 1.0 / n) << "the top stays undisturbed";
-      }
-    }
-  }
-}
+TEST(GranularCollapse, MuIDepositInPublishedBand) { expect_stopped_deposits_in_band(true, 0.98); }
 
 // The bundled example data/scenes/granular-collapse-2d.yaml is the a = 0.5, 20-row column of the
 // test above, so the deposit validation.md gives for it is this scene's: same material, settings,

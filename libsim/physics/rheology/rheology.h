@@ -52,6 +52,15 @@ SK_HD float inertial_yield_stress(const MaterialParams& mp, float p, float gd) {
   return fmaxf(0.0f, a * pe + mp.yield_k);
 }
 
+// Shear rate of the deviatoric strain rate, sqrt(2 dev(D):dev(D)), D = sym(L),
+// L[a][b] = d v_a / d x_b: the gamma_dot of the inertial number.
+SK_HD float deviatoric_shear_rate(const float (&L)[3][3]) {
+  const float tr = (L[0][0] + L[1][1] + L[2][2]) / 3.0f;
+  const float dxy = 0.5f * (L[0][1] + L[1][0]), dxz = 0.5f * (L[0][2] + L[2][0]), dyz = 0.5f * (L[1][2] + L[2][1]);
+  const float ex = L[0][0] - tr, ey = L[1][1] - tr, ez = L[2][2] - tr;
+  return sqrtf(2.0f * (ex * ex + ey * ey + ez * ez + 2.0f * (dxy * dxy + dxz * dxz + dyz * dyz)));
+}
+
 // (1 - exp(-x)) / x without cancellation near 0 (its limit is 1).
 SK_HD float one_minus_exp_over(float x) {
   return x < 1e-4f ? 1.0f - 0.5f * x : -expm1f(-x) / x;

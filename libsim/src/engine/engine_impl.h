@@ -89,7 +89,8 @@ inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived&
       case YieldKind::constant: return 0.0;
       case YieldKind::mohr_coulomb: return std::tan(phi);
       case YieldKind::drucker_prager:
-        return s.dimension == 3 ? 2.0 * std::sqrt(3.0) * std::sin(phi) / (3.0 - std::sin(phi))  // plane strain:
+        // 3-D, else plane strain
+        return s.dimension == 3 ? 2.0 * std::sqrt(3.0) * std::sin(phi) / (3.0 - std::sin(phi))
                                 : 3.0 * std::tan(phi) / std::sqrt(9.0 + 12.0 * std::tan(phi) * std::tan(phi));
     }
     return 0.0;

@@ -264,16 +264,9 @@ struct RheologyPass {
         sw += vw;
       }, L);
       const float pbar = pw / sw;
-      float tau_y;
-      if (mi.yield_a2 != mi.yield_a) {  // mu(I): the shear rate of the deviatoric strain rate
-        const float tr = (L[0][0] + L[1][1] + L[2][2]) / 3.0f;
-        const float dxy = 0.5f * (L[0][1] + L[1][0]), dxz = 0.5f * (L[0][2] + L[2][0]), dyz = 0.5f * (L[1][2] + L[2][1]);
-        const float ex = L[0][0] - tr, ey = L[1][1] - tr, ez = L[2][2] - tr;
-        const float gd = sqrtf(2.0f * (ex * ex + ey * ey + ez * ez + 2.0f * (dxy * dxy + dxz * dxz + dyz * dyz)));
-        tau_y = rheo::inertial_yield_stress(mi, pbar, gd);
-      } else {
-        tau_y = rheo::yield_stress(mi, pbar);
-      }
+      // mu(I) only where the material has it: the rate-independent branch computes no shear rate.
+      const float tau_y = mi.yield_a2 != mi.yield_a ? rheo::inertial_yield_stress(mi, pbar, rheo::deviatoric_shear_rate(L))
+                                                    : rheo::yield_stress(mi, pbar);
       rv.stress[i] = rheo::elastoplastic_stress(rv.stress[i], L, mi.two_g, rv.stress_dt, tau_y);
       return;
     }

@@ -81,6 +81,13 @@ SceneConfig erosion_dambreak3d_scene(double dp) {
   return s;
 }
 
+void add_glass_bead_mu_i(Material& m) {
+  m.phi_2 = m.phi + (32.76 - 20.9);
+  m.i0 = 0.279;
+  m.grain_diameter = 5e-4;
+  m.grain_density = 2450;
+}
+
 SceneConfig granular_dambreak3d_scene(double dp) {
   SceneConfig s = dambreak3d_scene(dp, false);
   s.file = "<built-in granular-dambreak-3d>";

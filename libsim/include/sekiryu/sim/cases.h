@@ -21,6 +21,11 @@ SceneConfig erosion_dambreak3d_scene(double dp);
 // on walls with extrapolated pressure: the granular module's benchmark and CPU-vs-CUDA case.
 SceneConfig granular_dambreak3d_scene(double dp);
 
+// Adds to an elastoplastic Mohr-Coulomb / Drucker-Prager material the mu(I) rate dependence Jop,
+// Forterre & Pouliquen (2006) measured on glass beads, on top of its own phi: phi_2 = phi +
+// (32.76 - 20.9) degrees, I0 0.279, d 0.5 mm, rho_s 2450 (bench case granular-mui, the tests).
+void add_glass_bead_mu_i(Material& m);
+
 // dp at which dambreak3d_scene holds about n particles (128,310 fluid + 43,186 boundary
 // at dp = 0.0085 m in DualSPHysics; fluid scales as dp^-3, boundary as dp^-2).
 double dambreak3d_dp_for(double n);
