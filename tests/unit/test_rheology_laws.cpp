@@ -80,6 +80,42 @@ TEST(RheologyLaws, InertialFrictionIsJopsLaw) {
   EXPECT_FLOAT_EQ(rheo::inertial_yield_stress(mp, p, gd_at(1.0f)), rheo::yield_stress(mp, p));
 }
 
+// mu(I) on the plastic rate: the return lowers sqrt(J2) from the trial q by G dt gp and lands on
+// the yield stress of that gp. In steady shear at gd the stress sits at tau_y(gd) and each step
+// adds G dt gd, so the return must give back tau_y(gd) (the plastic rate is the whole rate);
+// below the static yield stress nothing is plastic.
+TEST(RheologyLaws, PlasticInertialReturnIsConsistent) {
+  auto mp = law(rheo::elastoplastic, 0.0f, 1.0f, 0.0f, 1e9f);
+  mp.yield_a = std::tan(20.9f * 3.14159265f / 180.0f);
+  mp.yield_a2 = std::tan(32.76f * 3.14159265f / 180.0f);
+  mp.grain_dq = 5e-4f * std::sqrt(2450.0f);
+  mp.i0 = 0.279f;
+  for (float p : {1.0f, 800.0f, 5e4f})
+    for (float g_dt : {1e-3f, 1.0f, 1e3f})
+      for (float gd : {0.1f, 10.0f, 1e3f}) {
+        const float tau = rheo::inertial_yield_stress(mp, p, gd);
+        EXPECT_NEAR(rheo::plastic_inertial_yield_stress(mp, p, tau + g_dt * gd, g_dt), tau, 2e-4f * tau)
+            << p << " " << g_dt << " " << gd;
+        for (float q : {1.01f * tau, 1.5f * tau, tau + 2.0f * g_dt * gd}) {  // any trial above yield
+          // Reference: the defining equation q - G dt gp = tau_y(gp), bisected in double.
+          const double k = mp.grain_dq, c = mp.i0 * std::sqrt(double(p));
+          const auto tau_of = [&](double g) { return (mp.yield_a + (mp.yield_a2 - mp.yield_a) * k * g / (k * g + c)) * p; };
+          double lo = 0.0, hi = q / g_dt;
+          for (int it = 0; it < 200; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (q - g_dt * mid > tau_of(mid) ? lo : hi) = mid;
+          }
+          const float t = rheo::plastic_inertial_yield_stress(mp, p, q, g_dt);
+          EXPECT_NEAR(t, tau_of(lo), 2e-4 * t) << p << " " << g_dt << " " << q;
+          EXPECT_LE(t, q);
+        }
+      }
+  EXPECT_FLOAT_EQ(rheo::plastic_inertial_yield_stress(mp, 800.0f, 0.9f * mp.yield_a * 800.0f, 1.0f),
+                  rheo::yield_stress(mp, 800.0f));  // elastic
+  mp.yield_k = 7.0f;
+  EXPECT_FLOAT_EQ(rheo::plastic_inertial_yield_stress(mp, 0.0f, 50.0f, 1.0f), 7.0f);  // free surface: cohesion
+}
+
 }  // namespace
 }  // namespace sekiryu
 

@@ -52,15 +52,6 @@ SK_HD float inertial_yield_stress(const MaterialParams& mp, float p, float gd) {
   return fmaxf(0.0f, a * pe + mp.yield_k);
 }
 
-// Shear rate of the deviatoric strain rate, sqrt(2 dev(D):dev(D)), D = sym(L),
-// L[a][b] = d v_a / d x_b: the gamma_dot of the inertial number.
-SK_HD float deviatoric_shear_rate(const float (&L)[3][3]) {
-  const float tr = (L[0][0] + L[1][1] + L[2][2]) / 3.0f;
-  const float dxy = 0.5f * (L[0][1] + L[1][0]), dxz = 0.5f * (L[0][2] + L[2][0]), dyz = 0.5f * (L[1][2] + L[2][1]);
-  const float ex = L[0][0] - tr, ey = L[1][1] - tr, ez = L[2][2] - tr;
-  return sqrtf(2.0f * (ex * ex + ey * ey + ez * ez + 2.0f * (dxy * dxy + dxz * dxz + dyz * dyz)));
-}
-
 // (1 - exp(-x)) / x without cancellation near 0 (its limit is 1).
 SK_HD float one_minus_exp_over(float x) {
   return x < 1e-4f ? 1.0f - 0.5f * x : -expm1f(-x) / x;
@@ -110,7 +101,8 @@ SK_HD float pair_viscosity(float mui, float muj, uint8_t mean = pair_harmonic) {
 // by radial return: where sqrt(J2) exceeds the yield stress the deviator is scaled back onto the
 // yield surface (no dilatancy). The pressure stays the EOS's, so in simple shear the stress
 // carried is at most tau_y = yield_a p' + yield_k, the same yield stress the viscoplastic laws use.
-SK_HD sph::Sym3 elastoplastic_stress(const sph::Sym3& s, const float (&L)[3][3], float two_g, float dt, float tau_y) {
+// Two steps (trial, return) so that mu(I) can read the trial stress before the yield stress is set.
+SK_HD sph::Sym3 elastic_trial_stress(const sph::Sym3& s, const float (&L)[3][3], float two_g, float dt) {
   const float dxx = L[0][0], dyy = L[1][1], dzz = L[2][2];
   const float dxy = 0.5f * (L[0][1] + L[1][0]), dxz = 0.5f * (L[0][2] + L[2][0]), dyz = 0.5f * (L[1][2] + L[2][1]);
   const float wxy = 0.5f * (L[0][1] - L[1][0]), wxz = 0.5f * (L[0][2] - L[2][0]), wyz = 0.5f * (L[1][2] - L[2][1]);
@@ -127,13 +119,36 @@ SK_HD sph::Sym3 elastoplastic_stress(const sph::Sym3& s, const float (&L)[3][3],
               s.yz + dt * (two_g * dyz + ryz),       s.zz + dt * (two_g * (dzz - tr3) + rzz)};
   const float t3 = (t.xx + t.yy + t.zz) / 3.0f;  // keep it deviatoric against rounding drift
   t.xx -= t3; t.yy -= t3; t.zz -= t3;
-  const float j2 = 0.5f * (t.xx * t.xx + t.yy * t.yy + t.zz * t.zz) + t.xy * t.xy + t.xz * t.xz + t.yz * t.yz;
-  const float q = sqrtf(j2);
-  if (q > tau_y) {
-    const float f = q > 0.0f ? tau_y / q : 0.0f;
-    t = {t.xx * f, t.xy * f, t.xz * f, t.yy * f, t.yz * f, t.zz * f};
-  }
   return t;
+}
+
+// sqrt(J2) of a deviator: the shear stress in simple shear.
+SK_HD float deviator_norm(const sph::Sym3& t) {
+  return sqrtf(0.5f * (t.xx * t.xx + t.yy * t.yy + t.zz * t.zz) + t.xy * t.xy + t.xz * t.xz + t.yz * t.yz);
+}
+
+SK_HD sph::Sym3 radial_return(const sph::Sym3& t, float tau_y) {
+  const float q = deviator_norm(t);
+  if (!(q > tau_y)) return t;
+  const float f = q > 0.0f ? tau_y / q : 0.0f;
+  return {t.xx * f, t.xy * f, t.xz * f, t.yy * f, t.yz * f, t.zz * f};
+}
+
+// Yield stress of the radial return with mu(I) on the plastic shear rate, the rate at which the
+// grains rearrange (Dunatunga & Kamrin 2015): the total rate would count elastic loading and stiffen
+// a column before it yields. The return lowers sqrt(J2) from q (the trial stress) by G dt gp, so the
+// plastic rate gp solves q - G dt gp = inertial_yield_stress(gp); with I / (I0 + I) = k gp / (k gp + C),
+// k = grain_dq, C = I0 sqrt(p'), that is a quadratic with one positive root (written without
+// cancellation for either sign of b). q at or below the static yield stress: elastic, gp = 0.
+// g_dt = G dt > 0. Returns tau_y(gp); equals the rate-independent yield stress where yield_a2 == yield_a.
+SK_HD float plastic_inertial_yield_stress(const MaterialParams& mp, float p, float q, float g_dt) {
+  const float pe = fmaxf(0.0f, mp.p_eff * p);
+  const float e = q - (mp.yield_a * pe + mp.yield_k);  // excess over the static yield stress
+  if (!(e > 0.0f)) return yield_stress(mp, p);
+  const float k = mp.grain_dq, c = mp.i0 * sqrtf(pe), bk = (mp.yield_a2 - mp.yield_a) * pe * k;
+  const float b = k * e - bk - g_dt * c, disc = sqrtf(b * b + 4.0f * g_dt * k * e * c);
+  const float gp = b >= 0.0f ? (b + disc) / (2.0f * g_dt * k) : 2.0f * e * c / (disc - b);
+  return inertial_yield_stress(mp, p, gp);
 }
 
 // The traction (s . n) of a symmetric tensor on a vector.

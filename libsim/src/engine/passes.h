@@ -264,10 +264,12 @@ struct RheologyPass {
         sw += vw;
       }, L);
       const float pbar = pw / sw;
-      // mu(I) only where the material has it: the rate-independent branch computes no shear rate.
-      const float tau_y = mi.yield_a2 != mi.yield_a ? rheo::inertial_yield_stress(mi, pbar, rheo::deviatoric_shear_rate(L))
-                                                    : rheo::yield_stress(mi, pbar);
-      rv.stress[i] = rheo::elastoplastic_stress(rv.stress[i], L, mi.two_g, rv.stress_dt, tau_y);
+      const sph::Sym3 t = rheo::elastic_trial_stress(rv.stress[i], L, mi.two_g, rv.stress_dt);
+      // mu(I) only where the material has it: the rate-independent branch solves for no plastic rate.
+      const float tau_y = mi.yield_a2 != mi.yield_a
+                              ? rheo::plastic_inertial_yield_stress(mi, pbar, rheo::deviator_norm(t), 0.5f * mi.two_g * rv.stress_dt)
+                              : rheo::yield_stress(mi, pbar);
+      rv.stress[i] = rheo::radial_return(t, tau_y);
       return;
     }
     const sph::Sym3 d = strain_rate(p, g, f, k, i, [&](uint32_t j) SK_INLINE_LAMBDA {
