@@ -712,6 +712,12 @@ TEST(GranularCollapse, RunoutWithinPublishedBand) {
   EXPECT_LT(c2.runout, 3.5);
 }
 
+// SEKIRYU_TEST_ASPECT=0.5|2 runs that column of a collapse sweep only (long sweeps); unset: both.
+bool aspect_selected(double a) {
+  const char* only = std::getenv("SEKIRYU_TEST_ASPECT");
+  return !only || std::atof(only) == a;
+}
+
 // The stopped deposit against the published band, over a resolution sweep (a measurement run on
 // the GPU, `scripts/device_run.sh collapsesweep`: not in CI). With deposition (v_d = 0.1
 // sqrt(g H0)) the collapse comes to rest and its run-out at 8 sqrt(H0/g) is the final deposit.
@@ -722,9 +728,8 @@ TEST(GranularCollapse, DISABLED_StoppedDepositInPublishedBand) {
   const std::vector<int> rows = test::cells_from_env({20, 40, 80, 160});
   const double vd = 0.1 * std::sqrt(9.81 * 0.1);
   struct Band { double a, lo, hi; };
-  const char* only = std::getenv("SEKIRYU_TEST_ASPECT");  // one of the two columns, for long sweeps
   for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
-    if (only && std::atof(only) != b.a) continue;
+    if (!aspect_selected(b.a)) continue;
     for (const int n : rows) {
       const auto t0 = std::chrono::steady_clock::now();
       const Collapse c = collapse(b.a, 0.1, n, vd, 8);
@@ -742,13 +747,12 @@ TEST(GranularCollapse, DISABLED_StoppedDepositInPublishedBand) {
 
 // Stopped elastoplastic deposits (deposit at 8 sqrt(H0/g), growth from 6 to 8 sqrt(H0/g)) against
 // the published band for SEKIRYU_TEST_CELLS rows (default 20): a = 0.5 -> 0.6-0.8 with the top
-// undisturbed, a = 2 -> 2.4-3.5, its lower edge scaled by a2_lo. SEKIRYU_TEST_ASPECT=0.5|2: that one only.
+// undisturbed, a = 2 -> 2.4-3.5, its lower edge scaled by a2_lo.
 void expect_stopped_deposits_in_band(bool mu_i, double a2_lo = 1.0) {
   const std::vector<int> rows = test::cells_from_env({20});
   struct Band { double a, lo, hi; };
-  const char* only = std::getenv("SEKIRYU_TEST_ASPECT");  // one of the two columns, for long sweeps
   for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
-    if (only && std::atof(only) != b.a) continue;
+    if (!aspect_selected(b.a)) continue;
     for (const int n : rows) {
       const auto t0 = std::chrono::steady_clock::now();
       const Collapse c = collapse(b.a, 0.1, n, 0, 8, true, mu_i);

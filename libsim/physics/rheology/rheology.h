@@ -127,8 +127,8 @@ SK_HD float deviator_norm(const sph::Sym3& t) {
   return sqrtf(0.5f * (t.xx * t.xx + t.yy * t.yy + t.zz * t.zz) + t.xy * t.xy + t.xz * t.xz + t.yz * t.yz);
 }
 
-SK_HD sph::Sym3 radial_return(const sph::Sym3& t, float tau_y) {
-  const float q = deviator_norm(t);
+// q = deviator_norm(t), which the caller has already needed for the yield stress under mu(I).
+SK_HD sph::Sym3 radial_return(const sph::Sym3& t, float q, float tau_y) {
   if (!(q > tau_y)) return t;
   const float f = q > 0.0f ? tau_y / q : 0.0f;
   return {t.xx * f, t.xy * f, t.xz * f, t.yy * f, t.yz * f, t.zz * f};

@@ -265,11 +265,12 @@ struct RheologyPass {
       }, L);
       const float pbar = pw / sw;
       const sph::Sym3 t = rheo::elastic_trial_stress(rv.stress[i], L, mi.two_g, rv.stress_dt);
+      const float q = rheo::deviator_norm(t);
       // mu(I) only where the material has it: the rate-independent branch solves for no plastic rate.
       const float tau_y = mi.yield_a2 != mi.yield_a
-                              ? rheo::plastic_inertial_yield_stress(mi, pbar, rheo::deviator_norm(t), 0.5f * mi.two_g * rv.stress_dt)
+                              ? rheo::plastic_inertial_yield_stress(mi, pbar, q, 0.5f * mi.two_g * rv.stress_dt)
                               : rheo::yield_stress(mi, pbar);
-      rv.stress[i] = rheo::radial_return(t, tau_y);
+      rv.stress[i] = rheo::radial_return(t, q, tau_y);
       return;
     }
     const sph::Sym3 d = strain_rate(p, g, f, k, i, [&](uint32_t j) SK_INLINE_LAMBDA {
