@@ -359,9 +359,29 @@ TEST(RheologyIncline, BinghamLayerStaysBelowYieldAndFlowsAbove) {
 // elastoplastic on Mohr-Coulomb (tan(phi) on p'). Returns the measured and exact surface speeds.
 struct Bagnold {
   double surface, exact, profile_err, accel;  // accel: surface speed change over the last 1 s / surface
+  double exact_g;  // the same layer's steady surface speed with the model's finite shear modulus
   long steps;
   double wall;
 };
+
+// Steady surface speed of the elastoplastic mu(I) layer (glass beads, bulk 1470 kg/m3) of depth H
+// with a finite shear modulus G. In steady shear the Jaumann rotation leaves the deviator a
+// normal-stress difference s_xx = -s_zz = tau^2 / G, so the normal weight above, W_n, is carried
+// by p' + tau^2 / G: p' is lower than W_n, the friction tau / p' a layer needs is higher, and
+// with d ln I / d ln mu = 8.2 on this slope it flows faster. G -> infinity is Bagnold.
+double bagnold_surface_speed_finite_g(double theta_deg, double H, double G) {
+  const double th = theta_deg * M_PI / 180.0, mus = std::tan(20.9 * M_PI / 180.0), mu2 = std::tan(32.76 * M_PI / 180.0);
+  const int n = 20000;
+  double u = 0;
+  for (int i = 0; i < n; ++i) {
+    const double depth = H * (i + 0.5) / n;
+    const double tau = 1470 * 9.81 * std::sin(th) * depth, p = 1470 * 9.81 * std::cos(th) * depth - tau * tau / G;
+    const double mu = std::hypot(tau, tau * tau / G) / p;  // sqrt(J2) / p'
+    const double I = 0.279 * (mu - mus) / (mu2 - mu);
+    u += I * std::sqrt(p / 2450) / 5e-4 * H / n;
+  }
+  return u;
+}
 // An elastoplastic Mohr-Coulomb material of static friction angle phi with the rate dependence
 // Jop, Forterre & Pouliquen (2006) measured on glass beads (add_glass_bead_mu_i), bulk rho0 0.6
 // rho_s. phi = 20.9 is their beads.
@@ -381,6 +401,8 @@ Bagnold bagnold_layer(int rows, double alpha, double t_end, bool mu_i = true,
   const double theta = 25, H = 0.01;
   Material m = glass_bead_mu_i(20.9);
   if (!mu_i) m.phi_2 = 0;  // rate-independent phi 20.9
+  // Diagnosis knob: the elastic shear modulus G (default: Poisson 0.3 on rho0 c0^2, 26.6 kPa here).
+  if (const char* g = std::getenv("SEKIRYU_TEST_SHEAR_MODULUS")) m.shear_modulus = std::atof(g);
   SceneConfig s = slope_scene(theta, H, rows, m);
   s.viscosity.kind = ViscosityKind::artificial;
   s.viscosity.alpha = alpha;
@@ -428,14 +450,18 @@ Bagnold bagnold_layer(int rows, double alpha, double t_end, bool mu_i = true,
                     sxx / nr, pr / nr, sxz / pr);
       }
     }
-    return std::pair{top / n, k * std::pow(Hm, 1.5)};
+    return std::tuple{top / n, k * std::pow(Hm, 1.5), Hm};
   };
   test::run_until(*e, t_end - 1.0);
-  const double u1 = surface_speed(test::snapshot(*e), nullptr).first;
+  const double u1 = std::get<0>(surface_speed(test::snapshot(*e), nullptr));
   test::run_until(*e, t_end);
   Bagnold b{};
-  std::tie(b.surface, b.exact) = surface_speed(test::snapshot(*e), &b.profile_err);
+  double Hm = H;
+  std::tie(b.surface, b.exact, Hm) = surface_speed(test::snapshot(*e), &b.profile_err);
   b.accel = (b.surface - u1) / b.surface;
+  // The shear modulus the engine uses (engine_impl.h: Poisson 0.3 on rho0 c0^2 unless the material sets one).
+  const double G = m.shear_modulus > 0 ? m.shear_modulus : 3.0 * m.rho0 * s.eos.c0 * s.eos.c0 * 0.4 / 2.6;
+  b.exact_g = bagnold_surface_speed_finite_g(theta, Hm, G);
   b.steps = e->steps();
   b.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return b;
@@ -450,12 +476,17 @@ TEST(RheologyIncline, MuIGranularLayerFlowsAtBagnoldsProfile) {
   const char* te = std::getenv("SEKIRYU_TEST_T_END");  // 6 s by default: steady by then at 10 rows
   for (const int rows : test::cells_from_env({10})) {
     const Bagnold b = bagnold_layer(rows, alpha, te ? std::atof(te) : 6.0);
-    std::printf("  mu(I) incline, %d rows, alpha %.3f: surface %.4f m/s, Bagnold %.4f m/s (%+.2f%%), profile rms %.2f%%, "
-                "%+.2f%% over the last 1 s; %ld steps, %.1f s wall\n",
-                rows, alpha, b.surface, b.exact, 100 * (b.surface - b.exact) / b.exact, 100 * b.profile_err,
-                100 * b.accel, b.steps, b.wall);
+    std::printf("  mu(I) incline, %d rows, alpha %.3f: surface %.4f m/s, Bagnold %.4f m/s (%+.2f%%), with the model's finite G "
+                "%.4f m/s (%+.2f%%), profile rms %.2f%%, %+.2f%% over the last 1 s; %ld steps, %.1f s wall\n",
+                rows, alpha, b.surface, b.exact, 100 * (b.surface - b.exact) / b.exact, b.exact_g,
+                100 * (b.surface - b.exact_g) / b.exact_g, 100 * b.profile_err, 100 * b.accel, b.steps, b.wall);
     EXPECT_LT(std::abs(b.accel), 0.02) << rows << " rows: the layer must be steady";
     EXPECT_NEAR(b.surface, b.exact, 0.15 * b.exact) << rows << " rows";
+    // The finite-G quadrature against Bagnold's closed form: faster, by 0.49% with the automatic G.
+    if (!std::getenv("SEKIRYU_TEST_SHEAR_MODULUS")) {
+      EXPECT_GT(b.exact_g, b.exact);
+      EXPECT_NEAR(b.exact_g, 1.0049 * b.exact, 0.0005 * b.exact);
+    }
   }
   const Bagnold c = bagnold_layer(10, alpha, 2.0, false);
   std::printf("  rate-independent phi 20.9 on 25 degrees: surface %.4f m/s, %+.2f%% over the last 1 s\n", c.surface,
