@@ -364,21 +364,22 @@ struct Bagnold {
   double wall;
 };
 
-// Steady surface speed of the elastoplastic mu(I) layer (glass beads, bulk 1470 kg/m3) of depth H
-// with a finite shear modulus G. In steady shear the Jaumann rotation leaves the deviator a
-// normal-stress difference s_xx = -s_zz = tau^2 / G, so the normal weight above, W_n, is carried
-// by p' + tau^2 / G: p' is lower than W_n, the friction tau / p' a layer needs is higher, and
-// with d ln I / d ln mu = 8.2 on this slope it flows faster. G -> infinity is Bagnold.
-double bagnold_surface_speed_finite_g(double theta_deg, double H, double G) {
-  const double th = theta_deg * M_PI / 180.0, mus = std::tan(20.9 * M_PI / 180.0), mu2 = std::tan(32.76 * M_PI / 180.0);
+// Steady surface speed of an elastoplastic Mohr-Coulomb mu(I) layer of material m and depth H on
+// a slope of theta_deg with a finite shear modulus G. In steady shear the Jaumann rotation leaves
+// the deviator a normal-stress difference s_xx = -s_zz = tau^2 / G, so the normal weight above,
+// W_n, is carried by p' + tau^2 / G: p' is lower than W_n, the friction tau / p' a layer needs is
+// higher, and with d ln I / d ln mu = 8.2 on the glass-bead slope it flows faster. G -> infinity
+// is Bagnold.
+double bagnold_surface_speed_finite_g(const Material& m, double theta_deg, double H, double G) {
+  const double th = theta_deg * M_PI / 180.0, mus = std::tan(m.phi * M_PI / 180.0), mu2 = std::tan(m.phi_2 * M_PI / 180.0);
   const int n = 20000;
   double u = 0;
   for (int i = 0; i < n; ++i) {
     const double depth = H * (i + 0.5) / n;
-    const double tau = 1470 * 9.81 * std::sin(th) * depth, p = 1470 * 9.81 * std::cos(th) * depth - tau * tau / G;
+    const double tau = m.rho0 * 9.81 * std::sin(th) * depth, p = m.rho0 * 9.81 * std::cos(th) * depth - tau * tau / G;
     const double mu = std::hypot(tau, tau * tau / G) / p;  // sqrt(J2) / p'
-    const double I = 0.279 * (mu - mus) / (mu2 - mu);
-    u += I * std::sqrt(p / 2450) / 5e-4 * H / n;
+    const double I = m.i0 * (mu - mus) / (mu2 - mu);
+    u += I * std::sqrt(p / m.grain_density) / m.grain_diameter * H / n;
   }
   return u;
 }
@@ -461,7 +462,7 @@ Bagnold bagnold_layer(int rows, double alpha, double t_end, bool mu_i = true,
   b.accel = (b.surface - u1) / b.surface;
   // The shear modulus the engine uses (engine_impl.h: Poisson 0.3 on rho0 c0^2 unless the material sets one).
   const double G = m.shear_modulus > 0 ? m.shear_modulus : 3.0 * m.rho0 * s.eos.c0 * s.eos.c0 * 0.4 / 2.6;
-  b.exact_g = bagnold_surface_speed_finite_g(theta, Hm, G);
+  if (mu_i) b.exact_g = bagnold_surface_speed_finite_g(m, theta, Hm, G);  // the control has no mu(I) branch
   b.steps = e->steps();
   b.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return b;
