@@ -2,7 +2,8 @@
 # the settings of GranularCollapse.MuIDepositInPublishedBand (docs/validation.md). Elastoplastic
 # Mohr-Coulomb phi 30 with the mu(I) rise Jop et al. (2006) measured on glass beads; the column
 # stands against a wall at x = 0 and is released at t = 0. Deposit at t_end = 8 sqrt(H0/g):
-# dL/L0 0.644 (published band 0.6-0.8), top undisturbed.
+# dL/L0 0.534, top undisturbed: 11% short of the published band 0.6-0.8 at this coarse resolution
+# (dp 0.0025, 40 rows: 0.620; dp 0.00125, 80 rows: 0.661, in the band).
 name: granular-collapse-2d
 dimension: 2
 dp: 0.005

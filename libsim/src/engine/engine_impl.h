@@ -362,6 +362,7 @@ class EngineT final : public Engine {
     v.deposit = deposit_.empty() ? nullptr : deposit_.data();
     v.stress = stress_.empty() ? nullptr : stress_.data();
     v.stress_dt = stress_dt_;
+    v.wall_pressure = scene_.walls.pressure == WallPressure::extrapolated;
     return v;
   }
 

@@ -246,19 +246,24 @@ struct RheologyPass {
       if (rv.yield) rv.yield[i] = 0;
       if (!(rv.stress_dt > 0.0f)) return;
       // The yield stress reads the kernel mean of the compressive pressure of the particle and
-      // its non-wall neighbours: a layer spreading over the floor is stretched into (numerical)
-      // tension, and its own pressure alone would leave it frictionless.
+      // its neighbours: a layer spreading over the floor is stretched into (numerical) tension,
+      // and its own pressure alone would leave it frictionless. Walls join the mean only where
+      // they carry the fluid's extrapolated pressure: without them the mean is one-sided at the
+      // floor and reads the first rows' p' from shallower neighbours (a 2-row layer's first row:
+      // 173 Pa against its own 216), which lets the floor slip; a DBC wall's pressure is pumped
+      // by the flow and would not be the fluid's.
       float L[3][3];
       const auto mass_of = [&](uint32_t j) SK_INLINE_LAMBDA {
         return is_boundary(p.kind[j]) ? f.mass : rv.mat[p.material[j]].mass;
       };
-      const auto pressure_of = [&](uint32_t j) SK_INLINE_LAMBDA {  // j not a wall
-        return fmaxf(0.0f, rv.mat[p.material[j]].eos.pressure(p.rho[j]));
+      const auto pressure_of = [&](uint32_t j) SK_INLINE_LAMBDA {
+        return fmaxf(0.0f, is_boundary(p.kind[j]) ? f.eos.pressure(p.rho[j])
+                                                   : rv.mat[p.material[j]].eos.pressure(p.rho[j]));
       };
       const float w0 = k.w(0.0f) * (mi.mass / p.rho[i]);
       float pw = w0 * pressure_of(i), sw = w0;
       velocity_gradient(p, g, f, k, i, mass_of, [&](uint32_t j, float r, float vj) SK_INLINE_LAMBDA {
-        if (is_boundary(p.kind[j])) return;
+        if (!rv.wall_pressure && is_boundary(p.kind[j])) return;
         const float vw = k.w(r) * vj;
         pw += vw * pressure_of(j);
         sw += vw;

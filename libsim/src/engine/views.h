@@ -124,6 +124,8 @@ struct RheoView {
                      // material's deposit speed, 1 flowing, 2 deposited (held like a bed)
   sph::Sym3* stress;  // elastoplastic materials only: deviatoric stress (Pa), zero on all others
   float stress_dt;    // the time the stress advances in this evaluation (0: it is read only)
+  bool wall_pressure;  // walls.pressure extrapolated: the walls carry the fluid's pressure, so the
+                       // elastoplastic yield mean may read them
 };
 static_assert(std::is_trivially_copyable_v<RheoView>);
 
