@@ -822,9 +822,9 @@ TEST(GranularCollapse, ElastoplasticDepositInPublishedBand) { expect_stopped_dep
 // coarse-resolution miss, not a pass.
 TEST(GranularCollapse, MuIDepositInPublishedBand) { expect_stopped_deposits_in_band(true, 0.85, 0.85); }
 
-// The bundled example data/scenes/granular-collapse-2d.yaml is the a = 0.5, 20-row column of the
-// test above, so the deposit validation.md gives for it is this scene's: same material, settings,
-// walls and particles.
+// The bundled example data/scenes/granular-collapse-2d.yaml is the a = 0.5 column of the test
+// above at 40 rows (SEKIRYU_TEST_CELLS=40), so the deposit validation.md gives for it is this
+// scene's: same material, settings, walls and particles.
 TEST(GranularCollapse, ExampleSceneIsTheTestedColumn) {
   const SceneConfig s = load_scene(std::string(SEKIRYU_DATA_DIR) + "/scenes/granular-collapse-2d.yaml");
   const Material want = glass_bead_mu_i(30);
@@ -839,7 +839,7 @@ TEST(GranularCollapse, ExampleSceneIsTheTestedColumn) {
   EXPECT_DOUBLE_EQ(m.grain_density, want.grain_density);
   EXPECT_DOUBLE_EQ(m.rho0, want.rho0);
   EXPECT_EQ(s.dimension, 2);
-  EXPECT_DOUBLE_EQ(s.dp, 0.005);
+  EXPECT_DOUBLE_EQ(s.dp, 0.0025);
   EXPECT_NEAR(s.t_end, 8 * std::sqrt(0.1 / 9.81), 1e-3);
   EXPECT_NEAR(s.eos.c0, 20 * std::sqrt(9.81 * 0.1), 1e-2);
   EXPECT_EQ(s.viscosity.kind, ViscosityKind::artificial);
@@ -848,7 +848,7 @@ TEST(GranularCollapse, ExampleSceneIsTheTestedColumn) {
   EXPECT_EQ(s.walls.pressure, WallPressure::extrapolated);
   EXPECT_EQ(s.density_diffusion.kind, DensityDiffusionKind::fourtakas);
   const ParticleSet p = build_particles(s);
-  EXPECT_EQ(p.count(Kind::fluid), 20u * 40u);  // H0 / dp rows of L0 / dp
+  EXPECT_EQ(p.count(Kind::fluid), 40u * 80u);  // H0 / dp rows of L0 / dp
   double x0 = 0, z0 = 0;
   for (size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == uint8_t(Kind::fluid)) {
@@ -857,6 +857,10 @@ TEST(GranularCollapse, ExampleSceneIsTheTestedColumn) {
     }
   EXPECT_NEAR(x0, 0.2, 1e-9);  // the column's last particles at L0 and H0, as collapse() builds them
   EXPECT_NEAR(z0, 0.1, 1e-9);
+  SceneConfig t = s;  // the walls collapse() adds (test::add_floor_and_wall) give the same particles
+  t.boundaries.clear();
+  test::add_floor_and_wall(t, s.dp, 0.9, 0.15);
+  EXPECT_EQ(build_particles(t).size(), p.size());
 }
 
 // Deposition (scene key materials[].deposit_speed): with a deposit speed of 0.1 sqrt(g H0) the
