@@ -660,6 +660,8 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
     // phi 30 as the other columns, with glass-bead mu(I); SEKIRYU_TEST_GLASS_BEADS=1 takes Jop
     // et al.'s beads whole (phi 20.9).
     if (mu_i) m = glass_bead_mu_i(std::getenv("SEKIRYU_TEST_GLASS_BEADS") ? 20.9 : 30.0);
+    // A measurement knob, in Pa (automatic: 0.46 rho0 c0^2): the deposit's dependence on G.
+    if (const char* gm = std::getenv("SEKIRYU_TEST_SHEAR_MODULUS")) m.shear_modulus = std::atof(gm);
     // mu(I): no-slip on the floor's surface, as on the incline (Bagnold test). A measurement knob,
     // SEKIRYU_TEST_WALL_VELOCITY=own|extrapolated, overrides it for either material.
     const char* wv = std::getenv("SEKIRYU_TEST_WALL_VELOCITY");
