@@ -410,6 +410,8 @@ Bagnold bagnold_layer(int rows, double alpha, double t_end, bool mu_i = true,
   s.walls.pressure = WallPressure::extrapolated;
   s.viscosity.wall_velocity = wall_velocity;
   s.t_end = t_end;
+  // Diagnosis knob: the Courant number (0.2), to tell a time-step effect from a resolution one.
+  if (const char* c = std::getenv("SEKIRYU_TEST_CFL")) s.integrator.cfl = std::atof(c);
   const auto t0 = std::chrono::steady_clock::now();
   auto e = make_engine(s, build_particles(s), test::device_from_env());
   const auto surface_speed = [&](const ParticleSet& p, double* err) {
