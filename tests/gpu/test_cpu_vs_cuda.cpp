@@ -107,6 +107,9 @@ TEST(CpuVsCuda, ErosionDamBreak3DDeposition) { compare(false, true, 1.0); }
 TEST(CpuVsCuda, ErosionDamBreak3DWallVelocityRenormalised) { compare(false, true, 0, true); }
 // Dry sand (rheology: elastoplastic) collapsing from the dam-break column onto walls whose
 // pressure is extrapolated from the flow (walls.pressure): the stress field and the wall pass on both.
+// Known failure (2026-12-17, first run on an H100): the CPU half stops at t = 0.207 s, a particle
+// through the floor where a side wall meets it (this scene's defect, not a backend difference;
+// docs/validation.md "CPU against CUDA"). Fix the scene physics, not this test.
 TEST(CpuVsCuda, ElastoplasticCollapse3D) { compare(false, false, 0, false, true); }
 // The same sand with the rate-dependent friction mu(I) on a no-slip floor (wall_velocity
 // extrapolated), as the mu(I) validation tests run it: the inertial-number branch on both.
