@@ -38,7 +38,7 @@ size_t entrained(const ParticleSet& p) {
 }
 
 void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false,
-             bool elastoplastic = false, bool mu_i = false) {
+             bool elastoplastic = false, bool mu_i = false, bool corrected_gradient = false) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
   SceneConfig s = erosion        ? erosion_dambreak3d_scene(0.02)
                   : elastoplastic ? granular_dambreak3d_scene(0.02)
@@ -46,6 +46,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
   for (Material& m : s.materials) {
     m.deposit_speed = deposit_speed;
     if (mu_i) add_glass_bead_mu_i(m);  // the rate dependence of the validation tests
+    if (corrected_gradient) m.velocity_gradient = VelocityGradient::corrected;
   }
   if (wall_options) {
     s.viscosity.wall_velocity = WallVelocity::extrapolated;
@@ -86,7 +87,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     EXPECT_NEAR(double(rb), double(ra), 0.05 * double(ra) + 2.0);
   }
   std::printf("  %s: %zu particles; CPU t %.4f s (%ld steps), CUDA t %.4f s (%ld steps)\n",
-              erosion ? "erosion (HBP + DP bed)" : mu_i ? "mu(I) sand" : elastoplastic ? "elastoplastic sand" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
+              erosion ? "erosion (HBP + DP bed)" : corrected_gradient ? "mu(I) sand, corrected gradient" : mu_i ? "mu(I) sand" : elastoplastic ? "elastoplastic sand" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
               gpu->time(), gpu->steps());
   std::printf("  front CPU %.4f m, CUDA %.4f m (%.3f%%); mean x CPU %.4f, CUDA %.4f m\n", fa.front, fb.front,
               100 * (fb.front - fa.front) / fa.front, fa.mean_x, fb.mean_x);
@@ -107,13 +108,14 @@ TEST(CpuVsCuda, ErosionDamBreak3DDeposition) { compare(false, true, 1.0); }
 TEST(CpuVsCuda, ErosionDamBreak3DWallVelocityRenormalised) { compare(false, true, 0, true); }
 // Dry sand (rheology: elastoplastic) collapsing from the dam-break column onto walls whose
 // pressure is extrapolated from the flow (walls.pressure): the stress field and the wall pass on both.
-// Known failure (2026-12-17, first run on an H100): the CPU half stops at t = 0.207 s, a particle
-// through the floor where a side wall meets it (this scene's defect, not a backend difference;
-// docs/validation.md "CPU against CUDA"). Fix the scene physics, not this test.
+// (Until 2026-12-17 the tank had one wall layer, through which the CPU half leaked sand at
+// t = 0.207 s; the scene now draws 3, as extrapolated walls need: docs/validation.md.)
 TEST(CpuVsCuda, ElastoplasticCollapse3D) { compare(false, false, 0, false, true); }
 // The same sand with the rate-dependent friction mu(I) on a no-slip floor (wall_velocity
 // extrapolated), as the mu(I) validation tests run it: the inertial-number branch on both.
 TEST(CpuVsCuda, ElastoplasticMuICollapse3D) { compare(false, false, 0, true, true, true); }
+// The same with the kernel-gradient-corrected stress update (velocity_gradient: corrected).
+TEST(CpuVsCuda, ElastoplasticMuICorrectedGradientCollapse3D) { compare(false, false, 0, true, true, true, true); }
 
 }  // namespace
 }  // namespace sekiryu

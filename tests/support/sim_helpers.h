@@ -32,6 +32,13 @@ inline std::vector<int> cells_from_env(std::vector<int> dflt) {
   return out;
 }
 
+// SEKIRYU_TEST_VELOCITY_GRADIENT=corrected runs the elastoplastic validation cases with the
+// kernel-gradient-corrected stress update (materials' velocity_gradient), for measurement.
+inline VelocityGradient velocity_gradient_from_env() {
+  const char* v = std::getenv("SEKIRYU_TEST_VELOCITY_GRADIENT");
+  return v && std::string(v) == "corrected" ? VelocityGradient::corrected : VelocityGradient::kernel;
+}
+
 inline void run_until(Engine& e, double t) {
   while (e.time() < t - 1e-12) e.step();
 }

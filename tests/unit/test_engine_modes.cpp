@@ -89,6 +89,7 @@ TEST(EngineMemory, DisabledModulesHoldNoField) {
   EXPECT_DOUBLE_EQ(double(make_engine(r, p, Device::cpu)->device_bytes()) / n, base);
   SceneConfig wp = s;  // extrapolated wall pressure holds no field
   wp.walls.pressure = WallPressure::extrapolated;
+  for (BoundaryBox& b : wp.boundaries) b.layers = 3;  // checked on the boxes; p stays the particle set
   EXPECT_DOUBLE_EQ(double(make_engine(wp, p, Device::cpu)->device_bytes()) / n, base);
   // Rheology on (a Bingham material), then the same material elastoplastic: one Sym3 (24 bytes).
   SceneConfig rb = s;

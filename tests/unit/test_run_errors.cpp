@@ -50,6 +50,35 @@ RunOptions restart_options(const RunOptions& a, const char* name, const F& place
   return b;
 }
 
+// Extrapolated walls must be as deep as the kernel support (one layer let sand through the 3-D
+// tank's floor): a thinner surface box is refused before the run, naming the box, its layers and
+// the count it needs (2 at h = sqrt(2) dp in 2-D, 3 at h = 2 dp); DBC walls keep one layer.
+TEST(RunErrors, ThinExtrapolatedWallIsRefusedNamingTheBox) {
+  SceneConfig s = falling_block();
+  BoundaryBox floor;
+  floor.min = {-0.06, 0, 0.02};
+  floor.max = {0.16, 0, 0.1};
+  floor.line = "falling.yaml:12";
+  s.boundaries.push_back(floor);
+  const ParticleSet p = build_particles(s);
+  EXPECT_NO_THROW(make_engine(s, p, Device::cpu));  // DBC
+  s.walls.pressure = WallPressure::extrapolated;
+  try {
+    make_engine(s, p, Device::cpu);
+    ADD_FAILURE() << "a one-layer extrapolated wall was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("falling.yaml:12: boundaries[0].layers = 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("at least 2 layers"), std::string::npos) << m;
+  }
+  s.boundaries[0].layers = 2;
+  EXPECT_NO_THROW(make_engine(s, p, Device::cpu));
+  s.kernel.h_over_dp = 2.0;
+  EXPECT_THROW(make_engine(s, p, Device::cpu), InputError);
+  s.boundaries[0].layers = 3;
+  EXPECT_NO_THROW(make_engine(s, p, Device::cpu));
+}
+
 TEST(RunErrors, ParticleLeavingDomainStopsAndKeepsLastGoodSnapshot) {
   RunOptions opt;
   opt.out_dir = fresh_dir("sekiryu_test_leaving");

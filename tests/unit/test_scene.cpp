@@ -399,6 +399,10 @@ TEST(Scene, ElastoplasticAndWallPressureParse) {
   EXPECT_DOUBLE_EQ(s.materials[0].shear_modulus, 2e5);
   EXPECT_TRUE(s.has_elastoplastic());
   EXPECT_EQ(s.materials[0].phi_2, 0.0);  // mu(I) off unless asked for
+  EXPECT_EQ(s.materials[0].velocity_gradient, VelocityGradient::kernel);
+  const SceneConfig c = parse_scene("dp: 0.01\ntime: {end: 1}\nmaterials:\n  - {name: sand, rheology: elastoplastic, "
+                                    "yield: mohr_coulomb, phi: 30, velocity_gradient: corrected}\n" + box, "c.yaml");
+  EXPECT_EQ(c.materials[0].velocity_gradient, VelocityGradient::corrected);
   const SceneConfig mi = parse_scene("dp: 0.01\ntime: {end: 1}\nmaterials:\n  - {name: beads, rho0: 1500, rheology: elastoplastic, "
                                      "yield: mohr_coulomb, phi: 20.9, phi_2: 32.76, i0: 0.279, grain_diameter: 5e-4, "
                                      "grain_density: 2450}\n" + box, "mi.yaml");
@@ -416,6 +420,10 @@ TEST(Scene, ElastoplasticBadInput) {
                {"materials[0].erodible", "elastoplastic material carries its own stress"});
   expect_error(base + "materials:\n  - {name: a, " + ep + ", deposit_speed: 0.1}\n" + box,
                {"materials[0].deposit_speed", "comes to rest by itself"});
+  expect_error(base + "materials:\n  - {name: a, rheology: bingham, tau_y: 1, velocity_gradient: corrected}\n" + box,
+               {"materials[0].velocity_gradient", "elastoplastic only"});
+  expect_error(base + "materials:\n  - {name: a, " + ep + ", velocity_gradient: exact}\n" + box,
+               {"materials[0].velocity_gradient", "exact", "kernel, corrected"});
   expect_error(base + "materials:\n  - {name: a, rheology: elastoplastic}\n" + box,
                {"materials[0].tau_y", "elastoplastic needs a yield stress"});
   expect_error(base + "materials:\n  - {name: a, rheology: bingham, tau_y: 1, shear_modulus: 1e5}\n" + box,

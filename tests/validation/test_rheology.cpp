@@ -404,6 +404,7 @@ Bagnold bagnold_layer(int rows, double alpha, double t_end, bool mu_i = true,
   if (!mu_i) m.phi_2 = 0;  // rate-independent phi 20.9
   // Diagnosis knob: the elastic shear modulus G (default: Poisson 0.3 on rho0 c0^2, 26.6 kPa here).
   if (const char* g = std::getenv("SEKIRYU_TEST_SHEAR_MODULUS")) m.shear_modulus = std::atof(g);
+  m.velocity_gradient = test::velocity_gradient_from_env();
   SceneConfig s = slope_scene(theta, H, rows, m);
   s.viscosity.kind = ViscosityKind::artificial;
   s.viscosity.alpha = alpha;
@@ -496,6 +497,74 @@ TEST(RheologyIncline, MuIGranularLayerFlowsAtBagnoldsProfile) {
   std::printf("  rate-independent phi 20.9 on 25 degrees: surface %.4f m/s, %+.2f%% over the last 1 s\n", c.surface,
               100 * c.accel);
   EXPECT_GT(c.accel, 0.2) << "without mu(I) the layer must keep accelerating";
+}
+
+// Hypoelastic stress rate in homogeneous simple shear u_x = gd (z - z_c), no gravity, periodic
+// along x (and y in 3-D), far from the slab's free faces: ds_xz / dt = G gd exactly (the Jaumann
+// terms are O((gd t)^2) here). The kernel sum reads the gradient as gd M_zz (M the kernel's second
+// moment on the lattice, 0.992 in 2-D at h = sqrt(2) dp); velocity_gradient: corrected divides M
+// out. Asserted: corrected within 0.1% of G gd in 2-D and 3-D, the kernel sum low by more than
+// 0.5% in 2-D (so that the test tells the two apart). Measured: 0.99224 / 1.00000 in 2-D, 0.99746
+// / 1.00000 in 3-D (h = sqrt(3) dp).
+double shear_stress_rate_ratio(int dim, VelocityGradient vg) {
+  const double dp = dim == 2 ? 0.01 : 0.02, gd = 1.0, rows = 40;
+  Material m;
+  m.name = "elastic";
+  m.rho0 = 1000;
+  m.rheology = RheologyKind::elastoplastic;
+  m.yield = YieldKind::constant;
+  m.tau_y = 1e9;  // never yields
+  m.velocity_gradient = vg;
+  SceneConfig s;
+  s.file = "<homogeneous-shear>";
+  s.dimension = dim;
+  s.dp = dp;
+  s.gravity = {0, 0, 0};
+  s.eos.c0 = 10;
+  s.viscosity.kind = ViscosityKind::artificial;
+  s.viscosity.alpha = 0;
+  s.integrator.dt_fixed = 1e-4;
+  s.materials.push_back(m);
+  const double lx = 10 * dp, lz = rows * dp;
+  s.domain.min = Vec3d{0, 0, -lz};
+  s.domain.max = Vec3d{lx, dim == 3 ? lx : 0, 2 * lz};
+  s.domain.periodic = {true, dim == 3, false};
+  FluidBox f;
+  f.min = {0, 0, 0};
+  f.max = {lx - 0.5 * dp, dim == 3 ? lx - 0.5 * dp : 0, lz - 0.5 * dp};
+  f.hydrostatic = false;
+  s.fluid.push_back(f);
+  ParticleSet p0 = build_particles(s);
+  const double zc = 0.5 * (rows - 1) * dp;
+  for (size_t i = 0; i < p0.size(); ++i) p0.vel[i].x = float(gd * (p0.pos[i].z - zc));
+  auto e = make_engine(s, p0, Device::cpu);
+  const auto mean_sxz = [&] {
+    const ParticleSet p = test::snapshot(*e);
+    double sum = 0;
+    int n = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (std::abs(p.pos[i].z - zc) < 2.5 * dp) { sum += p.stress[i].xz; ++n; }
+    return sum / n;
+  };
+  for (int k = 0; k < 5; ++k) e->step();
+  const double s1 = mean_sxz(), t1 = e->time();
+  for (int k = 0; k < 10; ++k) e->step();
+  const double s2 = mean_sxz(), t2 = e->time();
+  const double G = 3.0 * m.rho0 * s.eos.c0 * s.eos.c0 * 0.4 / 2.6;  // Poisson 0.3 on rho0 c0^2
+  return (s2 - s1) / (G * gd * (t2 - t1));
+}
+
+TEST(ElastoplasticStress, HomogeneousShearStressRateIsGTimesShearRate) {
+  for (const int dim : {2, 3}) {
+    const double kernel = shear_stress_rate_ratio(dim, VelocityGradient::kernel);
+    const double corrected = shear_stress_rate_ratio(dim, VelocityGradient::corrected);
+    std::printf("  %d-D homogeneous shear: ds_xz/dt / (G gd) = %.5f (kernel sum), %.5f (corrected)\n", dim, kernel,
+                corrected);
+    EXPECT_NEAR(corrected, 1.0, 1e-3) << dim << "-D";
+    if (dim == 2) {
+      EXPECT_LT(kernel, 0.995) << "the kernel sum's lattice bias is gone: the test cannot tell the two apart";
+    }
+  }
 }
 
 // A granular layer sliding on a level floor stops by Coulomb friction: decelerated at g tan(phi)
@@ -664,6 +733,7 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, doubl
     if (mu_i) m = glass_bead_mu_i(std::getenv("SEKIRYU_TEST_GLASS_BEADS") ? 20.9 : 30.0);
     // A measurement knob, in Pa (automatic: 0.46 rho0 c0^2): the deposit's dependence on G.
     if (const char* gm = std::getenv("SEKIRYU_TEST_SHEAR_MODULUS")) m.shear_modulus = std::atof(gm);
+    m.velocity_gradient = test::velocity_gradient_from_env();
     // mu(I): no-slip on the floor's surface, as on the incline (Bagnold test). A measurement knob,
     // SEKIRYU_TEST_WALL_VELOCITY=own|extrapolated, overrides it for either material.
     const char* wv = std::getenv("SEKIRYU_TEST_WALL_VELOCITY");

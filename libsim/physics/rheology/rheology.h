@@ -32,7 +32,37 @@ struct MaterialParams {
   float yield_a2;          // mu(I): yield_a at I -> infinity (phi_2); == yield_a: rate-independent
   float grain_dq;          // mu(I): d sqrt(rho_s), so that I = gamma_dot grain_dq / sqrt(p')
   float i0;                // mu(I): I at which the friction is half-way from yield_a to yield_a2
+  bool corrected_gradient;  // elastoplastic: the stress reads L M^-1 (velocity_gradient: corrected)
 };
+
+// Kernel-gradient correction (Bonet & Lok 1999) of an SPH velocity gradient L = sum_j V_j
+// (v_j - v_i) (x) grad W_ij: for a linear field v = A x the sum gives A M with the moment
+// M = sum_j V_j r_ji (x) grad W_ij, which is not I on a discrete arrangement (0.992 I on a square
+// 2-D lattice at h = sqrt(2) dp: the elastic stress then lags the shear by 0.8% at any dp).
+// add_gradient_moment adds one neighbour's w r_ij (x) r_ij, w = -V_j W'(r) / r.
+SK_HD void add_gradient_moment(float (&M)[3][3], const Vec3f& r, float w) {
+  const float a[3] = {r.x, r.y, r.z};
+  for (int c = 0; c < 3; ++c)
+    for (int b = 0; b < 3; ++b) M[c][b] += w * a[c] * a[b];
+}
+// L <- L M^-1. An axis without neighbours (y in 2-D) keeps M's 1 there; where the support is
+// badly truncated (free surface, det M <= 1/4) L is left as it is: M^-1 would amplify the noise.
+SK_HD void correct_gradient(float (&L)[3][3], float (&M)[3][3]) {
+  for (int c = 0; c < 3; ++c)
+    if (M[c][c] == 0.0f) M[c][c] = 1.0f;
+  const float c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1], c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2],
+              c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+  const float det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+  if (!(det > 0.25f)) return;
+  const float s = 1.0f / det;
+  const float mi[3][3] = {{c00 * s, (M[0][2] * M[2][1] - M[0][1] * M[2][2]) * s, (M[0][1] * M[1][2] - M[0][2] * M[1][1]) * s},
+                          {c01 * s, (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * s, (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * s},
+                          {c02 * s, (M[0][1] * M[2][0] - M[0][0] * M[2][1]) * s, (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * s}};
+  for (auto& row : L) {
+    const float l0 = row[0], l1 = row[1], l2 = row[2];
+    for (int b = 0; b < 3; ++b) row[b] = l0 * mi[0][b] + l1 * mi[1][b] + l2 * mi[2][b];
+  }
+}
 
 // Yield stress on the particle's effective pressure (compression positive); clamped >= 0 in
 // tension.

@@ -126,7 +126,7 @@ struct WallVelocityPass {
 
 // Velocity gradient L[a][b] = d v_a / d x_b at particle i, from all neighbours (walls included,
 // with their viscous velocity); mass_of(j) is the neighbour's mass (uniform, or per material).
-// on_pair(j, r, vol_j) sees every neighbour of the sweep, so that a caller gathering something
+// on_pair(j, r_ij, r, vol_j) sees every neighbour of the sweep, so that a caller gathering something
 // else over the same neighbours (the elastoplastic yield pressure) needs no second sweep.
 template <class K, class M, class C>
 SK_HD void velocity_gradient(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
@@ -141,7 +141,7 @@ SK_HD void velocity_gradient(const ParticlesView& p, const GridView& g, const Fo
     if (r2 >= f.r2max || r2 < 1e-24f) return;
     const float r = sqrtf(r2);
     const float vj = mass_of(j) / p.rho[j];
-    on_pair(j, r, vj);
+    on_pair(j, rij, r, vj);
     const Vec3f gw = rij * k.fac(r);
     const Vec3f dv = (viscous_velocity(p, j) - vi) * vj;
     L[0][0] += dv.x * gw.x; L[0][1] += dv.x * gw.y; L[0][2] += dv.x * gw.z;
@@ -158,7 +158,7 @@ template <class K, class M>
 SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
                             uint32_t i, const M& mass_of) {
   float L[3][3];
-  velocity_gradient(p, g, f, k, i, mass_of, [](uint32_t, float, float) SK_INLINE_LAMBDA {}, L);
+  velocity_gradient(p, g, f, k, i, mass_of, [](uint32_t, const Vec3f&, float, float) SK_INLINE_LAMBDA {}, L);
   return {L[0][0], 0.5f * (L[0][1] + L[1][0]), 0.5f * (L[0][2] + L[2][0]),
           L[1][1], 0.5f * (L[1][2] + L[2][1]), L[2][2]};
 }
@@ -262,12 +262,17 @@ struct RheologyPass {
       };
       const float w0 = k.w(0.0f) * (mi.mass / p.rho[i]);
       float pw = w0 * pressure_of(i), sw = w0;
-      velocity_gradient(p, g, f, k, i, mass_of, [&](uint32_t j, float r, float vj) SK_INLINE_LAMBDA {
+      // velocity_gradient: corrected: M = sum_j V_j r_ji (x) grad W_ij over the same sweep.
+      float M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+      const bool corrected = mi.corrected_gradient;
+      velocity_gradient(p, g, f, k, i, mass_of, [&](uint32_t j, const Vec3f& rij, float r, float vj) SK_INLINE_LAMBDA {
+        if (corrected) rheo::add_gradient_moment(M, rij, -vj * k.fac(r));
         if (!rv.wall_pressure && is_boundary(p.kind[j])) return;
         const float vw = k.w(r) * vj;
         pw += vw * pressure_of(j);
         sw += vw;
       }, L);
+      if (corrected) rheo::correct_gradient(L, M);
       const float pbar = pw / sw;
       const sph::Sym3 t = rheo::elastic_trial_stress(rv.stress[i], L, mi.two_g, rv.stress_dt);
       const float q = rheo::deviator_norm(t);
@@ -570,10 +575,17 @@ struct StepParams {
   Vec3f motion_vel[kMaxMotions];
 };
 
+// Into [o, o + l). A coordinate a hair below o (a particle on the period's first plane that
+// drifted by 1e-20 m) comes back as o + l once rounded, which is outside: take o there.
+SK_HD double wrap_axis(double x, double o, double l) {
+  x -= l * floor((x - o) / l);
+  return x < o + l ? x : o;
+}
+
 SK_HD void wrap(const GridView& g, double& x, double& y, double& z) {
-  if (g.px) x -= g.lx * floor((x - g.ox) / g.lx);
-  if (g.py) y -= g.ly * floor((y - g.oy) / g.ly);
-  if (g.pz) z -= g.lz * floor((z - g.oz) / g.lz);
+  if (g.px) x = wrap_axis(x, g.ox, g.lx);
+  if (g.py) y = wrap_axis(y, g.oy, g.ly);
+  if (g.pz) z = wrap_axis(z, g.oz, g.lz);
 }
 
 SK_HD Vec3f body_velocity(const StepParams& s, uint8_t kind, uint8_t group) {

@@ -100,6 +100,11 @@ SceneConfig granular_dambreak3d_scene(double dp) {
   sand.phi = 30;
   s.materials = {sand};
   s.walls.pressure = WallPressure::extrapolated;
+  // Extrapolated walls push only by the pressure they copy from the flow, so they must fill the
+  // kernel support below the fluid: one layer (the dam break's DBC tank) lets a particle that
+  // reaches the layer's plane through it (the floor leaked at t = 0.21 s at dp 0.02).
+  for (BoundaryBox& b : s.boundaries) b.layers = 3;
+  s.domain.max->y += 3 * dp;
   return s;
 }
 

@@ -48,9 +48,30 @@ double sound_speed(const SceneConfig& s, double fluid_zmin, double fluid_zmax) {
   return c0;
 }
 
+// Extrapolated walls push only with the pressure they copy from the flow (no DBC density rise as
+// a particle closes in), so a surface box must fill the kernel support under a particle one dp
+// off its first layer: with one layer a particle that reaches the layer's plane goes through it
+// (the 3-D dam-break tank leaked sand through its floor at dp 0.02 m, docs/validation.md).
+namespace {
+void check_wall_layers(const SceneConfig& s, double hdp) {
+  if (s.walls.pressure != WallPressure::extrapolated) return;
+  const int need = int(std::ceil(2.0 * hdp - 1e-9)) - 1;
+  for (size_t k = 0; k < s.boundaries.size(); ++k) {
+    const BoundaryBox& b = s.boundaries[k];
+    if (b.fill != BoxFill::surface || b.layers >= need) continue;
+    std::ostringstream os;
+    os << (b.line.empty() ? s.file : b.line) << ": boundaries[" << k << "].layers = " << b.layers
+       << ": walls.pressure: extrapolated needs at least " << need << " layers at h = " << hdp
+       << " dp (walls as deep as the kernel support); set layers: " << need << " or walls.pressure: dbc";
+    throw InputError(os.str());
+  }
+}
+}  // namespace
+
 Derived derive(const SceneConfig& s, const ParticleSet& p) {
   Derived d;
   const double hdp = s.kernel.h_over_dp > 0 ? s.kernel.h_over_dp : std::sqrt(double(s.dimension));
+  check_wall_layers(s, hdp);
   d.h = hdp * s.dp;
   d.mass = s.eos.rho0 * std::pow(s.dp, s.dimension);
   if (p.size() == 0) throw InputError(s.file + ": the scene makes no particles");

@@ -209,6 +209,8 @@ constexpr Name<BoxFill> kFills[] = {{"surface", BoxFill::surface}, {"solid", Box
 constexpr Name<bool BoxFaces::*> kFaces[] = {{"xmin", &BoxFaces::xmin}, {"xmax", &BoxFaces::xmax},
                                              {"ymin", &BoxFaces::ymin}, {"ymax", &BoxFaces::ymax},
                                              {"zmin", &BoxFaces::zmin}, {"zmax", &BoxFaces::zmax}};
+constexpr Name<VelocityGradient> kVelocityGradients[] = {{"kernel", VelocityGradient::kernel},
+                                                        {"corrected", VelocityGradient::corrected}};
 constexpr Name<RheologyKind> kRheologies[] = {{"newtonian", RheologyKind::newtonian},
                                               {"bingham", RheologyKind::bingham},
                                               {"cross", RheologyKind::cross},
@@ -258,7 +260,7 @@ void read_materials(const Field& list, SceneConfig& s) {
     const Map m(item, {"name", "rho0", "rheology", "mu", "mu_inf", "n", "m", "mu_max", "yield", "tau_y",
                        "cohesion", "phi", "erodible", "porosity", "water_content", "saturated",
                        "pore_fluid_rho0", "deposit_speed", "shear_modulus", "phi_2", "i0",
-                       "grain_diameter", "grain_density"});
+                       "grain_diameter", "grain_density", "velocity_gradient"});
     if (s.materials.size() == size_t(kMaxMaterials))
       item.fail("at most " + std::to_string(kMaxMaterials) + " materials");
     Material& mat = s.materials.emplace_back();
@@ -295,6 +297,8 @@ void read_materials(const Field& list, SceneConfig& s) {
     read(i0, mat.i0, kPositive);
     read(dg, mat.grain_diameter, kNonNegative);
     read(rhos, mat.grain_density, kNonNegative);
+    const Field vgrad = m["velocity_gradient"];
+    read(vgrad, mat.velocity_gradient, kVelocityGradients);
     if (mat.water_content > mat.porosity)
       wc.fail(num(mat.water_content) + " exceeds porosity = " + num(mat.porosity) +
               " (the water fills at most the pores)");
@@ -315,6 +319,8 @@ void read_materials(const Field& list, SceneConfig& s) {
       m["deposit_speed"].fail("deposition needs a yield-stress rheology (a newtonian fluid never comes to rest "
                               "on a slope), not newtonian");
     const bool ep = mat.rheology == RheologyKind::elastoplastic;
+    if (vgrad.present() && !ep)
+      vgrad.fail("velocity_gradient is for rheology: elastoplastic only (it sets how the stress reads the flow)");
     if (gmod.present() && !ep)
       gmod.fail("shear_modulus is for rheology: elastoplastic only (this material's rheology is viscous)");
     if (ep && mat.erodible)

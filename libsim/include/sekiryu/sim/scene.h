@@ -83,6 +83,10 @@ struct BoxFaces {  // which faces a surface box draws
 // elastoplastic: no effective viscosity; an elastic deviatoric stress limited by the yield
 // stress (perfect plasticity, docs/rheology.md#elastoplastic-granular-material).
 enum class RheologyKind { newtonian, bingham, cross, herschel_bulkley, hbp, elastoplastic };
+// Elastoplastic: the velocity gradient that advances the stress. kernel: sum_j V_j (v_j - v_i) (x)
+// grad W_ij; corrected: the same times M^-1, M = sum_j V_j r_ji (x) grad W_ij, exact for a linear
+// field on any arrangement (the kernel sum reads 0.992 of it on a square 2-D lattice).
+enum class VelocityGradient { kernel, corrected };
 // Where the yield stress comes from: a constant, or the effective pressure p' (3.9-3.12).
 enum class YieldKind { constant, mohr_coulomb, drucker_prager };
 
@@ -117,6 +121,7 @@ struct Material {
   double i0 = 0.279;           // inertial number at which the friction is half-way (Jop et al. 2006)
   double grain_diameter = 0.0; // m, d
   double grain_density = 0.0;  // kg/m3, rho_s of the grains; 0: rho0
+  VelocityGradient velocity_gradient = VelocityGradient::kernel;  // elastoplastic only
   std::string line;          // "file:line" where it was defined
 };
 constexpr int kMaxMaterials = 8;
