@@ -42,12 +42,14 @@ std::string cpu_model() {
 
 nlohmann::json bench_one(double dp, bool ds, Device dev, const BenchArgs& a) {
   using clk = std::chrono::steady_clock;
-  const bool granular = a.scene_case == "granular" || a.scene_case == "granular-mui";
+  const bool granular = a.scene_case.rfind("granular", 0) == 0;
   SceneConfig scene = a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp)
                       : granular                ? granular_dambreak3d_scene(dp)
                                                 : dambreak3d_scene(dp, ds);
   if (a.scene_case == "granular-mui")  // the mu(I) branch (docs/rheology.md)
     for (Material& m : scene.materials) add_glass_bead_mu_i(m);
+  if (a.scene_case == "granular-corrected")  // velocity_gradient: corrected (docs/scene.md)
+    for (Material& m : scene.materials) m.velocity_gradient = VelocityGradient::corrected;
   if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
   const auto tb = clk::now();
   const ParticleSet p = build_particles(scene);
@@ -170,8 +172,9 @@ std::function<int()> add_bench(CLI::App& app) {
   c->add_option("--json", a->json, "Write the machine-readable results here");
   c->add_option("--case", a->scene_case,
                  "dambreak (water), erosion (HBP debris column over an erodible Drucker-Prager bed), granular "
-                 "(the column as elastoplastic dry sand) or granular-mui (the same with mu(I) friction)")
-      ->check(CLI::IsMember({"dambreak", "erosion", "granular", "granular-mui"}));
+                 "(the column as elastoplastic dry sand), granular-mui (the same with mu(I) friction) or "
+                 "granular-corrected (the sand with velocity_gradient: corrected)")
+      ->check(CLI::IsMember({"dambreak", "erosion", "granular", "granular-mui", "granular-corrected"}));
   c->add_flag("--no-output", a->no_output, "Skip timing a snapshot write");
   c->add_option("--cells-per-support", a->cells_per_support, "Override neighbours.cells_per_support")
       ->check(CLI::Range(1, 3));
