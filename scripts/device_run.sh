@@ -33,6 +33,7 @@ for step in "$@"; do
                "$B/sekiryu" bench --device cuda --settings defaults --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_newtonian.json" 2>&1 | tee -a "$OUT/bench_cuda_erosion.log" ;;
     benchgran) "$B/sekiryu" bench --device cuda --case granular --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_granular.json" 2>&1 | tee "$OUT/bench_cuda_granular.log"
                "$B/sekiryu" bench --device cuda --case granular-mui --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_granular_mui.json" 2>&1 | tee -a "$OUT/bench_cuda_granular.log"
+               "$B/sekiryu" bench --device cuda --case granular-corrected --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_granular_corrected.json" 2>&1 | tee -a "$OUT/bench_cuda_granular.log"
                "$B/sekiryu" bench --device cuda --settings defaults --particles 1e6 4e6 --steps 50 --no-output --json "$OUT/bench_cuda_newtonian_g.json" 2>&1 | tee -a "$OUT/bench_cuda_granular.log" ;;
     rheospeed) SEKIRYU_TEST_DEVICE=cuda "$B/validation_tests" --gtest_also_run_disabled_tests --gtest_filter='RheologyPoiseuille.DISABLED_BinghamSpeedForAccuracy' 2>&1 | tee "$OUT/rheospeed.log" ;;
     demo=*)  # a prepared scene folder carried along (.devscenes/...): time to solution; log and entrainment back
