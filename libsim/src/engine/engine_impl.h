@@ -111,7 +111,8 @@ inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived&
   mp.p_eff = float(m.saturated ? 1.0 - m.pore_fluid_rho0 / m.rho0 : 1.0);
   mp.deposit_speed2 = float(m.deposit_speed * m.deposit_speed);
   mp.two_g = float(2.0 * elastic_shear_modulus(d, m));
-  mp.corrected_gradient = m.rheology == RheologyKind::elastoplastic && m.velocity_gradient == VelocityGradient::corrected;
+  // Only the elastoplastic branch reads the flag; the parser refuses the key on other rheologies.
+  mp.corrected_gradient = m.velocity_gradient == VelocityGradient::corrected;
   if (m.rheology == RheologyKind::elastoplastic) mp.mu = 0.0f;
   return mp;
 }

@@ -126,8 +126,9 @@ struct WallVelocityPass {
 
 // Velocity gradient L[a][b] = d v_a / d x_b at particle i, from all neighbours (walls included,
 // with their viscous velocity); mass_of(j) is the neighbour's mass (uniform, or per material).
-// on_pair(j, r_ij, r, vol_j) sees every neighbour of the sweep, so that a caller gathering something
-// else over the same neighbours (the elastoplastic yield pressure) needs no second sweep.
+// on_pair(j, r_ij, r, vol_j, fac_ij) sees every neighbour of the sweep, fac_ij = W'(r)/r being the
+// factor of grad W it already holds, so that a caller gathering something else over the same
+// neighbours (the elastoplastic yield pressure, the correction moment) needs no second sweep.
 template <class K, class M, class C>
 SK_HD void velocity_gradient(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
                              uint32_t i, const M& mass_of, const C& on_pair, float (&L)[3][3]) {
@@ -141,8 +142,9 @@ SK_HD void velocity_gradient(const ParticlesView& p, const GridView& g, const Fo
     if (r2 >= f.r2max || r2 < 1e-24f) return;
     const float r = sqrtf(r2);
     const float vj = mass_of(j) / p.rho[j];
-    on_pair(j, rij, r, vj);
-    const Vec3f gw = rij * k.fac(r);
+    const float fac = k.fac(r);
+    on_pair(j, rij, r, vj, fac);
+    const Vec3f gw = rij * fac;
     const Vec3f dv = (viscous_velocity(p, j) - vi) * vj;
     L[0][0] += dv.x * gw.x; L[0][1] += dv.x * gw.y; L[0][2] += dv.x * gw.z;
     L[1][0] += dv.y * gw.x; L[1][1] += dv.y * gw.y; L[1][2] += dv.y * gw.z;
@@ -158,7 +160,7 @@ template <class K, class M>
 SK_HD sph::Sym3 strain_rate(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
                             uint32_t i, const M& mass_of) {
   float L[3][3];
-  velocity_gradient(p, g, f, k, i, mass_of, [](uint32_t, const Vec3f&, float, float) SK_INLINE_LAMBDA {}, L);
+  velocity_gradient(p, g, f, k, i, mass_of, [](uint32_t, const Vec3f&, float, float, float) SK_INLINE_LAMBDA {}, L);
   return {L[0][0], 0.5f * (L[0][1] + L[1][0]), 0.5f * (L[0][2] + L[2][0]),
           L[1][1], 0.5f * (L[1][2] + L[2][1]), L[2][2]};
 }
@@ -265,8 +267,8 @@ struct RheologyPass {
       // velocity_gradient: corrected: M = sum_j V_j r_ji (x) grad W_ij over the same sweep.
       float M[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
       const bool corrected = mi.corrected_gradient;
-      velocity_gradient(p, g, f, k, i, mass_of, [&](uint32_t j, const Vec3f& rij, float r, float vj) SK_INLINE_LAMBDA {
-        if (corrected) rheo::add_gradient_moment(M, rij, -vj * k.fac(r));
+      velocity_gradient(p, g, f, k, i, mass_of, [&](uint32_t j, const Vec3f& rij, float r, float vj, float fac) SK_INLINE_LAMBDA {
+        if (corrected) rheo::add_gradient_moment(M, rij, -vj * fac);
         if (!rv.wall_pressure && is_boundary(p.kind[j])) return;
         const float vw = k.w(r) * vj;
         pw += vw * pressure_of(j);
