@@ -13,6 +13,16 @@ nproc; grep -m1 "model name" /proc/cpuinfo
 for step in "$@"; do
   case $step in
     gputests) "$B/gpu_tests" --gtest_filter="${GPU_FILTER:-*}" 2>&1 | tee "$OUT/gpu_tests.log" ;;
+    gpupar)  # the three elastoplastic CPU-vs-CUDA tests side by side, one process each with nproc/3 OpenMP threads:
+             # their CPU halves (36k particles, ~3,200 steps) are the long part, and a small scene is expected to use
+             # 5 threads better than 16 (an expectation, not yet timed against gputests); the GPU halves share the card
+      tests=(ElastoplasticCollapse3D ElastoplasticMuICollapse3D ElastoplasticMuICorrectedGradientCollapse3D)
+      per=$(( $(nproc) / ${#tests[@]} )); (( per > 0 )) || per=1; pids=()
+      for t in "${tests[@]}"; do
+        OMP_NUM_THREADS=$per "$B/gpu_tests" --gtest_filter="CpuVsCuda.$t" > "$OUT/gpu_$t.log" 2>&1 & pids+=($!)
+      done
+      for pid in "${pids[@]}"; do wait "$pid"; done
+      for t in "${tests[@]}"; do grep -E "^  |OK|SKIPPED|FAILED|Failure|Expected|actual" "$OUT/gpu_$t.log"; done ;;
     binghamrenorm)  # the renormalised Bingham channel; PAIR_MEAN harmonic|arithmetic, BINGHAM_CELLS (80)
       SEKIRYU_TEST_PROFILE=1 SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${BINGHAM_CELLS:-80} SEKIRYU_TEST_PAIR_MEAN=${PAIR_MEAN:-harmonic} \
         SEKIRYU_TEST_T_END=${BINGHAM_T_END:-2.25} stdbuf -oL "$B/validation_tests" --gtest_also_run_disabled_tests \
