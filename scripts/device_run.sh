@@ -13,11 +13,6 @@ nproc; grep -m1 "model name" /proc/cpuinfo
 for step in "$@"; do
   case $step in
     gputests) "$B/gpu_tests" --gtest_filter="${GPU_FILTER:-*}" 2>&1 | tee "$OUT/gpu_tests.log" ;;
-    gpuref)  # a lease too short for the CPU halves: the CUDA half alone against the CPU's figures at 0.5 s measured
-             # here (docs/validation.md, CPU against CUDA; 1d9f81a, unchanged arithmetic to 4e4c7cf): re-measure them
-             # after any engine change. Front and mean x only; the full test (gputests/gpupar) also checks per particle.
-      SEKIRYU_TEST_CPU_FRONT=0.6996,0.2577 "$B/gpu_tests" --gtest_filter=CpuVsCuda.ElastoplasticCollapse3D 2>&1 | tee "$OUT/gpuref_ep.log"
-      SEKIRYU_TEST_CPU_FRONT=0.6757,0.2521 "$B/gpu_tests" --gtest_filter=CpuVsCuda.ElastoplasticMuICollapse3D 2>&1 | tee "$OUT/gpuref_mui.log" ;;
     gpupar)  # the three elastoplastic CPU-vs-CUDA tests side by side, one process each with nproc/3 OpenMP threads:
              # their CPU halves (36k particles, ~3,200 steps) are the long part, and a small scene is expected to use
              # 5 threads better than 16 (an expectation, not yet timed against gputests); the GPU halves share the card

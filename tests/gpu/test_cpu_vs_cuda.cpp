@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 
 #include "sekiryu/sim/cases.h"
 #include "support/sim_helpers.h"
@@ -54,22 +53,6 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     s.viscosity.renormalise = true;
   }
   const ParticleSet p0 = build_particles(s);
-  // SEKIRYU_TEST_CPU_FRONT=front,mean_x: the CPU half's figures at 0.5 s, measured beforehand on
-  // another machine (for a device lease too short for the CPU half); only the CUDA half runs, and
-  // the per-particle checks, which need the CPU positions, are not made.
-  if (const char* ref = std::getenv("SEKIRYU_TEST_CPU_FRONT")) {
-    double rf = 0, rm = 0;
-    ASSERT_EQ(std::sscanf(ref, "%lf,%lf", &rf, &rm), 2) << "SEKIRYU_TEST_CPU_FRONT=" << ref << ": want front,mean_x";
-    auto gpu = make_engine(s, p0, Device::cuda);
-    test::run_until(*gpu, 0.5);
-    const Front fb = measure(test::snapshot(*gpu));
-    std::printf("  CUDA half only: t %.4f s (%ld steps); front %.4f m against the CPU's %.4f m (%.3f%%), mean x %.4f "
-                "against %.4f m (%.3f%%)\n", gpu->time(), gpu->steps(), fb.front, rf, 100 * (fb.front - rf) / rf,
-                fb.mean_x, rm, 100 * (fb.mean_x - rm) / rm);
-    EXPECT_NEAR(fb.front, rf, 0.01 * rf);
-    EXPECT_NEAR(fb.mean_x, rm, 0.01 * rm);
-    return;
-  }
   auto cpu = make_engine(s, p0, Device::cpu);
   auto gpu = make_engine(s, p0, Device::cuda);
   // A short stretch first: here the two must still agree closely, particle by particle.
