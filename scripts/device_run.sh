@@ -19,7 +19,7 @@ for step in "$@"; do
       tests=(ElastoplasticCollapse3D ElastoplasticMuICollapse3D ElastoplasticMuICorrectedGradientCollapse3D)
       per=$(( $(nproc) / ${#tests[@]} )); (( per > 0 )) || per=1; pids=()
       for t in "${tests[@]}"; do
-        OMP_NUM_THREADS=$per "$B/gpu_tests" --gtest_filter="CpuVsCuda.$t" > "$OUT/gpu_$t.log" 2>&1 & pids+=($!)
+        OMP_NUM_THREADS=$per stdbuf -oL "$B/gpu_tests" --gtest_filter="CpuVsCuda.$t" > "$OUT/gpu_$t.log" 2>&1 & pids+=($!)
       done
       for pid in "${pids[@]}"; do wait "$pid"; done
       for t in "${tests[@]}"; do grep -E "^  |OK|SKIPPED|FAILED|Failure|Expected|actual" "$OUT/gpu_$t.log"; done ;;

@@ -1178,7 +1178,7 @@ TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
   auto e = make_engine(s, p0, test::device_from_env());
   std::printf("  %zu particles (%zu water, %zu bed), dp %.4f m\n", p0.size(), p0.count(Kind::fluid),
               p0.count(Kind::bed), dp);
-  const int nb = 15;
+  const int nb = 60;  // 0.025 m bins: 2.5 dp at the default resolution, fine enough to plot (scripts/plot_louvain.py)
   for (double t : {0.25, 0.5, 0.75, 1.0}) {
     test::run_until(*e, t);
     const ParticleSet p = test::snapshot(*e);
@@ -1195,11 +1195,11 @@ TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
     }
     std::printf("  t %.2f s (%ld steps), %zu bed particles entrained\n    x (m)      :", e->time(), e->steps(),
                 entrained);
-    for (int k = 0; k < nb; ++k) std::printf(" %5.2f", (k + 0.5) * len / nb);
+    for (int k = 0; k < nb; ++k) std::printf(" %6.4f", (k + 0.5) * len / nb);
     std::printf("\n    surface (m):");
-    for (int k = 0; k < nb; ++k) std::printf(" %5.3f", surf[k]);
+    for (int k = 0; k < nb; ++k) std::printf(" %6.4f", surf[k]);
     std::printf("\n    bed top (m):");
-    for (int k = 0; k < nb; ++k) std::printf(" %5.3f", inter[k]);
+    for (int k = 0; k < nb; ++k) std::printf(" %6.4f", inter[k]);
     std::printf("\n");
   }
   EXPECT_NEAR(e->time(), 1.0, 1e-3);
