@@ -1137,6 +1137,8 @@ TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
   s.t_end = 1.0;
   s.eos.zeta = 20;
   s.integrator.cfl = 0.1;
+  // A measurement knob: does the entrained excess scale with the kernel's width at fixed dp?
+  if (const char* h = std::getenv("SEKIRYU_TEST_H_OVER_DP")) s.kernel.h_over_dp = std::atof(h);
   s.viscosity.kind = ViscosityKind::laminar;
   Material w;
   w.name = "water";
