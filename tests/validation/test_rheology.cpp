@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <string>
@@ -1186,7 +1187,15 @@ TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
     const ParticleSet p = test::snapshot(*e);
     std::vector<double> surf(nb, 0), inter(nb, 0);
     size_t entrained = 0;
+    // The entrained count (the yield switch) converges at first order in dp; bed moved by a fixed
+    // distance tells whether the excess is particles that switched but barely moved.
+    const std::array<double, 3> reach = {0.002, 0.005, 0.02};
+    std::array<size_t, 3> displaced{};
     for (size_t i = 0; i < p.size(); ++i) {
+      if (p.material[i] == 1) {
+        const Vec3d d = p.pos[i] - p0.pos[p.id[i]];
+        for (size_t r = 0; r < reach.size(); ++r) displaced[r] += dot(d, d) > reach[r] * reach[r];
+      }
       if (p.kind[i] == 1 || p.kind[i] == 2) continue;
       ASSERT_TRUE(std::isfinite(p.pos[i].z) && std::isfinite(p.rho[i]));
       const int k = int(p.pos[i].x / (len / nb));
@@ -1202,7 +1211,8 @@ TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
     for (int k = 0; k < nb; ++k) std::printf(" %6.4f", surf[k]);
     std::printf("\n    bed top (m):");
     for (int k = 0; k < nb; ++k) std::printf(" %6.4f", inter[k]);
-    std::printf("\n");
+    std::printf("\n    bed area displaced more than 2 / 5 / 20 mm: %.5f / %.5f / %.5f m2/m (entrained: %.5f)\n",
+                displaced[0] * dp * dp, displaced[1] * dp * dp, displaced[2] * dp * dp, entrained * dp * dp);
   }
   EXPECT_NEAR(e->time(), 1.0, 1e-3);
 }
