@@ -5,9 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <array>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <tuple>
@@ -1048,6 +1047,15 @@ namespace {
 // Granular step collapse (thesis 3.4.2, Table 3.2, in the spirit of its set-up): a dry column
 // (phi 30) collapses onto an erodible granular bed; the bed's friction angle decides how much
 // of it the collapse entrains. Reported: the volume of bed particles moved more than dp.
+// Bed area (m2 per metre of width, 2-D) of one material's initially held particles that moved farther
+// than `reach` from where they started; p and p0 are in id order.
+double bed_area_moved(const ParticleSet& p0, const ParticleSet& p, uint8_t material, double reach, double dp) {
+  size_t moved = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    moved += p0.material[i] == material && p0.kind[i] == uint8_t(Kind::bed) && norm2(p.pos[i] - p0.pos[i]) > reach * reach;
+  return double(moved) * dp * dp;
+}
+
 double step_collapse_bed_moved(double phi_bed, int rows, double* t_out) {
   const double H0 = 0.1, L0 = 0.1, hb = 0.02, dp = H0 / rows, g = 9.81;
   SceneConfig s;
@@ -1099,10 +1107,7 @@ double step_collapse_bed_moved(double phi_bed, int rows, double* t_out) {
   test::run_until(*e, s.t_end);
   *t_out = e->time();
   const ParticleSet p = test::snapshot(*e);
-  size_t moved = 0;
-  for (size_t i = 0; i < p.size(); ++i)
-    if (p0.material[i] == 1 && p0.kind[i] == uint8_t(Kind::bed) && std::sqrt(norm2(p.pos[i] - p0.pos[i])) > dp) ++moved;
-  return double(moved) * dp * dp;  // m2 per metre of width
+  return bed_area_moved(p0, p, 1, dp, dp);
 }
 
 TEST(GranularStepCollapse, WeakBedEntrainsSeveralTimesMore) {
@@ -1187,15 +1192,7 @@ TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
     const ParticleSet p = test::snapshot(*e);
     std::vector<double> surf(nb, 0), inter(nb, 0);
     size_t entrained = 0;
-    // The entrained count (the yield switch) converges at first order in dp; bed moved by a fixed
-    // distance tells whether the excess is particles that switched but barely moved.
-    const std::array<double, 3> reach = {0.002, 0.005, 0.02};
-    std::array<size_t, 3> displaced{};
     for (size_t i = 0; i < p.size(); ++i) {
-      if (p.material[i] == 1) {
-        const Vec3d d = p.pos[i] - p0.pos[p.id[i]];
-        for (size_t r = 0; r < reach.size(); ++r) displaced[r] += dot(d, d) > reach[r] * reach[r];
-      }
       if (p.kind[i] == 1 || p.kind[i] == 2) continue;
       ASSERT_TRUE(std::isfinite(p.pos[i].z) && std::isfinite(p.rho[i]));
       const int k = int(p.pos[i].x / (len / nb));
@@ -1211,8 +1208,11 @@ TEST(RheologyLouvain, DISABLED_ErosionalDamBreakRunsAndProfiles) {
     for (int k = 0; k < nb; ++k) std::printf(" %6.4f", surf[k]);
     std::printf("\n    bed top (m):");
     for (int k = 0; k < nb; ++k) std::printf(" %6.4f", inter[k]);
+    // The entrained count (the yield switch) converges at first order in dp; bed moved by a fixed
+    // distance tells whether the excess is particles that switched but barely moved.
     std::printf("\n    bed area displaced more than 2 / 5 / 20 mm: %.5f / %.5f / %.5f m2/m (entrained: %.5f)\n",
-                displaced[0] * dp * dp, displaced[1] * dp * dp, displaced[2] * dp * dp, entrained * dp * dp);
+                bed_area_moved(p0, p, 1, 0.002, dp), bed_area_moved(p0, p, 1, 0.005, dp),
+                bed_area_moved(p0, p, 1, 0.02, dp), entrained * dp * dp);
   }
   EXPECT_NEAR(e->time(), 1.0, 1e-3);
 }
