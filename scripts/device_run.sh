@@ -23,6 +23,13 @@ for step in "$@"; do
       done
       for pid in "${pids[@]}"; do wait "$pid"; done
       for t in "${tests[@]}"; do grep -E "^  |OK|SKIPPED|FAILED|Failure|Expected|actual" "$OUT/gpu_$t.log"; done ;;
+    gpuref)  # the same three, CUDA half only, against CPU halves written beforehand on a workstation into .devrefs/
+             # (carried): SEKIRYU_TEST_CPU_REFERENCE=$PWD/.devrefs gpu_tests there, with no GPU, writes them
+      for t in ElastoplasticCollapse3D ElastoplasticMuICollapse3D ElastoplasticMuICorrectedGradientCollapse3D; do
+        if [[ ! -f .devrefs/${t}_t0.50.h5 ]]; then echo "gpuref: .devrefs/${t}_t0.50.h5 missing: not run (would run the CPU half here)"; continue; fi
+        SEKIRYU_TEST_CPU_REFERENCE=$PWD/.devrefs stdbuf -oL "$B/gpu_tests" --gtest_filter="CpuVsCuda.$t" > "$OUT/gpuref_$t.log" 2>&1
+        grep -E "^  |OK|SKIPPED|FAILED|Failure|Expected|actual|Which is|ms\)" "$OUT/gpuref_$t.log"
+      done ;;
     binghamrenorm)  # the renormalised Bingham channel; PAIR_MEAN harmonic|arithmetic, BINGHAM_CELLS (80)
       SEKIRYU_TEST_PROFILE=1 SEKIRYU_TEST_DEVICE=cuda SEKIRYU_TEST_CELLS=${BINGHAM_CELLS:-80} SEKIRYU_TEST_PAIR_MEAN=${PAIR_MEAN:-harmonic} \
         SEKIRYU_TEST_T_END=${BINGHAM_T_END:-2.25} stdbuf -oL "$B/validation_tests" --gtest_also_run_disabled_tests \

@@ -2,11 +2,19 @@
 // particle count and a front position within 1% at t = 0.5 s. The largest per-particle
 // difference is reported (the flow is chaotic, so it is a figure, not an assertion).
 // Skips, saying so, where no CUDA device is visible (CI).
+//
+// SEKIRYU_TEST_CPU_REFERENCE=<dir> splits a test across two machines: where <dir> lacks the test's
+// CPU snapshots (t = 0.05 and 0.5 s), the CPU half runs and writes them there (then, without a GPU,
+// the test skips); where they exist, only the CUDA half runs and is compared with them. The long
+// CPU halves then run on a workstation, and a short GPU lease suffices (scripts/device_run.sh gpuref).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 
 #include "sekiryu/sim/cases.h"
+#include "sekiryu/sim/snapshot_io.h"
 #include "support/sim_helpers.h"
 
 namespace sekiryu {
@@ -37,9 +45,57 @@ size_t entrained(const ParticleSet& p) {
   return n;
 }
 
+// The CPU half: run live, or read from (or written to) SEKIRYU_TEST_CPU_REFERENCE.
+struct CpuHalf {
+  ParticleSet early, late;
+  double time = 0;
+  long steps = 0;
+};
+
+CpuHalf cpu_half(const SceneConfig& s, const ParticleSet& p0) {
+  const char* dir = std::getenv("SEKIRYU_TEST_CPU_REFERENCE");
+  const std::string base = dir && *dir ? std::string(dir) + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() : "";
+  CpuHalf c;
+  if (!base.empty() && std::filesystem::exists(base + "_t0.50.h5")) {
+    SnapshotMeta m0, m1;
+    c.early = read_snapshot(base + "_t0.05.h5", &m0);
+    c.late = read_snapshot(base + "_t0.50.h5", &m1);
+    // A reference from another scene (or an older build of it) must not pass for this one.
+    EXPECT_EQ(c.late.size(), p0.size()) << base << ": particle count differs from this scene's";
+    EXPECT_EQ(m1.dp, s.dp) << base << ": dp differs from this scene's";
+    c.time = m1.time;
+    c.steps = m1.step;
+    std::printf("  CPU half read from %s_t0.{05,50}.h5\n", base.c_str());
+    return c;
+  }
+  auto cpu = make_engine(s, p0, Device::cpu);
+  test::run_until(*cpu, 0.05);
+  c.early = test::snapshot(*cpu);
+  test::run_until(*cpu, 0.5);
+  c.late = test::snapshot(*cpu);
+  c.time = cpu->time();
+  c.steps = cpu->steps();
+  if (!base.empty()) {
+    std::filesystem::create_directories(dir);
+    SnapshotMeta m;
+    m.dp = s.dp;
+    m.scene = s.name;
+    for (auto [snap, t, suffix] : {std::tuple{&c.early, 0.05, "_t0.05.h5"}, std::tuple{&c.late, c.time, "_t0.50.h5"}}) {
+      ParticleSet slim = *snap;
+      slim.stress.clear();  // positions are compared; the stress would only double the file
+      m.time = t;
+      m.step = (snap == &c.late) ? c.steps : 0;
+      write_snapshot(base + suffix, slim, m);
+    }
+    std::printf("  CPU half written to %s_t0.{05,50}.h5 (t %.4f s, %ld steps)\n", base.c_str(), c.time, c.steps);
+  }
+  return c;
+}
+
 void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false,
              bool elastoplastic = false, bool mu_i = false, bool corrected_gradient = false) {
-  if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
+  const bool writing_reference = std::getenv("SEKIRYU_TEST_CPU_REFERENCE") != nullptr;
+  if (!cuda_available() && !writing_reference) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
   SceneConfig s = erosion        ? erosion_dambreak3d_scene(0.02)
                   : elastoplastic ? granular_dambreak3d_scene(0.02)
                                   : dambreak3d_scene(0.02, dualsphysics);
@@ -53,19 +109,21 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     s.viscosity.renormalise = true;
   }
   const ParticleSet p0 = build_particles(s);
-  auto cpu = make_engine(s, p0, Device::cpu);
+  const CpuHalf cpu = cpu_half(s, p0);
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU half written, CUDA half not run";
   auto gpu = make_engine(s, p0, Device::cuda);
   // A short stretch first: here the two must still agree closely, particle by particle.
-  test::run_until(*cpu, 0.05);
   test::run_until(*gpu, 0.05);
   double early = 0;
   {
-    const ParticleSet a = test::snapshot(*cpu), b = test::snapshot(*gpu);
+    const ParticleSet& a = cpu.early;
+    const ParticleSet b = test::snapshot(*gpu);
+    ASSERT_EQ(a.size(), b.size());
     for (size_t i = 0; i < a.size(); ++i) early = std::max(early, std::sqrt(norm2(a.pos[i] - b.pos[i])));
   }
-  test::run_until(*cpu, 0.5);
   test::run_until(*gpu, 0.5);
-  const ParticleSet a = test::snapshot(*cpu), b = test::snapshot(*gpu);
+  const ParticleSet& a = cpu.late;
+  const ParticleSet b = test::snapshot(*gpu);
   ASSERT_EQ(a.size(), b.size());
   double worst = 0;
   size_t at = 0;
@@ -87,7 +145,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     EXPECT_NEAR(double(rb), double(ra), 0.05 * double(ra) + 2.0);
   }
   std::printf("  %s: %zu particles; CPU t %.4f s (%ld steps), CUDA t %.4f s (%ld steps)\n",
-              erosion ? "erosion (HBP + DP bed)" : corrected_gradient ? "mu(I) sand, corrected gradient" : mu_i ? "mu(I) sand" : elastoplastic ? "elastoplastic sand" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu->time(), cpu->steps(),
+              erosion ? "erosion (HBP + DP bed)" : corrected_gradient ? "mu(I) sand, corrected gradient" : mu_i ? "mu(I) sand" : elastoplastic ? "elastoplastic sand" : dualsphysics ? "dualsphysics settings" : "defaults", a.size(), cpu.time, cpu.steps,
               gpu->time(), gpu->steps());
   std::printf("  front CPU %.4f m, CUDA %.4f m (%.3f%%); mean x CPU %.4f, CUDA %.4f m\n", fa.front, fb.front,
               100 * (fb.front - fa.front) / fa.front, fa.mean_x, fb.mean_x);
