@@ -110,7 +110,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
   }
   const ParticleSet p0 = build_particles(s);
   const CpuHalf cpu = cpu_half(s, p0);
-  if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU half written, CUDA half not run";
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CUDA half not run (CPU half only)";
   auto gpu = make_engine(s, p0, Device::cuda);
   // A short stretch first: here the two must still agree closely, particle by particle.
   test::run_until(*gpu, 0.05);
