@@ -52,19 +52,24 @@ struct CpuHalf {
   long steps = 0;
 };
 
-CpuHalf cpu_half(const SceneConfig& s, const ParticleSet& p0) {
+// "<dir>/<test name>" under SEKIRYU_TEST_CPU_REFERENCE; empty when it is unset or empty.
+std::string reference_base() {
   const char* dir = std::getenv("SEKIRYU_TEST_CPU_REFERENCE");
-  const std::string base = dir && *dir ? std::string(dir) + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() : "";
+  if (!dir || !*dir) return "";
+  return std::string(dir) + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
+
+CpuHalf cpu_half(const SceneConfig& s, const ParticleSet& p0, const std::string& base) {
   CpuHalf c;
   if (!base.empty() && std::filesystem::exists(base + "_t0.50.h5")) {
-    SnapshotMeta m0, m1;
-    c.early = read_snapshot(base + "_t0.05.h5", &m0);
-    c.late = read_snapshot(base + "_t0.50.h5", &m1);
+    SnapshotMeta m;
+    c.early = read_snapshot(base + "_t0.05.h5");
+    c.late = read_snapshot(base + "_t0.50.h5", &m);
     // A reference from another scene (or an older build of it) must not pass for this one.
     EXPECT_EQ(c.late.size(), p0.size()) << base << ": particle count differs from this scene's";
-    EXPECT_EQ(m1.dp, s.dp) << base << ": dp differs from this scene's";
-    c.time = m1.time;
-    c.steps = m1.step;
+    EXPECT_EQ(m.dp, s.dp) << base << ": dp differs from this scene's";
+    c.time = m.time;
+    c.steps = m.step;
     std::printf("  CPU half read from %s_t0.{05,50}.h5\n", base.c_str());
     return c;
   }
@@ -76,17 +81,18 @@ CpuHalf cpu_half(const SceneConfig& s, const ParticleSet& p0) {
   c.time = cpu->time();
   c.steps = cpu->steps();
   if (!base.empty()) {
-    std::filesystem::create_directories(dir);
-    SnapshotMeta m;
-    m.dp = s.dp;
-    m.scene = s.name;
-    for (auto [snap, t, suffix] : {std::tuple{&c.early, 0.05, "_t0.05.h5"}, std::tuple{&c.late, c.time, "_t0.50.h5"}}) {
-      ParticleSet slim = *snap;
-      slim.stress.clear();  // positions are compared; the stress would only double the file
+    std::filesystem::create_directories(std::filesystem::path(base).parent_path());
+    const auto save = [&](ParticleSet p, double t, long step, const char* suffix) {
+      p.stress.clear();  // positions are compared; the stress would only double the file
+      SnapshotMeta m;
       m.time = t;
-      m.step = (snap == &c.late) ? c.steps : 0;
-      write_snapshot(base + suffix, slim, m);
-    }
+      m.step = step;
+      m.dp = s.dp;
+      m.scene = s.name;
+      write_snapshot(base + suffix, p, m);
+    };
+    save(c.early, 0.05, 0, "_t0.05.h5");
+    save(c.late, c.time, c.steps, "_t0.50.h5");
     std::printf("  CPU half written to %s_t0.{05,50}.h5 (t %.4f s, %ld steps)\n", base.c_str(), c.time, c.steps);
   }
   return c;
@@ -94,8 +100,8 @@ CpuHalf cpu_half(const SceneConfig& s, const ParticleSet& p0) {
 
 void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false,
              bool elastoplastic = false, bool mu_i = false, bool corrected_gradient = false) {
-  const bool writing_reference = std::getenv("SEKIRYU_TEST_CPU_REFERENCE") != nullptr;
-  if (!cuda_available() && !writing_reference) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
+  const std::string reference = reference_base();
+  if (!cuda_available() && reference.empty()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
   SceneConfig s = erosion        ? erosion_dambreak3d_scene(0.02)
                   : elastoplastic ? granular_dambreak3d_scene(0.02)
                                   : dambreak3d_scene(0.02, dualsphysics);
@@ -109,7 +115,7 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     s.viscosity.renormalise = true;
   }
   const ParticleSet p0 = build_particles(s);
-  const CpuHalf cpu = cpu_half(s, p0);
+  const CpuHalf cpu = cpu_half(s, p0, reference);
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CUDA half not run (CPU half only)";
   auto gpu = make_engine(s, p0, Device::cuda);
   // A short stretch first: here the two must still agree closely, particle by particle.
