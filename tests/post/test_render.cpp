@@ -18,7 +18,7 @@
 // Cairo's text goes through fontconfig, which keeps its pattern cache to the end of the
 // process; Mesa's software driver (swrast_dri.so, llvmpipe) drops a 128-byte realloc'd buffer of
 // its own on some hosts (this on the 2026-12-20 CI host, an AVX2 AMD EPYC; earlier hosts passed), with no
-// frame of ours on the stack; the EGL context is kept for the process by design (egl_gl.cpp).
+// frame of ours in the (driver-truncated) stack; the EGL context is kept for the process by design (egl_gl.cpp).
 // LeakSanitizer (the asan preset) would report both. Read by LSan only.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig\nleak:swrast_dri.so\n"; }
 
