@@ -1,3 +1,8 @@
+# The physics: every formula once, as SK_HD functions (host and device), header-only. The
+# solver, libterrain, libpost and the tests link it so that none writes a formula again.
+add_library(sekiryu_physics INTERFACE)
+target_include_directories(sekiryu_physics INTERFACE physics include)
+
 add_library(sekiryu_sim
   src/host/scene_yaml.cpp
   src/host/geometry.cpp
@@ -6,10 +11,10 @@ add_library(sekiryu_sim
   src/host/run.cpp
   src/host/cases.cpp
   src/cpu/engine_cpu.cpp)
-target_include_directories(sekiryu_sim PUBLIC include PRIVATE physics src)
+target_include_directories(sekiryu_sim PUBLIC include PRIVATE src)
 target_link_libraries(sekiryu_sim
   PUBLIC sekiryu_warnings
-  PRIVATE OpenMP::OpenMP_CXX yaml-cpp ${HDF5_C_LIBRARIES})
+  PRIVATE sekiryu_physics OpenMP::OpenMP_CXX yaml-cpp ${HDF5_C_LIBRARIES})
 target_include_directories(sekiryu_sim PRIVATE ${HDF5_C_INCLUDE_DIRS})
 # Fast float math in the particle loops is not wanted: results must match between backends.
 if(SEKIRYU_CUDA)

@@ -2,4 +2,4 @@
 file(GLOB SEKIRYU_TERRAIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sekiryu_terrain ${SEKIRYU_TERRAIN_SOURCES})
 target_include_directories(sekiryu_terrain PUBLIC include)
-target_link_libraries(sekiryu_terrain PUBLIC sekiryu_sim sekiryu_warnings PRIVATE GDAL::GDAL nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(sekiryu_terrain PUBLIC sekiryu_sim sekiryu_warnings PRIVATE sekiryu_physics GDAL::GDAL nlohmann_json::nlohmann_json yaml-cpp)

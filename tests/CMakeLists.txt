@@ -4,9 +4,8 @@ include(GoogleTest)
 # One executable per tier; ctest sees every test case.
 function(sekiryu_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE sekiryu_sim sekiryu_post sekiryu_warnings GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/libsim/physics
-                                             ${PROJECT_SOURCE_DIR}/libsim/src ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE sekiryu_sim sekiryu_post sekiryu_physics sekiryu_warnings GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/libsim/src ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE SEKIRYU_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
                                              SEKIRYU_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)

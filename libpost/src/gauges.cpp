@@ -18,21 +18,38 @@
 #include "sekiryu/sim/engine.h"  // derive
 #include "sekiryu/sim/scene.h"   // InputError, load_scene
 #include "sekiryu/sim/snapshot_io.h"
+#include "sph/kernels.h"
+#include "sph/momentum.h"
 
 namespace sekiryu::post {
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+// The run's kernel (physics/sph/kernels.h) in double.
+class RunKernel {
+ public:
+  RunKernel(KernelKind kind, double h, int dim)
+      : cubic_(kind == KernelKind::cubic), wendland_(sph::WendlandC2T<double>::make(h, dim)),
+        cubic_spline_(sph::CubicSplineT<double>::make(h, dim)) {}
+  double w(double r) const { return cubic_ ? cubic_spline_.w(r) : wendland_.w(r); }
+  double fac(double r) const { return cubic_ ? cubic_spline_.fac(r) : wendland_.fac(r); }  // (dW/dr)/r
 
-// Wendland C2 (support 2h), the solver's kernel, in double.
-double wendland(double r, double h, int dim) {
-  const double q = r / h;
-  if (q >= 2.0) return 0.0;
-  const double aw = dim == 2 ? 7.0 / (4.0 * kPi * h * h) : 21.0 / (16.0 * kPi * h * h * h);
-  const double t = 1.0 - 0.5 * q;
-  return aw * t * t * t * t * (2.0 * q + 1.0);
+ private:
+  bool cubic_;
+  sph::WendlandC2T<double> wendland_;
+  sph::CubicSplineT<double> cubic_spline_;
+};
+
+// The pressure force of wall particle b on fluid particle a along n, as the solver's momentum
+// equation applies it (2.36): m_a m_b (p_a + p_b) / (rho_a rho_b) grad_a W_ab . n, with the
+// fluid's own material mass and EOS and the wall's the scene's (eos.rho0, the uniform mass).
+double wall_pair_force(const ParticleSet& p, size_t a, size_t b, double pb, const Vec3d& r_ab, const Vec3d& n,
+                       const SnapshotMeta& m, const GaugeEos& eos, const RunKernel& k) {
+  const double pa = particle_pressure(p, a, m, eos);
+  const double ma = eos.mass_of(p.material[a], m);
+  const double f = ma * sph::pressure_pair_factor<double>(m.mass, pa, pb, p.rho[a], p.rho[b]);
+  return f * k.fac(std::sqrt(norm2(r_ab))) * dot(r_ab, n);
 }
 
 bool is_boundary(uint8_t k) {
@@ -75,6 +92,7 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
                       const GaugeEos& eos) {
   const int dim = m.dimension;
   const double h = m.h, dp = m.dp, support = 2 * h;
+  const RunKernel kernel(eos.kernel, h, dim);
   PointReading out;
   double den = 0, pn = 0, pwn = 0;
   Vec3d vn{};
@@ -96,7 +114,7 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
     if (!continuum) continue;
     const double r = std::sqrt(hor2 + dz * dz);
     if (r >= support) continue;
-    const double w = wendland(r, h, dim) * eos.mass_of(p.material[i], m) / p.rho[i];
+    const double w = kernel.w(r) * eos.mass_of(p.material[i], m) / p.rho[i];
     const double pi = particle_pressure(p, i, m, eos);
     den += w;
     pn += w * pi;
@@ -121,15 +139,6 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
 
 namespace {
 
-// Wendland C2 gradient factor (1/r) dW/dr, so that grad_a W_ab = (x_a - x_b) * factor.
-double wendland_fac(double r, double h, int dim) {
-  const double q = r / h;
-  if (q >= 2.0) return 0.0;
-  const double aw = dim == 2 ? 7.0 / (4.0 * kPi * h * h) : 21.0 / (16.0 * kPi * h * h * h);
-  const double t = 1.0 - 0.5 * q;
-  return -5.0 * aw * t * t * t / (h * h);
-}
-
 double pair_force(const WallForceGauge& g, const ParticleSet& p, const SnapshotMeta& m, const GaugeEos& eos) {
   const int dim = m.dimension;
   const double s = 2 * m.h;
@@ -144,6 +153,7 @@ double pair_force(const WallForceGauge& g, const ParticleSet& p, const SnapshotM
     if (p.kind[i] == uint8_t(Kind::fluid) && in_box(p.pos[i], s)) fluid.push_back(i);
     else if (is_boundary(p.kind[i]) && in_box(p.pos[i], 0)) wall.push_back(i);
   }
+  const RunKernel k(eos.kernel, m.h, dim);
   double f = 0;
   for (const size_t b : wall) {
     const double pb = tait_pressure(p.rho[b], m.rho0, eos);
@@ -152,9 +162,7 @@ double pair_force(const WallForceGauge& g, const ParticleSet& p, const SnapshotM
       if (dim == 2) r.y = 0;
       const double r2 = norm2(r);
       if (r2 >= s * s || r2 <= 0) continue;
-      const double pa = tait_pressure(p.rho[a], m.rho0, eos);
-      const double c = m.mass * m.mass * (pa + pb) / (double(p.rho[a]) * p.rho[b]) * wendland_fac(std::sqrt(r2), m.h, dim);
-      f += c * (r.x * n.x + r.y * n.y + r.z * n.z);
+      f += wall_pair_force(p, a, b, pb, r, n, m, eos, k);
     }
   }
   return f;
@@ -276,6 +284,7 @@ std::vector<WallPatch> wall_pressure_map(const WallForceGauge& g, const Particle
   }
   if (out.empty()) return out;
   const FluidBins bins(p, g.min - Vec3d{dp, dp, dp}, g.max + Vec3d{dp, dp, dp}, s, s, dim);
+  const RunKernel kern(eos.kernel, h, dim);
   auto sep = [&](const Vec3d& a, const Vec3d& b) {
     Vec3d r = a - b;
     if (dim == 2) r.y = 0;
@@ -287,7 +296,7 @@ std::vector<WallPatch> wall_pressure_map(const WallForceGauge& g, const Particle
     bins.near(w.face, s, dim, [&](size_t i) {
       const double r = std::sqrt(norm2(sep(p.pos[i], w.face)));
       if (r >= s) return;
-      const double wt = wendland(r, h, dim) * eos.mass_of(p.material[i], m) / p.rho[i];
+      const double wt = kern.w(r) * eos.mass_of(p.material[i], m) / p.rho[i];
       den += wt;
       num += wt * particle_pressure(p, i, m, eos);
     });
@@ -302,9 +311,7 @@ std::vector<WallPatch> wall_pressure_map(const WallForceGauge& g, const Particle
       const Vec3d r = sep(p.pos[a], p.pos[b]);
       const double r2 = norm2(r);
       if (r2 >= s * s || r2 <= 0) return;
-      const double pa = particle_pressure(p, a, m, eos);
-      const double ma = eos.mass_of(p.material[a], m);
-      f += ma * m.mass * (pa + pb) / (double(p.rho[a]) * p.rho[b]) * wendland_fac(std::sqrt(r2), h, dim) * dot(r, n);
+      f += wall_pair_force(p, a, b, pb, r, n, m, eos, kern);
     });
     out[k].pair_pressure += f / area;
   }
@@ -333,7 +340,9 @@ WallReading evaluate(const WallForceGauge& g, const ParticleSet& p, const Snapsh
 }
 
 SectionReading evaluate(const SectionGauge& g, const ParticleSet& p, const SnapshotMeta& m,
-                        const ParticleSet* prev, double prev_time) {
+                        const ParticleSet* prev, double prev_time, const GaugeEos* eos) {
+  // A particle's volume is its material's mass over its density.
+  auto mass = [&](size_t i) { return eos ? eos->mass_of(p.material[i], m) : m.mass; };
   const int dim = m.dimension;
   const Vec3d n = g.normal * (1.0 / std::sqrt(norm2(g.normal)));
   auto inside = [&](const Vec3d& x) {
@@ -351,8 +360,8 @@ SectionReading evaluate(const SectionGauge& g, const ParticleSet& p, const Snaps
     if (std::abs(dist(p.pos[i])) >= half) continue;
     const Vec3d v = to_double(p.vel[i]);
     const double vn = v.x * n.x + (dim == 2 ? 0.0 : v.y * n.y) + v.z * n.z;
-    out.flux += m.mass / p.rho[i] * vn / m.dp;
-    out.mass_flux += m.mass * vn / m.dp;
+    out.flux += mass(i) / p.rho[i] * vn / m.dp;
+    out.mass_flux += mass(i) * vn / m.dp;
     ++out.in_slab;
   }
   if (!prev || !(m.time > prev_time)) {
@@ -375,7 +384,7 @@ SectionReading evaluate(const SectionGauge& g, const ParticleSet& p, const Snaps
     if (!sign) continue;
     const double t = d0 / (d0 - d1);  // where the straight path meets the plane
     if (!inside(x0 + (x1 - x0) * t)) continue;
-    vol += sign * m.mass / p.rho[i];
+    vol += sign * mass(i) / p.rho[i];
     out.crossed += sign;
   }
   out.crossing = vol / (m.time - prev_time);
@@ -465,7 +474,7 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
       }
     }
     for (const auto& g : gauges.sections) {
-      const SectionReading r = evaluate(g, p, m, k ? &prev : nullptr, prev_time);
+      const SectionReading r = evaluate(g, p, m, k ? &prev : nullptr, prev_time, &eos);
       tables[t++].rows.push_back({m.time, r.flux, r.crossing, r.mass_flux, double(r.in_slab), double(r.crossed)});
     }
     if (!gauges.sections.empty()) {
@@ -557,9 +566,19 @@ Vec3d vec3(const YAML::Node& n, const std::string& file, const std::string& key,
 }  // namespace
 
 GaugeSet load_gauges(const std::string& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw InputError(file + ": scene file not found");
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw InputError(file + ": cannot read the scene file");
+  return parse_gauges(text.str(), file);
+}
+
+GaugeSet parse_gauges(const std::string& yaml_text, const std::string& file) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw InputError(file + ": " + e.what());
   }
@@ -650,19 +669,35 @@ void check_in_domain(const GaugeSet& set, const Vec3d& lo, const Vec3d& hi, int 
       throw InputError(file + ": gauge '" + g.name + "': point " + str(g.point) + " lies outside " + dom);
 }
 
+RunGauges run_gauges(const std::string& snapshot, const SnapshotMeta& m, const ParticleSet& first) {
+  RunGauges g;
+  if (const std::optional<GaugeEos> eos = eos_from_meta(m)) {
+    // Messages name the scene file the run read: the text is that file's, line for line.
+    const std::string name = m.scene_file.empty() ? snapshot + " (run/scene_text)" : m.scene_file;
+    g.set = parse_gauges(m.run.scene_text, name);
+    if (!g.set.empty()) check_in_domain(g.set, m.run.domain_min, m.run.domain_max, m.dimension, name);
+    g.eos = *eos;
+    return g;
+  }
+  if (m.scene_file.empty() || !fs::exists(m.scene_file))
+    throw InputError(snapshot + ": the snapshot carries no run constants and the run's scene file '" +
+                     m.scene_file + "' is not there: its gauges (and c0) are unknown");
+  g.set = load_gauges(m.scene_file);
+  if (g.set.empty()) return g;
+  const SceneConfig scene = load_scene(m.scene_file);
+  const Derived d = derive(scene, first);
+  check_in_domain(g.set, d.domain_min, d.domain_max, scene.dimension, m.scene_file);
+  g.eos = eos_from_scene(scene, first);
+  return g;
+}
+
 std::vector<std::string> write_scene_gauges(const std::string& run_dir, const std::string& out_dir) {
   const std::vector<std::string> snaps = snapshots_of(run_dir);
   SnapshotMeta m;
   const ParticleSet p = read_run_snapshot(snaps.front(), &m);
-  if (m.scene_file.empty() || !fs::exists(m.scene_file))
-    throw InputError(snaps.front() + ": the run's scene file '" + m.scene_file +
-                     "' is not there: its gauges (and c0) are unknown");
-  const GaugeSet set = load_gauges(m.scene_file);
-  if (set.empty()) return {};
-  const SceneConfig scene = load_scene(m.scene_file);
-  const Derived d = derive(scene, p);
-  check_in_domain(set, d.domain_min, d.domain_max, scene.dimension, m.scene_file);
-  return write_gauges(run_dir, out_dir, set, eos_from_scene(scene, p), GaugeOutput{true, true});
+  const RunGauges g = run_gauges(snaps.front(), m, p);
+  if (g.set.empty()) return {};
+  return write_gauges(run_dir, out_dir, g.set, g.eos, GaugeOutput{true, true});
 }
 
 }  // namespace sekiryu::post

@@ -44,6 +44,17 @@ std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, cons
   return row;
 }
 
+bool materials_from_meta(const SnapshotMeta& m, VolumeOptions& o) {
+  if (!m.run.present) return false;
+  o.names.clear();
+  o.erodible.clear();
+  for (const MaterialConstants& mat : m.run.materials) {
+    o.names.push_back(mat.name);
+    o.erodible.push_back(mat.erodible);
+  }
+  return true;
+}
+
 bool materials_from_scene(const std::string& scene_file, VolumeOptions& o, std::string* why) {
   if (scene_file.empty() || !fs::exists(scene_file)) {
     if (why) *why = "the run's scene file '" + scene_file + "' is not there";
@@ -80,7 +91,7 @@ Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std
     }
     if (k == 0) {
       std::string why;
-      if (o.names.empty() && !materials_from_scene(m.scene_file, o, &why) && warnings)
+      if (o.names.empty() && !materials_from_meta(m, o) && !materials_from_scene(m.scene_file, o, &why) && warnings)
         warnings->push_back("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
       t.columns = volume_columns(o);
     }

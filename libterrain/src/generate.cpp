@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "sekiryu/sim/scene.h"
+#include "sph/eos.h"
 #include "text_util.h"
 
 namespace sekiryu::terrain {
@@ -131,8 +132,7 @@ void columns_in(const Polygon& poly, double dp, F&& f) {
 }  // namespace
 
 double tait_density(double rho0, double pressure, double c0, double gamma) {
-  const double b = rho0 * c0 * c0 / gamma;
-  return rho0 * std::pow(1.0 + pressure / b, 1.0 / gamma);
+  return sph::TaitT<double>::make(rho0, c0, gamma).density(pressure);
 }
 
 size_t estimate_particles(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources,

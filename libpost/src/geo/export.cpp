@@ -295,23 +295,20 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (k == 0) {
       // Scene gauges are checked (parsed, inside the domain) before any snapshot is binned,
       // with the first snapshot (read once, here).
+      const bool constants = meta.run.present;  // the snapshot carries what products need
       if (wants("gauges")) {
-        if (meta.scene_file.empty() || !fs::exists(meta.scene_file)) {
+        if (!constants && (meta.scene_file.empty() || !fs::exists(meta.scene_file))) {
           const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
             return w.find("gauges") != std::string::npos;
           });
           if (asked) throw InputError("gauges: the run's scene file '" + meta.scene_file + "' is not there");
         } else {
-          const GaugeSet set = load_gauges(meta.scene_file);
-          if (!set.empty()) {
-            const SceneConfig scene = load_scene(meta.scene_file);
-            const Derived d = derive(scene, p);
-            check_in_domain(set, d.domain_min, d.domain_max, scene.dimension, meta.scene_file);
-            gauges = true;
-          }
+          gauges = !run_gauges(snaps[k], meta, p).set.empty();
         }
       }
-      // Pressure needs the run's EOS (c0 is not in a snapshot): from the scene, or the caller's.
+      // Pressure needs the run's EOS: the snapshot's run constants, the caller's, or (a snapshot
+      // written without constants) the scene's.
+      if (wants("max-pressure") && !eos) eos = eos_from_meta(meta);
       if (wants("max-pressure") && !eos) {
         const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
           return w.find("max-pressure") != std::string::npos;
@@ -336,7 +333,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         throw InputError(snaps[k] + ": a " + std::to_string(meta.dimension) + "-D run has no map products (3-D only)");
       dp = meta.dp;
       std::optional<Georef> geo = opt.georef;
-      if (!geo && !meta.scene_file.empty()) {
+      if (!geo && constants) {
+        if (meta.run.georef) geo = Georef{true, meta.run.crs, meta.run.geotransform};
+      } else if (!geo && !meta.scene_file.empty()) {
         if (fs::exists(meta.scene_file)) {
           const SceneConfig scene = load_scene(meta.scene_file);
           if (scene.georef.present) geo = scene.georef;
@@ -368,7 +367,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         }
       if (wants("volumes")) {
         std::string why;
-        if (!materials_from_scene(meta.scene_file, vol_opt, &why))
+        if (!materials_from_meta(meta, vol_opt) && !materials_from_scene(meta.scene_file, vol_opt, &why))
           warn("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
         volumes.columns = volume_columns(vol_opt);
       }

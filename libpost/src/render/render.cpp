@@ -660,7 +660,9 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
     if (o.range_hi <= o.range_lo && o.colour != RenderColour::material) hi = std::max(hi, bin(p, m, grid, o).max_value);
     if (chosen.size() == 1) kept = std::move(p);
   }
-  if (o.material_names.empty() && !first.scene_file.empty() && fs::exists(first.scene_file)) {
+  if (o.material_names.empty() && first.run.present) {
+    for (const MaterialConstants& mat : first.run.materials) o.material_names.push_back(mat.name);
+  } else if (o.material_names.empty() && !first.scene_file.empty() && fs::exists(first.scene_file)) {
     try {
       for (const auto& mat : load_scene(first.scene_file).materials) o.material_names.push_back(mat.name);
     } catch (const std::exception& e) {

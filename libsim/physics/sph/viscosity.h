@@ -25,6 +25,13 @@ SK_HD Vec3f laminar_viscosity(const Vec3f& vij, float r2, float fac,
   return vij * (mj * 4.0f * nu * rgw / ((rhoi + rhoj) * (r2 + eta2)));
 }
 
+// Morris et al. 1997 viscous term with a pair viscosity mu_ij (rheology.h's pair mean of the two
+// effective viscosities): m_j mu_ij r^2 fac / (rho_i rho_j (r^2 + eta^2)) v_ij.
+SK_HD Vec3f morris_viscosity(const Vec3f& vij, float mj, float mu_ij, float r2, float fac, float rhoi,
+                             float rhoj, float eta2) {
+  return vij * (mj * mu_ij * r2 * fac / (rhoi * rhoj * (r2 + eta2)));
+}
+
 // Symmetric tensor stored as xx, xy, xz, yy, yz, zz.
 struct Sym3 {
   float xx, xy, xz, yy, yz, zz;

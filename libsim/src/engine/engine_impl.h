@@ -123,7 +123,7 @@ class EngineT final : public Engine {
 
  public:
   EngineT(const SceneConfig& scene, const ParticleSet& ps, Device dev)
-      : scene_(scene), d_(derive(scene, ps)), dev_(dev), n_(uint32_t(ps.size())) {
+      : scene_(scene), d_(derive(scene, ps)), run_(run_constants(scene, d_)), dev_(dev), n_(uint32_t(ps.size())) {
     allocate();
     upload(ps);
     setup_params();
@@ -191,6 +191,7 @@ class EngineT final : public Engine {
     m.time = time_; m.step = steps_; m.dt = dt_; m.dp = scene_.dp; m.h = d_.h;
     m.rho0 = scene_.eos.rho0; m.mass = d_.mass; m.dimension = scene_.dimension;
     m.scene = scene_.name; m.scene_file = scene_.file;
+    m.run = run_;
     return m;
   }
 
@@ -504,6 +505,7 @@ class EngineT final : public Engine {
 
   SceneConfig scene_;
   Derived d_;
+  RunConstants run_;  // what every snapshot carries for the products
   Device dev_;
   uint32_t n_;
   B backend_;

@@ -1,12 +1,14 @@
 #pragma once
 // The particle loops, written once as functors with SK_HD call operators: the OpenMP backend
 // runs them in a parallel for, the CUDA backend in a kernel. Physics formulas come from
-// physics/sph/*.h; this file only arranges them over neighbours.
+// libsim/physics (sph/, rheology/); this file only arranges them over neighbours.
 #include "sekiryu/sim/scene.h"
 #include "views.h"
-#include "../../physics/sph/density_diffusion.h"
-#include "../../physics/sph/kernels.h"
-#include "../../physics/sph/viscosity.h"
+#include "sph/density_diffusion.h"
+#include "sph/kernels.h"
+#include "sph/momentum.h"
+#include "sph/viscosity.h"
+#include "sph/walls.h"
 
 namespace sekiryu::detail {
 
@@ -120,7 +122,7 @@ struct WallVelocityPass {
     int ix, iy, iz;
     cell_of(g, xi, yi, zi, ix, iy, iz);
     for_each_candidate(g, ix, iy, iz, body);
-    out[i] = sw > 0.0f ? vi * 2.0f - sv * (1.0f / sw) : vi;
+    out[i] = sph::wall_velocity(vi, sv, sw);
   }
 };
 
@@ -212,14 +214,13 @@ struct WallPressurePass {
       const float w = k.w(sqrtf(r2));
       const float rhoj = p.rho[j];
       const float pj = p.material ? rv.mat[p.material[j]].eos.pressure(rhoj) : f.eos.pressure(rhoj);
-      sp += w * (pj + rhoj * dot(f.gravity, rij));
+      sp += w * sph::wall_pressure_term(pj, rhoj, f.gravity, rij);
       sw += w;
     };
     int ix, iy, iz;
     cell_of(g, xi, yi, zi, ix, iy, iz);
     for_each_candidate(g, ix, iy, iz, body);
-    const float pw = sw > 0.0f ? fmaxf(sp / sw, 0.0f) : 0.0f;
-    p.rho[i] = f.eos.rho0 * powf(1.0f + pw / f.eos.b, 1.0f / f.eos.gamma);
+    p.rho[i] = f.eos.density(sph::wall_pressure(sp, sw));
   }
 };
 
@@ -394,25 +395,25 @@ struct ForcePass {
         if (is_boundary(kind_j)) {
           // The terrain supports the bed: a wall neighbour stands for bed material continuing
           // hydrostatically, so only free faces leave the pressure force unbalanced.
-          const float pm = pri - rhoi * dot(f.gravity, rij);
-          apress -= gw * (rv.mat[mat_i].mass * (pri + pm) / (rhoi * rhoi));
+          const float pm = sph::hydrostatic_continuation(pri, rhoi, f.gravity, rij);
+          apress -= sph::pressure_pair(gw, rv.mat[mat_i].mass, pri, pm, rhoi, rhoi);
           return;
         }
-        gradp += gw * (volj * (prj - pri));
-        apress -= gw * (mj * (pri + prj) / (rhoi * rhoj));
+        gradp += sph::pressure_gradient_pair(gw, volj, pri, prj);
+        apress -= sph::pressure_pair(gw, mj, pri, prj, rhoi, rhoj);
         if (fluid_j) {
           touched = true;
           if constexpr (R) swept = swept || norm2(p.vel[j]) >= rv.mat[mat_j].deposit_speed2;
-          drho += rhoi * volj * dot(vij, gw);
-          avisc += vij * (mj * rheo::pair_viscosity(mui, rv.mu[j], f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+          drho += sph::continuity(rhoi, volj, vij, gw);
+          avisc += sph::morris_viscosity(vij, mj, rheo::pair_viscosity(mui, rv.mu[j], f.pair_mean), r2, fac, rhoi, rhoj, f.eta2);
         }
         return;
       }
-      drho += rhoi * volj * dot(vij, gw);
+      drho += sph::continuity(rhoi, volj, vij, gw);
       if (!fluid_i) return;
       if (f.visc_renorm > 0.0f) m2 -= volj * fac * r2;
-      vsig = fmaxf(vsig, fabsf(f.h * dot(vij, rij) / (r2 + f.eta2)));
-      acc -= gw * (mj * (pri + prj) / (rhoi * rhoj));
+      vsig = fmaxf(vsig, sph::viscous_signal(f.h, vij, rij, r2, f.eta2));
+      acc -= sph::pressure_pair(gw, mj, pri, prj, rhoi, rhoj);
       if constexpr (R) {
         if (rv.stress) {  // sigma = -p I + s: the deviatoric part in the same symmetric form
           // A wall shows the particle's own deviator (zero gradient into the wall, as DBC gives
@@ -426,10 +427,11 @@ struct ForcePass {
           const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
           // Each branch keeps its own product: the off path then compiles (fused multiply-adds
           // included) as before the option existed, bit for bit.
+          const float mu_ij = rheo::pair_viscosity(mui, muj, f.pair_mean);
           if (f.visc_renorm > 0.0f)
-            vsum += vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+            vsum += sph::morris_viscosity(vij_visc, mj, mu_ij, r2, fac, rhoi, rhoj, f.eta2);
           else
-            acc += vij_visc * (mj * rheo::pair_viscosity(mui, muj, f.pair_mean) * r2 * fac / (rhoi * rhoj * (r2 + f.eta2)));
+            acc += sph::morris_viscosity(vij_visc, mj, mu_ij, r2, fac, rhoi, rhoj, f.eta2);
           if constexpr (V == ViscosityKind::artificial)
             acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
                                              f.h, f.eta2);

@@ -6,9 +6,9 @@
 #include "sekiryu/sim/particles.h"
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/sim/vec.h"
-#include "../../physics/sph/eos.h"
-#include "../../physics/sph/viscosity.h"
-#include "../../physics/rheology/rheology.h"
+#include "sph/eos.h"
+#include "sph/viscosity.h"
+#include "rheology/rheology.h"
 
 namespace sekiryu::detail {
 

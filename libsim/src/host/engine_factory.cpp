@@ -137,6 +137,32 @@ Derived derive(const SceneConfig& s, const ParticleSet& p) {
   return d;
 }
 
+RunConstants run_constants(const SceneConfig& s, const Derived& d) {
+  RunConstants r;
+  r.present = true;
+  r.c0 = d.c0;
+  r.gamma = s.eos.gamma;
+  r.kernel = name_of(s.kernel.kind);
+  r.gravity = s.gravity;
+  r.domain_min = d.domain_min;
+  r.domain_max = d.domain_max;
+  for (const Material& m : s.materials) {
+    MaterialConstants c;
+    c.name = m.name;
+    c.law = name_of(m.rheology);
+    c.rho0 = m.rho0;
+    c.mass = m.rho0 * std::pow(s.dp, s.dimension);  // as the engine's material_params
+    c.pore_ratio = m.saturated ? m.pore_fluid_rho0 / m.rho0 : 0.0;
+    c.erodible = m.erodible;
+    r.materials.push_back(std::move(c));
+  }
+  r.georef = s.georef.present;
+  r.crs = s.georef.crs;
+  r.geotransform = s.georef.geotransform;
+  r.scene_text = s.text;
+  return r;
+}
+
 std::unique_ptr<Engine> make_engine(const SceneConfig& scene, const ParticleSet& particles,
                                     Device device) {
   for (size_t i = 0; i < particles.size(); ++i)

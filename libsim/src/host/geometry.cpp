@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "../engine/factory.h"
-#include "../../physics/sph/eos.h"
+#include "sph/eos.h"
 #include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/snapshot_io.h"
 

@@ -539,8 +539,22 @@ SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_fo
     if (in) msg += ", at: " + src;
     throw InputError(msg);
   }
-  return build(Field{name_for_messages, "", root, line_of(root, 1)});
+  SceneConfig s = build(Field{name_for_messages, "", root, line_of(root, 1)});
+  s.text = yaml_text;
+  return s;
 }
+
+namespace {
+template <class T, std::size_t N>
+const char* name_in(const Name<T> (&names)[N], T v) {
+  for (const auto& e : names)
+    if (e.value == v) return e.name.data();
+  return "unknown";
+}
+}  // namespace
+
+const char* name_of(KernelKind k) { return name_in(kKernels, k); }
+const char* name_of(RheologyKind r) { return name_in(kRheologies, r); }
 
 SceneConfig load_scene(const std::string& path) {
   std::error_code ec;

@@ -19,13 +19,15 @@ namespace {
 
 constexpr const char* kFormat = "sekiryu-snapshot-1";
 constexpr const char* kStress = "stress";  // optional dataset: elastoplastic materials only
+constexpr const char* kRun = "run";        // optional group: the run's constants (RunConstants)
 constexpr size_t kChunkMin = 4096;          // smaller sets: chunk index and filter cost outweigh the gain
 constexpr size_t kChunkBytes = 512 * 1024;  // well inside HDF5's default 1 MiB chunk cache for partial reads
 
 // File attributes, one per SnapshotMeta member.
 #define SK_META_FIELDS(X) X(time) X(step) X(dt) X(dp) X(h) X(rho0) X(mass) X(dimension) X(scene) X(scene_file)
 // Catches most additions to SnapshotMeta that SK_META_FIELDS does not know about yet.
-struct MetaMirror { double a; long b; double c, d, e, f, g; int i; std::string s, t; };
+// `run` (RunConstants) is written apart, as the group kRun.
+struct MetaMirror { double a; long b; double c, d, e, f, g; int i; std::string s, t; RunConstants r; };
 static_assert(sizeof(SnapshotMeta) == sizeof(MetaMirror), "SnapshotMeta changed: update SK_META_FIELDS");
 
 // Errors travel as exceptions; HDF5's own stderr dump would only duplicate them. Restores
@@ -139,6 +141,123 @@ template <class T> void get_value(const Ctx& c, hid_t obj, const char* name, T& 
   }
 }
 
+template <class T> void put_array(const Ctx& c, hid_t obj, const char* name, const T* v, hsize_t n) {
+  Handle space(c.check(H5Screate_simple(1, &n, nullptr), "H5Screate_simple", name), H5Sclose);
+  Handle a(c.check(H5Acreate2(obj, name, H5Of<T>::file(), space, H5P_DEFAULT, H5P_DEFAULT), "H5Acreate2", name),
+           H5Aclose);
+  c.check(H5Awrite(a, H5Of<T>::mem(), v), "H5Awrite", name);
+}
+
+template <class T> void get_array(const Ctx& c, hid_t obj, const char* name, T* v, hsize_t n) {
+  if (c.check(H5Aexists(obj, name), "H5Aexists", name) == 0) c.fail(std::string("missing attribute '") + name + "'");
+  Handle a(c.check(H5Aopen(obj, name, H5P_DEFAULT), "H5Aopen", name), H5Aclose);
+  Handle space(c.check(H5Aget_space(a), "H5Aget_space", name), H5Sclose);
+  if (hsize_t(H5Sget_simple_extent_npoints(space)) != n)
+    c.fail(std::string("attribute '") + name + "' does not hold " + std::to_string(n) + " values");
+  c.check(H5Aread(a, H5Of<T>::mem(), v), "H5Aread", name);
+}
+
+// Text of any length (an attribute holds at most 64 KiB): a dataset of bytes.
+void put_text(const Ctx& c, hid_t obj, const char* name, const std::string& text) {
+  const hsize_t n = text.size();
+  Handle space(c.check(H5Screate_simple(1, &n, nullptr), "H5Screate_simple", name), H5Sclose);
+  Handle d(c.check(H5Dcreate2(obj, name, H5T_STD_U8LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Dcreate2", name),
+           H5Dclose);
+  if (n) c.check(H5Dwrite(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.data()), "H5Dwrite", name);
+}
+
+std::string get_text(const Ctx& c, hid_t obj, const char* name) {
+  if (c.check(H5Lexists(obj, name, H5P_DEFAULT), "H5Lexists", name) == 0) c.fail(std::string("missing dataset '") + name + "'");
+  Handle d(c.check(H5Dopen2(obj, name, H5P_DEFAULT), "H5Dopen2", name), H5Dclose);
+  Handle space(c.check(H5Dget_space(d), "H5Dget_space", name), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (n < 0) c.fail(std::string("dataset '") + name + "' has no extent");
+  std::string r(size_t(n), '\0');
+  if (n) c.check(H5Dread(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()), "H5Dread", name);
+  return r;
+}
+
+void put_vec3(const Ctx& c, hid_t obj, const char* name, const Vec3d& v) {
+  const double a[3] = {v.x, v.y, v.z};
+  put_array(c, obj, name, a, 3);
+}
+
+Vec3d get_vec3(const Ctx& c, hid_t obj, const char* name) {
+  double a[3];
+  get_array(c, obj, name, a, 3);
+  return {a[0], a[1], a[2]};
+}
+
+std::string material_group(size_t k) { return "material_" + std::to_string(k); }
+
+void write_run(const Ctx& c, hid_t file, const RunConstants& r) {
+  Handle g(c.check(H5Gcreate2(file, kRun, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2", kRun), H5Gclose);
+  put_value(c, g, "c0", r.c0);
+  put_value(c, g, "gamma", r.gamma);
+  put_value(c, g, "kernel", r.kernel);
+  put_vec3(c, g, "gravity", r.gravity);
+  put_vec3(c, g, "domain_min", r.domain_min);
+  put_vec3(c, g, "domain_max", r.domain_max);
+  put_value(c, g, "materials", int(r.materials.size()));
+  for (size_t k = 0; k < r.materials.size(); ++k) {
+    const MaterialConstants& m = r.materials[k];
+    const std::string name = material_group(k);
+    Handle mg(c.check(H5Gcreate2(g, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate2", name), H5Gclose);
+    put_value(c, mg, "name", m.name);
+    put_value(c, mg, "law", m.law);
+    put_value(c, mg, "rho0", m.rho0);
+    put_value(c, mg, "mass", m.mass);
+    put_value(c, mg, "pore_ratio", m.pore_ratio);
+    put_value(c, mg, "erodible", int(m.erodible));
+  }
+  put_value(c, g, "georef", int(r.georef));
+  if (r.georef) {
+    put_value(c, g, "crs", r.crs);
+    put_array(c, g, "geotransform", r.geotransform.data(), 6);
+  }
+  put_text(c, g, "scene_text", r.scene_text);
+}
+
+RunConstants read_run(const Ctx& c, hid_t file) {
+  RunConstants r;
+  if (c.check(H5Lexists(file, kRun, H5P_DEFAULT), "H5Lexists", kRun) == 0) return r;  // an older snapshot
+  Handle g(c.check(H5Gopen2(file, kRun, H5P_DEFAULT), "H5Gopen2", kRun), H5Gclose);
+  r.present = true;
+  get_value(c, g, "c0", r.c0);
+  get_value(c, g, "gamma", r.gamma);
+  get_value(c, g, "kernel", r.kernel);
+  r.gravity = get_vec3(c, g, "gravity");
+  r.domain_min = get_vec3(c, g, "domain_min");
+  r.domain_max = get_vec3(c, g, "domain_max");
+  int nmat = 0;
+  get_value(c, g, "materials", nmat);
+  if (nmat < 0 || nmat > 255) c.fail("run/materials is " + std::to_string(nmat) + ", expected 0 to 255");
+  for (int k = 0; k < nmat; ++k) {
+    const std::string name = material_group(size_t(k));
+    if (c.check(H5Lexists(g, name.c_str(), H5P_DEFAULT), "H5Lexists", name) == 0) c.fail("missing group 'run/" + name + "'");
+    Handle mg(c.check(H5Gopen2(g, name.c_str(), H5P_DEFAULT), "H5Gopen2", name), H5Gclose);
+    MaterialConstants m;
+    int erodible = 0;
+    get_value(c, mg, "name", m.name);
+    get_value(c, mg, "law", m.law);
+    get_value(c, mg, "rho0", m.rho0);
+    get_value(c, mg, "mass", m.mass);
+    get_value(c, mg, "pore_ratio", m.pore_ratio);
+    get_value(c, mg, "erodible", erodible);
+    m.erodible = erodible != 0;
+    r.materials.push_back(std::move(m));
+  }
+  int georef = 0;
+  get_value(c, g, "georef", georef);
+  r.georef = georef != 0;
+  if (r.georef) {
+    get_value(c, g, "crs", r.crs);
+    get_array(c, g, "geotransform", r.geotransform.data(), 6);
+  }
+  r.scene_text = get_text(c, g, "scene_text");
+  return r;
+}
+
 template <class T, int C, class V>
 void write_field(const Ctx& c, hid_t file, const char* name, const std::vector<V>& v, const char* unit,
                  const char* desc) {
@@ -209,6 +328,7 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
 #define SK_PUT_META(m) put_value(c, f, #m, meta.m);
     SK_META_FIELDS(SK_PUT_META)
 #undef SK_PUT_META
+    if (meta.run.present) write_run(c, f, meta.run);
 #define SK_PUT_FIELD(m, T, C, unit, desc) write_field<T, C>(c, f, #m, p.m, unit, desc);
     SEKIRYU_PARTICLE_FIELDS(SK_PUT_FIELD)
 #undef SK_PUT_FIELD
@@ -254,6 +374,7 @@ ParticleSet read_snapshot(const std::string& path, SnapshotMeta* meta) {
 #define SK_GET_META(x) get_value(c, f, #x, m.x);
     SK_META_FIELDS(SK_GET_META)
 #undef SK_GET_META
+    m.run = read_run(c, f);
     *meta = std::move(m);
   }
   return p;

@@ -1,16 +1,15 @@
 #pragma once
-// The run's equation of state and material constants as post-processing needs them
-// (docs/products.md, "Pressure"): snapshots hold density, not pressure, and not the speed of
-// sound. Host-only.
+// The run's equation of state, kernel and material constants as post-processing needs them
+// (docs/products.md, "Pressure"): snapshots hold density, not pressure; the constants come from
+// the snapshot's run constants (SnapshotMeta::run), or for older snapshots from the scene.
+// Host-only; the formulas are the solver's (libsim/physics), evaluated in double.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sekiryu/sim/particles.h"
-
-namespace sekiryu {
-struct SceneConfig;
-}
+#include "sekiryu/sim/scene.h"
 
 namespace sekiryu::post {
 
@@ -26,6 +25,7 @@ struct GaugeEos {
   std::vector<double> material_rho0;  // kg/m3
   std::vector<double> pore_ratio;     // rho_w / rho_sat for saturated materials, 0 for dry ones
   double gravity = 9.81;              // m/s2, |g| of the scene
+  KernelKind kernel = KernelKind::wendland;  // the run's kernel (gauges interpolate with it)
 
   // Reference density of material `mat` (the snapshot's rho0 without materials).
   double rho0_of(uint8_t mat, double snapshot_rho0) const {
@@ -34,7 +34,8 @@ struct GaugeEos {
   double pore_ratio_of(uint8_t mat) const { return mat < pore_ratio.size() ? pore_ratio[mat] : 0.0; }
   // Particle mass: rho0 of its material x dp^dim (the snapshot's uniform mass without materials).
   double mass_of(uint8_t mat, const SnapshotMeta& m) const {
-    return mat < material_rho0.size() ? m.mass * material_rho0[mat] / m.rho0 : m.mass;
+    if (mat >= material_rho0.size() || material_rho0[mat] == m.rho0) return m.mass;
+    return m.mass * material_rho0[mat] / m.rho0;
   }
 };
 using RunEos = GaugeEos;
@@ -46,5 +47,7 @@ double particle_pressure(const ParticleSet& p, size_t i, const SnapshotMeta& m, 
 // c0 derived as the solver does (`derive` on the first snapshot's particles), gamma, gravity
 // and the materials of a scene. Throws InputError when c0 cannot be derived.
 GaugeEos eos_from_scene(const SceneConfig& scene, const ParticleSet& first_snapshot);
+// The same from the snapshot's run constants; empty for a snapshot written without them.
+std::optional<GaugeEos> eos_from_meta(const SnapshotMeta& meta);
 
 }  // namespace sekiryu::post

@@ -92,8 +92,10 @@ struct SectionReading {
   int in_slab = 0;       // fluid particles within dp/2 of the plane
   int crossed = 0;       // net particles that crossed since the previous snapshot
 };
+// With `eos`, each particle's volume is its material's mass over its density (without: the
+// snapshot's uniform mass, right for one phase only).
 SectionReading evaluate(const SectionGauge& g, const ParticleSet& p, const SnapshotMeta& m,
-                        const ParticleSet* previous, double previous_time);
+                        const ParticleSet* previous, double previous_time, const GaugeEos* eos = nullptr);
 
 struct GaugeSet {
   std::vector<PointGauge> points;
@@ -105,10 +107,21 @@ struct GaugeSet {
 // The scene file's top-level `gauges:` list (docs/scene.md, "gauges"); an empty set when the
 // scene has none. Throws InputError naming file, line, key and value.
 GaugeSet load_gauges(const std::string& scene_file);
+// The same from a scene's text (a snapshot's RunConstants::scene_text); `file` names it in messages.
+GaugeSet parse_gauges(const std::string& yaml_text, const std::string& file);
 // Throws InputError naming the gauge when a point, a wall box or a section point lies outside
 // the domain [lo, hi] (2-D ignores y).
 void check_in_domain(const GaugeSet& g, const Vec3d& lo, const Vec3d& hi, int dimension,
                      const std::string& scene_file);
+
+// A run's gauges, checked against its domain, and its EOS: from the first snapshot's run
+// constants (SnapshotMeta::run), or for a snapshot written without them from the run's scene
+// file. Throws InputError naming the snapshot where neither is there.
+struct RunGauges {
+  GaugeSet set;
+  GaugeEos eos;
+};
+RunGauges run_gauges(const std::string& snapshot, const SnapshotMeta& meta, const ParticleSet& first);
 
 struct GaugeOutput {
   bool h5 = false;         // also OUT/gauges.h5, a group per gauge (the CSV columns)

@@ -28,6 +28,9 @@ std::vector<std::string> volume_columns(const VolumeOptions& o);
 Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std::string>* warnings = nullptr);
 
 // Reads the materials (name, erodible) of a scene file into o; false (and a message) if it fails.
+// Material names and erodible flags from a snapshot's run constants; false for a snapshot
+// written without them.
+bool materials_from_meta(const SnapshotMeta& m, VolumeOptions& o);
 bool materials_from_scene(const std::string& scene_file, VolumeOptions& o, std::string* why);
 
 }  // namespace sekiryu::post

@@ -36,6 +36,8 @@ struct Derived {
   int ncell[3] = {1, 1, 1};
 };
 Derived derive(const SceneConfig& s, const ParticleSet& p);
+// The constants a snapshot carries for the products (particles.h RunConstants).
+RunConstants run_constants(const SceneConfig& s, const Derived& d);
 
 class Engine {
  public:

@@ -2,6 +2,7 @@
 // Host-side particle state in structure-of-arrays, in id order: what snapshots hold and what
 // the engine is built from. The single list of fields (name, type, unit) below drives
 // allocation, HDF5/VTK names and docs/fields.md.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -52,6 +53,33 @@ struct ParticleSet {
   }
 };
 
+// One material as the products need it.
+struct MaterialConstants {
+  std::string name;
+  std::string law;         // the scene's rheology name
+  double rho0 = 0;         // kg/m3, the phase's reference density (its Tait EOS)
+  double mass = 0;         // kg, particle mass rho0 dp^dimension
+  double pore_ratio = 0;   // rho_w / rho_sat of a saturated material (3.16), else 0
+  bool erodible = false;
+};
+
+// The run's constants, so that a snapshot alone is enough to export and render it: products
+// read these instead of re-reading or re-deriving the scene (which may not travel with the run).
+// Absent (present = false) in snapshots written before they were stored.
+struct RunConstants {
+  bool present = false;
+  double c0 = 0;             // m/s
+  double gamma = 7;          // Tait exponent
+  std::string kernel;        // "wendland" or "cubic"
+  Vec3d gravity{};           // m/s2
+  Vec3d domain_min{}, domain_max{};  // m, the computation domain
+  std::vector<MaterialConstants> materials;  // the scene's `materials`, in order; empty: one phase
+  bool georef = false;       // the scene's georef (CRS and geotransform of its DTM)
+  std::string crs;
+  std::array<double, 6> geotransform{};
+  std::string scene_text;    // the scene file as the run read it (its gauges, for the products)
+};
+
 struct SnapshotMeta {
   double time = 0.0;   // s
   long step = 0;
@@ -63,6 +91,7 @@ struct SnapshotMeta {
   int dimension = 3;
   std::string scene;   // scene name
   std::string scene_file;
+  RunConstants run;
 };
 
 }  // namespace sekiryu

@@ -178,6 +178,7 @@ struct Georef {
 
 struct SceneConfig {
   std::string file;         // where it came from (for messages)
+  std::string text;         // the YAML it was parsed from (snapshots carry it)
   std::string name = "scene";
   int dimension = 3;        // 2: the x-z plane (y = 0), as DualSPHysics does
   double dp = 0.0;          // m, particle spacing (required)
@@ -221,5 +222,8 @@ struct SceneConfig {
 // Parses and validates a YAML scene. Throws InputError naming file, line, key and value.
 SceneConfig load_scene(const std::string& path);
 SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_for_messages);
+// The scene's names of a kernel and of a rheology.
+const char* name_of(KernelKind k);
+const char* name_of(RheologyKind r);
 
 }  // namespace sekiryu
