@@ -7,11 +7,12 @@ function(sekiryu_test name)
   target_link_libraries(${name} PRIVATE sekiryu_sim sekiryu_post sekiryu_physics sekiryu_warnings GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/libsim/src ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE SEKIRYU_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
-                                             SEKIRYU_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+                                             SEKIRYU_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                             SEKIRYU_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
 endfunction()
 
-sekiryu_test(unit_tests unit/test_scene.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp
+sekiryu_test(unit_tests unit/test_scene.cpp unit/test_scene_schema.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp
                         unit/test_engine_modes.cpp unit/test_run_errors.cpp unit/test_particles_file.cpp
                         unit/test_gauges.cpp)
 target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})

@@ -6,7 +6,8 @@ namespace sekiryu::app {
 // Each subcommand registers its options and returns the function that runs it.
 std::function<int()> add_run(CLI::App& app);
 std::function<int()> add_bench(CLI::App& app);
-std::function<int()> add_gauges(CLI::App& app);  // cmd_gauges.cpp (libpost, host-only)
+std::function<int()> add_gauges(CLI::App& app);
+std::function<int()> add_schema(CLI::App& app);  // cmd_schema.cpp (the scene schema)  // cmd_gauges.cpp (libpost, host-only)
 #ifdef SEKIRYU_HAVE_GEO
 std::function<int()> add_prepare(CLI::App& app);  // geo/cmd_prepare.cpp (libterrain)
 std::function<int()> add_export(CLI::App& app);   // geo/cmd_export.cpp (libpost rasters)

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.get_subcommand("bench")->callback([&] { action = bench; });
   auto gauges = sekiryu::app::add_gauges(app);
   app.get_subcommand("gauges")->callback([&] { action = gauges; });
+  auto schema = sekiryu::app::add_schema(app);
+  app.get_subcommand("schema")->callback([&] { action = schema; });
 #ifdef SEKIRYU_HAVE_GEO
   auto prepare = sekiryu::app::add_prepare(app);
   auto exporter = sekiryu::app::add_export(app);

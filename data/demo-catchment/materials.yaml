@@ -1,5 +1,5 @@
-# Demo catchment materials (scene format, docs/scene.md): copied verbatim into scene.yaml by
-# `sekiryu prepare --materials`. Indices follow this order: 0 debris, 1 channel-bed.
+# Demo catchment materials (scene format, docs/scene.md): read by `sekiryu prepare --materials`
+# and written into scene.yaml with every key. Indices follow this order: 0 debris, 1 channel-bed.
 materials:
   - name: debris            # the landslide source: a saturated, cohesive gravelly mud
     rho0: 1900

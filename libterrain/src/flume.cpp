@@ -18,37 +18,15 @@
 #include "text_util.h"
 
 namespace sekiryu::terrain {
+// Defaults for a run without --materials: data/materials/usgs-flume.yaml, built in.
+extern const char* const kUsgsFlumeMaterials;
+
 namespace {
 
 using detail::cat;
 using detail::num;
 constexpr double kG = 9.81, kGamma = 7, kPi = 3.14159265358979323846;
 
-// Defaults for a run without --materials: a saturated sand-gravel-mud mixture for the source
-// and the bed (friction ~40 degrees, as measured; the reference README), cohesionless.
-constexpr const char* kDefaultMaterials = R"(materials:
-  - name: debris          # the 6 m3 source
-    rho0: 2000
-    rheology: hbp
-    mu: 1.0               # Pa s^n, consistency
-    n: 1.0
-    m: 100                # s, Papanastasiou
-    yield: mohr_coulomb
-    phi: 40
-    cohesion: 0
-  - name: bed             # the 12 cm erodible bed, x = 6 .. 53 m
-    rho0: 2000
-    rheology: hbp
-    mu: 1.0
-    n: 1.0
-    m: 100
-    yield: mohr_coulomb
-    phi: 40
-    cohesion: 0
-    erodible: true
-    porosity: 0.4
-    water_content: 0.22
-)";
 
 // The bed's centre line: angle, position (x horizontal downslope, z up), exact per part.
 struct Profile {
@@ -98,7 +76,7 @@ PrepareResult prepare_usgs_flume(const FlumeOptions& o) {
 
   // Materials: the file's, or the defaults, validated by the solver's parser either way.
   const detail::MaterialsFile mats =
-      o.materials.empty() ? detail::parse_materials_text(kDefaultMaterials, "built-in USGS flume materials (docs/terrain.md)")
+      o.materials.empty() ? detail::parse_materials_text(kUsgsFlumeMaterials, "built-in data/materials/usgs-flume.yaml")
                           : detail::read_materials_file(o.materials);
   int src_mat = -1, bed_mat = -1;
   for (size_t k = 0; k < mats.materials.size(); ++k) {
@@ -253,9 +231,8 @@ PrepareResult prepare_usgs_flume(const FlumeOptions& o) {
       t.domain_max = {xmax + 2 * dp, ymax + 2 * dp, zmax + lift + 10 * dp};
       t.domain_note = "the flume's bounding box; above it room for the lifted gate";
       const double vx = o.gate_speed * std::sin(th), vz = o.gate_speed * std::cos(th);
-      t.motions = cat("motions:\n  - name: headgate          # lifts along the bed normal, clear of the flow after ",
-                      num(t_open), " s\n    velocity: [", detail::shortest(vx), ", 0, ", detail::shortest(vz),
-                      "]\n    start: 0\n    end: ", detail::shortest(t_open), "\n");
+      t.motions = {Motion{"headgate", {vx, 0, vz}, 0, t_open}};
+      t.motion_notes = {cat("lifts along the bed normal, clear of the flow after ", num(t_open), " s")};
       t.materials = &mats;
       SnapshotMeta meta;
       meta.dp = dp;

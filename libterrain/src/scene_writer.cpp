@@ -15,26 +15,6 @@
 
 namespace sekiryu::terrain::detail {
 namespace fs = std::filesystem;
-namespace {
-
-std::string vec3(double a, double b, double c) {
-  return cat("[", shortest(a), ", ", shortest(b), ", ", shortest(c), "]");
-}
-
-std::string yaml_quote(const std::string& s) {  // single-quoted YAML scalar
-  std::string o;
-  o.reserve(s.size() + 8);
-  o.push_back('\'');
-  for (char c : s) {
-    o.push_back(c);
-    if (c == '\'') o.push_back('\'');
-  }
-  o.push_back('\'');
-  return o;
-}
-
-}  // namespace
-
 std::string shortest(double v) {
   char b[64];
   const auto r = std::to_chars(b, b + sizeof b, v);
@@ -79,48 +59,52 @@ MaterialsFile parse_materials_text(const std::string& text, const std::string& p
     const std::string key = kv.first.as<std::string>();
     if (key != "materials")
       throw InputError(cat(path, ":", std::to_string(kv.first.Mark().line + 1), ": key '", key,
-                           "': a materials file holds only the `materials:` list (it is copied verbatim into scene.yaml)"));
+                           "': a materials file holds only the `materials:` list (docs/terrain.md)"));
   }
-  // The solver's parser, with the file's text first so its line numbers are the file's.
-  const SceneConfig s = parse_scene(cat(f.text, "dp: 1\ntime: {end: 1}\nparticles: unused.h5\n"), path);
-  f.materials = s.materials;
+  f.materials = parse_materials(f.text, path);  // the scene reader's checks and messages
   if (f.materials.empty()) throw InputError(cat(path, ": the materials list is empty"));
   return f;
 }
 
-std::string scene_yaml(const SceneText& s) {
-  std::ostringstream y;
-  std::istringstream hdr(s.header);
-  for (std::string line; std::getline(hdr, line);) y << "# " << line << "\n";
-  y << "# Every physics key is written explicitly; edit freely, the particles stay valid while dp is kept.\n"
-    << "name: " << yaml_quote(s.name) << "\n"
-    << "dimension: 3\n"
-    << "dp: " << shortest(s.dp) << "\n"
-    << "gravity: " << vec3(0, 0, -s.g) << "\n"
-    << "time:\n  end: " << shortest(s.t_end) << "\n"
-    << "kernel:\n  type: wendland\n  h_over_dp: " << shortest(std::sqrt(3.0)) << "\n"
-    << "eos:\n  rho0: " << shortest(s.rho0) << "          # boundary particles (and the fluid without materials)\n"
-    << "  gamma: " << shortest(s.gamma) << "\n  c0: " << shortest(s.c0) << "            # " << s.c0_note << "\n"
-    << "  zeta: " << shortest(s.zeta) << "\n  h_ref: 0\n"
-    << "viscosity:\n  model: artificial\n  alpha: 0.1\n  nu: 1.0e-6\n  cs: 0.12\n  ci: 0.0066\n  boundary: true\n"
-    << "density_diffusion:\n  model: fourtakas\n  delta: 0.1\n"
-    << "integrator:\n  scheme: symplectic\n  verlet_ns: 40\n  cfl: 0.2\n  viscous_dt_coef: 0.125\n"
-    << "  dt_fixed: 0\n  dt_min: 1.0e-9\n"
-    << "neighbours:\n  cells_per_support: 2\n"
-    << "domain:                # " << s.domain_note << "\n"
-    << "  min: " << vec3(s.domain_min[0], s.domain_min[1], s.domain_min[2]) << "\n"
-    << "  max: " << vec3(s.domain_max[0], s.domain_max[1], s.domain_max[2]) << "\n"
-    << "  periodic: []\n"
-    << "output:\n  every: " << shortest(s.output_every) << "\n  vtk: true\n"
-    << "particles: particles.h5\n";
-  if (s.crs) {
-    y << "georef:\n  crs: " << yaml_quote(*s.crs) << "\n  geotransform: [";
-    for (int k = 0; k < 6; ++k) y << (k ? ", " : "") << shortest(s.geotransform[size_t(k)]);
-    y << "]\n";
+SceneConfig scene_config(const SceneText& t) {
+  SceneConfig s;
+  s.name = t.name;
+  s.dimension = 3;
+  s.dp = t.dp;
+  s.gravity = {0, 0, -t.g};
+  s.t_end = t.t_end;
+  s.kernel.kind = KernelKind::wendland;
+  s.kernel.h_over_dp = std::sqrt(3.0);
+  s.eos.rho0 = t.rho0;
+  s.eos.gamma = t.gamma;
+  s.eos.c0 = t.c0;
+  s.eos.zeta = t.zeta;
+  s.viscosity.kind = ViscosityKind::artificial;
+  s.viscosity.alpha = kPreparedAlpha;
+  s.domain.min = Vec3d{t.domain_min[0], t.domain_min[1], t.domain_min[2]};
+  s.domain.max = Vec3d{t.domain_max[0], t.domain_max[1], t.domain_max[2]};
+  s.output.every = t.output_every;
+  s.particles_file = "particles.h5";
+  if (t.crs) {
+    s.georef.present = true;
+    s.georef.crs = *t.crs;
+    s.georef.geotransform = t.geotransform;
   }
-  y << s.motions;
-  if (s.materials) y << "# materials: verbatim from " << s.materials->path << "\n" << s.materials->text;
-  return y.str();
+  s.motions = t.motions;
+  if (t.materials) s.materials = t.materials->materials;
+  return s;
+}
+
+std::string scene_yaml(const SceneText& t) {
+  SceneWriteOptions o;
+  o.header = cat(t.header, "\nEvery physics key is written explicitly; edit freely, the particles stay valid while dp is kept.");
+  o.comments = {{"eos.rho0", "boundary particles (and the fluid without materials)"},
+                {"eos.c0", t.c0_note},
+                {"domain", t.domain_note}};
+  if (t.materials) o.comments.emplace_back("materials", cat("from ", t.materials->path));
+  for (size_t k = 0; k < t.motion_notes.size(); ++k)
+    o.comments.emplace_back(cat("motions[", std::to_string(k), "].name"), t.motion_notes[k]);
+  return write_scene(scene_config(t), o);
 }
 
 void write_scene_folder(const std::string& out_s, bool overwrite, const ParticleSet& p, const SnapshotMeta& meta_in,

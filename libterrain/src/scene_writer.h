@@ -11,10 +11,10 @@
 
 namespace sekiryu::terrain::detail {
 
-// A `materials:` list file, validated with the solver's own parser, and its text to copy.
+// A `materials:` list file, read with the solver's own scene reader.
 struct MaterialsFile {
   std::string path;
-  std::string text;                 // verbatim, ends with a newline
+  std::string text;                 // as read, ends with a newline
   std::vector<Material> materials;  // in file order (particles carry these indices)
   int index(const std::string& name, const std::string& who) const;  // InputError when unknown
   std::string names() const;        // "a, b, c"
@@ -32,9 +32,15 @@ struct SceneText {
   std::string domain_note;
   std::optional<std::string> crs;   // georef, when the scene is georeferenced
   std::array<double, 6> geotransform{};
-  std::string motions;              // a `motions:` block or empty
+  std::vector<Motion> motions;
+  std::vector<std::string> motion_notes;  // a comment per motion (may be empty)
   const MaterialsFile* materials = nullptr;
 };
+// Prepared scenes' artificial viscosity (docs/terrain.md): more damping than the solver's
+// default 0.01 for coarse field runs.
+constexpr double kPreparedAlpha = 0.1;
+// The scene a prepared folder holds, and its text through the solver's scene writer (every key).
+SceneConfig scene_config(const SceneText& s);
 std::string scene_yaml(const SceneText& s);
 
 // Writes particles.h5, scene.yaml and summary.json (the `summary` text) into a temporary

@@ -1,5 +1,5 @@
 // terrain::prepare with materials, erosion zones, dams and buildings: the written scene (the
-// materials copied verbatim, read back by the solver), the summary, and the refusals.
+// file's materials with every key, read back by the solver), the summary, and the refusals.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -28,15 +28,23 @@ Inputs bed_case(const std::string& name) {
   return in;
 }
 
-TEST(PrepareMaterials, SceneCarriesTheMaterialsVerbatimAndTheSolverReadsTheBed) {
+TEST(PrepareMaterials, SceneCarriesTheMaterialsAndTheSolverReadsTheBed) {
   Inputs in = bed_case("mat_e2e");
   const PrepareResult r = prepare(in.opt);
   EXPECT_EQ(r.fluid, 128u);       // 8 x 8 columns x 2
   EXPECT_EQ(r.bed, 154u);         // round(6 x 4 x 0.8 / 0.5^3) = round(153.6), over 12 x 8 columns
   EXPECT_NEAR(r.bed_volume, 24 * 0.8, 0.5 * 0.125);
-  const std::string scene_text = slurp(r.scene_file);
-  EXPECT_NE(scene_text.find(slurp(in.opt.materials)), std::string::npos) << "materials not copied verbatim";
   const SceneConfig s = load_scene(r.scene_file);
+  // The file's materials, key for key (every key written, defaults included).
+  const std::vector<Material> file = parse_materials(slurp(in.opt.materials), in.opt.materials);
+  ASSERT_EQ(s.materials.size(), file.size());
+  for (size_t k = 0; k < file.size(); ++k) {
+    SceneConfig a, b;
+    a.materials = {file[k]};
+    b.materials = {s.materials[k]};
+    EXPECT_EQ(write_scene(a), write_scene(b)) << "materials[" << k << "]";
+  }
+  EXPECT_NE(slurp(r.scene_file).find("  pore_fluid_rho0: 1000\n"), std::string::npos) << "not every key written";
   ASSERT_EQ(s.materials.size(), 2u);
   EXPECT_EQ(s.materials[1].name, "soil");
   EXPECT_TRUE(s.materials[1].erodible);

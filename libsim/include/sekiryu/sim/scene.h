@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sekiryu/sim/vec.h"
@@ -222,6 +223,22 @@ struct SceneConfig {
 // Parses and validates a YAML scene. Throws InputError naming file, line, key and value.
 SceneConfig load_scene(const std::string& path);
 SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_for_messages);
+// Writes a scene as YAML through the schema: every key, so that the file states all the
+// physics it runs with (defaults included) and reads back to the same scene.
+struct SceneWriteOptions {
+  std::string header;  // comment lines at the top (without '#')
+  // Comments after keys: {"eos.c0", "from zeta"}; a section name comments its header line.
+  std::vector<std::pair<std::string, std::string>> comments;
+};
+std::string write_scene(const SceneConfig& s, const SceneWriteOptions& o = {});
+// The Markdown key table of a section ("top", "eos", "materials[i]", ...) from the schema.
+std::string scene_key_table(const std::string& section);
+// `markdown` (docs/scene.md, named `name` in messages) with every generated table, between
+// "<!-- keys: SECTION -->" and "<!-- /keys -->", brought up to date.
+std::string update_scene_docs(const std::string& markdown, const std::string& name);
+// A `materials:` list read by the scene reader (same checks, messages with the file's lines).
+std::vector<Material> parse_materials(const std::string& yaml_text, const std::string& file);
+
 // The scene's names of a kernel and of a rheology.
 const char* name_of(KernelKind k);
 const char* name_of(RheologyKind r);

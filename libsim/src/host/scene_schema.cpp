@@ -1,0 +1,442 @@
+// The scene schema (scene_schema.h): every key of the scene file once.
+#include "scene_schema.h"
+
+#include <string>
+
+namespace sekiryu::scene_io {
+namespace {
+
+template <class T> struct MemberOf;
+template <class S, class T> struct MemberOf<T S::*> {
+  using Owner = S;
+  using Type = T;
+};
+template <auto M> using Owner = typename MemberOf<decltype(M)>::Owner;
+
+template <auto M> void read_value(const Field& f, Owner<M>& s, const Key<Owner<M>>& k, int) {
+  if constexpr (std::is_same_v<typename MemberOf<decltype(M)>::Type, bool> ||
+                std::is_same_v<typename MemberOf<decltype(M)>::Type, std::string>)
+    read(f, s.*M);
+  else
+    read(f, s.*M, k.range);
+}
+template <auto M, const auto& N> void read_name(const Field& f, Owner<M>& s, const Key<Owner<M>>&, int) {
+  read(f, s.*M, N);
+}
+template <auto M, Y y> void read_vec(const Field& f, Owner<M>& s, const Key<Owner<M>>&, int dim) {
+  read(f, s.*M, dim, y);
+}
+
+template <auto M> std::string number_text(const Owner<M>& s) { return num(double(s.*M)); }
+template <auto M> std::string int_text(const Owner<M>& s) { return std::to_string(s.*M); }
+template <auto M> std::string bool_text(const Owner<M>& s) { return s.*M ? "true" : "false"; }
+template <auto M> std::string string_text(const Owner<M>& s) { return yaml_quote(s.*M); }
+template <auto M> std::string vector_text(const Owner<M>& s) { return vec_text(s.*M); }
+template <auto M, const auto& N> std::string name_text(const Owner<M>& s) { return name_in(N, s.*M); }
+template <const auto& N> std::string names_text() {
+  std::string v;
+  for (const auto& e : N) v += (v.empty() ? "`" : ", `") + std::string(e.name) + "`";
+  return v;
+}
+
+template <class S>
+Key<S> make_key(std::string_view name, std::string_view type, std::string_view unit, Range range,
+                std::string_view cond, std::string_view meaning) {
+  Key<S> k;
+  k.name = name;
+  k.type = type;
+  k.unit = unit;
+  k.range = range;
+  k.cond = cond;
+  k.meaning = meaning;
+  return k;
+}
+
+template <auto M>
+Key<Owner<M>> num_key(std::string_view name, std::string_view unit, Range r, std::string_view cond,
+                      std::string_view note, bool required, bool own_reader, std::string_view meaning) {
+  Key<Owner<M>> k = make_key<Owner<M>>(name, "number", unit, r, cond, meaning);
+  k.note = note;
+  k.required = required;
+  k.read = own_reader ? nullptr : &read_value<M>;
+  k.value = &number_text<M>;
+  return k;
+}
+template <auto M>
+Key<Owner<M>> int_key(std::string_view name, std::string_view unit, Range r, std::string_view cond,
+                      std::string_view note, bool required, bool own_reader, std::string_view meaning) {
+  Key<Owner<M>> k = make_key<Owner<M>>(name, "int", unit, r, cond, meaning);
+  k.note = note;
+  k.required = required;
+  k.read = own_reader ? nullptr : &read_value<M>;
+  k.value = &int_text<M>;
+  return k;
+}
+template <auto M>
+Key<Owner<M>> bool_key(std::string_view name, std::string_view cond, std::string_view meaning) {
+  Key<Owner<M>> k = make_key<Owner<M>>(name, "bool", "—", {}, cond, meaning);
+  k.read = &read_value<M>;
+  k.value = &bool_text<M>;
+  return k;
+}
+template <auto M>
+Key<Owner<M>> str_key(std::string_view name, std::string_view cond, std::string_view meaning) {
+  Key<Owner<M>> k = make_key<Owner<M>>(name, "string", "—", {}, cond, meaning);
+  k.read = &read_value<M>;
+  k.value = &string_text<M>;
+  return k;
+}
+template <auto M, const auto& N>
+Key<Owner<M>> name_key(std::string_view name, std::string_view cond, std::string_view note, std::string_view meaning) {
+  Key<Owner<M>> k = make_key<Owner<M>>(name, "name", "—", {}, cond, meaning);
+  k.note = note;
+  k.read = &read_name<M, N>;
+  k.value = &name_text<M, N>;
+  k.names = &names_text<N>;
+  return k;
+}
+template <auto M, Y y>
+Key<Owner<M>> vec_key(std::string_view name, std::string_view unit, std::string_view cond, std::string_view meaning) {
+  Key<Owner<M>> k = make_key<Owner<M>>(name, "vector", unit, {}, cond, meaning);
+  k.read = &read_vec<M, y>;
+  k.value = &vector_text<M>;
+  return k;
+}
+// Read by the section's own code; `value` null: not a value of its own (a section or a list).
+template <class S>
+Key<S> custom_key(std::string_view name, std::string_view type, std::string_view unit, std::string_view cond,
+                  std::string_view dflt, bool required, std::string (*value)(const S&), std::string_view meaning) {
+  Key<S> k = make_key<S>(name, type, unit, {}, cond, meaning);
+  k.dflt = dflt;
+  k.required = required;
+  k.value = value;
+  return k;
+}
+Key<SceneConfig> section_key(std::string_view name, std::string_view type, std::string_view meaning) {
+  return custom_key<SceneConfig>(name, type, "", "", "", false, nullptr, meaning);
+}
+
+template <class S> Key<S> when(bool (*applies)(const S&), Key<S> k) {
+  k.applies = applies;
+  return k;
+}
+bool elastoplastic(const Material& m) { return m.rheology == RheologyKind::elastoplastic; }
+bool mu_i(const Material& m) { return m.phi_2 > 0; }
+
+std::string opt_vec(const std::optional<Vec3d>& v) { return v ? vec_text(*v) : std::string(); }
+std::string domain_min_text(const DomainConfig& d) { return opt_vec(d.min); }
+std::string domain_max_text(const DomainConfig& d) { return opt_vec(d.max); }
+std::string periodic_text(const DomainConfig& d) {
+  std::string v;
+  for (int a = 0; a < 3; ++a)
+    if (d.periodic[size_t(a)]) v += (v.empty() ? "" : ", ") + std::string(1, "xyz"[a]);
+  return "[" + v + "]";
+}
+std::string crs_text(const Georef& g) { return g.present ? yaml_quote(g.crs) : std::string(); }
+std::string geotransform_text(const Georef& g) {
+  if (!g.present) return {};
+  std::string v;
+  for (double x : g.geotransform) v += (v.empty() ? "" : ", ") + num(x);
+  return "[" + v + "]";
+}
+std::string fluid_min_text(const FluidBox& b) { return vec_text(b.min); }
+std::string fluid_max_text(const FluidBox& b) { return vec_text(b.max); }
+std::string fluid_material_text(const FluidBox& b) { return b.material.empty() ? std::string() : yaml_quote(b.material); }
+std::string boundary_min_text(const BoundaryBox& b) { return vec_text(b.min); }
+std::string boundary_max_text(const BoundaryBox& b) { return vec_text(b.max); }
+std::string faces_text(const BoundaryBox& b) {
+  std::string v;
+  for (const auto& f : kFaces)
+    if (b.faces.*(f.value)) v += (v.empty() ? "" : ", ") + std::string(f.name);
+  return "[" + v + "]";
+}
+std::string boundary_motion_text(const BoundaryBox& b) { return b.motion.empty() ? std::string() : yaml_quote(b.motion); }
+std::string motion_name_text(const Motion& m) { return yaml_quote(m.name); }
+std::string material_name_text(const Material& m) { return yaml_quote(m.name); }
+std::string particles_text(const SceneConfig& s) { return s.particles_file.empty() ? std::string() : yaml_quote(s.particles_file); }
+
+}  // namespace
+
+std::string yaml_quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) {
+    o.push_back(c);
+    if (c == '\'') o.push_back('\'');
+  }
+  return o + "'";
+}
+
+std::string vec_text(const Vec3d& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+
+const std::vector<Key<SceneConfig>>& top_keys() {
+  static const std::vector<Key<SceneConfig>> keys = {
+      str_key<&SceneConfig::name>("name", "non-empty",
+              "Run name; the default output folder is `runs/<name>`"),
+      int_key<&SceneConfig::dimension>("dimension", "—", {.lo = 2, .hi = 3}, "", "", false, false,
+              "3-D, or 2-D in the x-z plane"),
+      num_key<&SceneConfig::dp>("dp", "m", kPositive, "", "", true, false,
+              "Initial particle spacing (lattice step)"),
+      vec_key<&SceneConfig::gravity, Y::must_be_zero>("gravity", "m/s²", "",
+              "Body acceleration"),
+      section_key("time", "mapping", "See `time` below; `end` is required"),
+      section_key("kernel", "mapping", "See `kernel` below"),
+      section_key("eos", "mapping", "See `eos` below"),
+      section_key("viscosity", "mapping", "See `viscosity` below"),
+      section_key("walls", "mapping", "See `walls` below"),
+      section_key("density_diffusion", "mapping", "See `density_diffusion` below"),
+      section_key("integrator", "mapping", "See `integrator` below"),
+      section_key("neighbours", "mapping", "See `neighbours` below"),
+      section_key("domain", "mapping", "See `domain` below"),
+      section_key("output", "mapping", "See `output` below"),
+      custom_key<SceneConfig>("fluid", "list", "", "≥ 1 entry", "**required** unless `particles`", false, nullptr,
+              "Fluid boxes, `fluid[i]` below"),
+      custom_key<SceneConfig>("boundaries", "list", "", "", "empty", false, nullptr, "Boundary boxes, `boundaries[i]` below"),
+      custom_key<SceneConfig>("motions", "list", "", "", "empty", false, nullptr, "Named prescribed motions, `motions[i]` below"),
+      custom_key<SceneConfig>("materials", "list", "", "≤ 8 entries", "empty", false, nullptr,
+              "Materials (rheology, yield, erodible beds; [rheology.md](rheology.md)), `materials[i]` below. Empty: one Newtonian phase from `eos` and `viscosity`, and the rheology module costs nothing"),
+      custom_key<SceneConfig>("particles", "string", "—", "an HDF5 file", "—", false, &particles_text,
+              "Prepared particles (snapshot format, e.g. from `sekiryu prepare`) instead of `fluid`/`boundaries` boxes; relative paths are relative to the scene file; its `dp` must equal the scene's"),
+      custom_key<SceneConfig>("georef", "mapping", "", "", "absent", false, nullptr, "Where x, y sit on the Earth; see `georef` below"),
+      custom_key<SceneConfig>("gauges", "list", "", "", "empty", false, nullptr,
+              "Measuring points, walls and sections, read by the products (libpost), not by the solver; see `gauges` below"),
+  };
+  return keys;
+}
+
+const std::vector<Key<SceneConfig>>& time_keys() {
+  static const std::vector<Key<SceneConfig>> keys = {
+      num_key<&SceneConfig::t_end>("end", "s", kPositive, "", "", true, false,
+              "Simulated end time"),
+  };
+  return keys;
+}
+
+const std::vector<Key<KernelConfig>>& kernel_keys() {
+  static const std::vector<Key<KernelConfig>> keys = {
+      name_key<&KernelConfig::kind, kKernels>("type", "", "",
+              "Smoothing kernel"),
+      num_key<&KernelConfig::h_over_dp>("h_over_dp", "—", {}, "0 (the default), or [0.5, 4]", "", false, true,
+              "Smoothing length h / dp. 0 means the default: √3 in 3-D, √2 in 2-D"),
+  };
+  return keys;
+}
+
+const std::vector<Key<EosConfig>>& eos_keys() {
+  static const std::vector<Key<EosConfig>> keys = {
+      num_key<&EosConfig::rho0>("rho0", "kg/m³", kPositive, "", "", false, false,
+              "Reference density"),
+      num_key<&EosConfig::gamma>("gamma", "—", {.lo = 1}, "", "", false, false,
+              "Polytropic exponent"),
+      num_key<&EosConfig::c0>("c0", "m/s", kNonNegative, "", "", false, false,
+              "Speed of sound. 0 means c0 = zeta · √(\\|g\\| · h_ref)"),
+      num_key<&EosConfig::zeta>("zeta", "—", kPositive, "", "", false, false,
+              "Coefficient of sound, used when `c0` is 0"),
+      num_key<&EosConfig::h_ref>("h_ref", "m", kNonNegative, "", "", false, false,
+              "Reference depth for c0. 0 means the height of the tallest fluid box"),
+  };
+  return keys;
+}
+
+const std::vector<Key<ViscosityConfig>>& viscosity_keys() {
+  static const std::vector<Key<ViscosityConfig>> keys = {
+      name_key<&ViscosityConfig::kind, kViscosities>("model", "", "",
+              "Viscosity model"),
+      num_key<&ViscosityConfig::alpha>("alpha", "—", kNonNegative, "", "", false, false,
+              "Artificial viscosity coefficient"),
+      num_key<&ViscosityConfig::nu>("nu", "m²/s", kNonNegative, "> 0 for `laminar`, `laminar_sps`", "", false, false,
+              "Kinematic viscosity"),
+      num_key<&ViscosityConfig::cs>("cs", "—", kNonNegative, "", "", false, false,
+              "Smagorinsky constant (SPS)"),
+      num_key<&ViscosityConfig::ci>("ci", "—", kNonNegative, "", "", false, false,
+              "Yoshizawa constant (SPS)"),
+      bool_key<&ViscosityConfig::boundary>("boundary", "",
+              "Also apply viscosity between fluid and boundary particles"),
+      name_key<&ViscosityConfig::pair_mean, kPairMeans>("pair_mean", "", "",
+              "With materials: how the viscous term combines two particles' effective viscosities (twice this mean stands for mu_i + mu_j). Harmonic: most accurate at coarse resolution and carries stress across phase interfaces as layers in series; arithmetic: better once a yield surface is resolved by 40+ particles, and with `renormalise: true` within 3% of the exact Bingham channel at 80 ([validation.md](validation.md), Bingham Poiseuille). No per-particle cost either way"),
+      name_key<&ViscosityConfig::wall_velocity, kWallVelocities>("wall_velocity", "", "",
+              "The velocity wall particles show the viscous terms (and the shear rate of the rheology). `own`: their own (DBC; no-slip sits on the first wall row's centres, and the first fluid rows slip a little). `extrapolated`: 2 v_wall minus the kernel-weighted mean velocity of the fluid around the wall particle (Adami, Hu & Adams 2012), which puts no-slip on the wall surface half a spacing beyond the fluid; costs one more neighbour sweep over the wall particles per force evaluation and 12 bytes per particle. Pressure and continuity still see the wall's own velocity"),
+      bool_key<&ViscosityConfig::renormalise>("renormalise", "",
+              "Scale each fluid particle's laminar / rheology viscous acceleration by d / sum_j V_j r_ij . (-grad W_ij) (the kernel's second moment over its actual neighbours, walls included; at most 2x where the support is truncated), so that the Morris Laplacian is exact for quadratic fields on the particles' own arrangement (on a square 2-D lattice at h = sqrt(2) dp the sum is 0.992 d: without it the viscosity acts ~1% low). No field; a few operations per pair. Artificial viscosity is not scaled"),
+  };
+  return keys;
+}
+
+const std::vector<Key<WallsConfig>>& walls_keys() {
+  static const std::vector<Key<WallsConfig>> keys = {
+      name_key<&WallsConfig::pressure, kWallPressures>("pressure", "", "",
+              "The wall particles' pressure. `dbc`: their density integrated by continuity from the fluid around them, never below `eos.rho0` (dynamic boundary condition); a flow sliding over a wall pumps it up (approach raises it, the clamp keeps it when the flow moves on), which lifts a thin sheet off the floor. `extrapolated`: at each force evaluation p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf) / sum_f W_wf over the fluid around the wall particle, >= 0 (Adami, Hu & Adams 2012), stored as its density through the wall EOS; costs one neighbour sweep over the wall particles per evaluation, no field. Hydrostatic tank: the bottom wall row reads rho0 g d within 1.3% ([validation.md](validation.md)). Recommended with `rheology: elastoplastic`, whose yield pressure then reads the walls too (a consistent p' at the floor; [rheology.md](rheology.md)). Surface boxes need `layers` >= ceil(2 h / dp) - 1 (2 at the 2-D default h = sqrt(2) dp, 3 at the 3-D default sqrt(3) dp), else the scene is refused naming the box: an extrapolated wall does not stiffen as a particle closes in, so one layer lets particles through it (the 3-D tank's floor leaked sand at dp 0.02 m; [validation.md](validation.md), CPU against CUDA). Solid boxes: draw them at least that deep"),
+  };
+  return keys;
+}
+
+const std::vector<Key<DensityDiffusionConfig>>& density_diffusion_keys() {
+  static const std::vector<Key<DensityDiffusionConfig>> keys = {
+      name_key<&DensityDiffusionConfig::kind, kDiffusions>("model", "", "",
+              "Density diffusion term"),
+      num_key<&DensityDiffusionConfig::delta>("delta", "—", {.lo = 0, .hi = 1}, "", "", false, false,
+              "Diffusion coefficient δ"),
+  };
+  return keys;
+}
+
+const std::vector<Key<IntegratorConfig>>& integrator_keys() {
+  static const std::vector<Key<IntegratorConfig>> keys = {
+      name_key<&IntegratorConfig::kind, kIntegrators>("scheme", "", "",
+              "Time integration scheme"),
+      int_key<&IntegratorConfig::verlet_ns>("verlet_ns", "—", {.lo = 1}, "", "", false, false,
+              "Verlet: take an Euler step every Ns steps"),
+      num_key<&IntegratorConfig::cfl>("cfl", "—", kFraction, "", "", false, false,
+              "Courant number for the variable dt"),
+      num_key<&IntegratorConfig::viscous_dt_coef>("viscous_dt_coef", "—", kFraction, "", "", false, false,
+              "Viscous limit dt ≤ coef · h² / nu"),
+      num_key<&IntegratorConfig::dt_fixed>("dt_fixed", "s", kNonNegative, "", "", false, false,
+              "A value > 0 fixes dt and turns off the variable dt"),
+      num_key<&IntegratorConfig::dt_min>("dt_min", "s", kPositive, "", "", false, false,
+              "The run stops if dt falls below this"),
+  };
+  return keys;
+}
+
+const std::vector<Key<NeighbourConfig>>& neighbours_keys() {
+  static const std::vector<Key<NeighbourConfig>> keys = {
+      int_key<&NeighbourConfig::cells_per_support>("cells_per_support", "—", {.lo = 1, .hi = 3}, "", "", false, false,
+              "Cells of 2h / this value; each particle scans (2 n + 1)^d cells. 2 tests about 40% fewer candidate pairs than 1 (faster on CPU and GPU, docs/performance.md) at the cost of 8x more cells"),
+  };
+  return keys;
+}
+
+const std::vector<Key<DomainConfig>>& domain_keys() {
+  static const std::vector<Key<DomainConfig>> keys = {
+      custom_key<DomainConfig>("min", "vector", "m", "min < max on every axis in use; give both `min` and `max` or neither", "particle bounding box plus a margin", false, &domain_min_text,
+              "Lower corner of the domain"),
+      custom_key<DomainConfig>("max", "vector", "m", "(as `min`)", "(as `min`)", false, &domain_max_text,
+              "Upper corner of the domain"),
+      custom_key<DomainConfig>("periodic", "list of names", "—", "`x`, `y`, `z` (no `y` in 2-D)", "", false, &periodic_text,
+              "Periodic axes"),
+  };
+  return keys;
+}
+
+const std::vector<Key<OutputConfig>>& output_keys() {
+  static const std::vector<Key<OutputConfig>> keys = {
+      num_key<&OutputConfig::every>("every", "s", kNonNegative, "", "", false, false,
+              "Simulated time between snapshots. 0 writes only the last one"),
+      bool_key<&OutputConfig::vtk>("vtk", "",
+              "Also write `.vtu` + `.pvd` files next to the HDF5 snapshots"),
+  };
+  return keys;
+}
+
+const std::vector<Key<Georef>>& georef_keys() {
+  static const std::vector<Key<Georef>> keys = {
+      custom_key<Georef>("crs", "string", "—", "WKT or a definition GDAL reads (`EPSG:32725`)", "", true, &crs_text,
+              "CRS of x, y (projected, metres); z is elevation"),
+      custom_key<Georef>("geotransform", "list of 6 numbers", "m", "GDAL order: x0, dx, rx, y0, ry, dy", "", true, &geotransform_text,
+              "The DTM grid, so that products land on it"),
+  };
+  return keys;
+}
+
+const std::vector<Key<FluidBox>>& fluid_keys() {
+  static const std::vector<Key<FluidBox>> keys = {
+      custom_key<FluidBox>("min", "vector", "m", "min < max on every axis in use", "", true, &fluid_min_text,
+              "Lower corner"),
+      custom_key<FluidBox>("max", "vector", "m", "", "", true, &fluid_max_text,
+              "Upper corner"),
+      vec_key<&FluidBox::velocity, Y::must_be_zero>("velocity", "m/s", "",
+              "Initial velocity"),
+      bool_key<&FluidBox::hydrostatic>("hydrostatic", "",
+              "Set the initial density from the hydrostatic (Tait) profile (each box from its own top with its material's `rho0`, plus the weight of any fluid box lying above it, e.g. water over a bed)"),
+      custom_key<FluidBox>("material", "string", "—", "a `name` from `materials`", "the first material", false, &fluid_material_text,
+              "Material of the box; an `erodible` material makes a bed (particles held in place until they yield). Refused when there are no materials"),
+  };
+  return keys;
+}
+
+const std::vector<Key<BoundaryBox>>& boundary_keys() {
+  static const std::vector<Key<BoundaryBox>> keys = {
+      custom_key<BoundaryBox>("min", "vector", "m", "min < max on every axis in use", "", true, &boundary_min_text,
+              "Lower corner"),
+      custom_key<BoundaryBox>("max", "vector", "m", "", "", true, &boundary_max_text,
+              "Upper corner"),
+      name_key<&BoundaryBox::fill, kFills>("fill", "", "",
+              "Draw only the chosen faces, or fill the whole box"),
+      custom_key<BoundaryBox>("faces", "list of names", "—", "`xmin`, `xmax`, `ymin`, `ymax`, `zmin`, `zmax`", "all six", false, &faces_text,
+              "Faces drawn by a surface box. Leave out `zmax` for an open tank"),
+      int_key<&BoundaryBox::layers>("layers", "—", {.lo = 1, .hi = 10}, "", "", false, false,
+              "Surface boxes: number of layers drawn outward from each face. With `walls.pressure: extrapolated` at least ceil(2 h / dp) - 1 (see `walls`)"),
+      custom_key<BoundaryBox>("motion", "string", "—", "a `name` from `motions`", "none (fixed)", false, &boundary_motion_text,
+              "Moves the box with that motion"),
+  };
+  return keys;
+}
+
+const std::vector<Key<Motion>>& motion_keys() {
+  static const std::vector<Key<Motion>> keys = {
+      custom_key<Motion>("name", "string", "—", "non-empty, unique", "", true, &motion_name_text,
+              "Name used by `boundaries[i].motion`"),
+      vec_key<&Motion::velocity, Y::must_be_zero>("velocity", "m/s", "",
+              "Velocity between `start` and `end`; at rest at other times"),
+      num_key<&Motion::t_start>("start", "s", {}, "", "", false, false,
+              "Start time"),
+      num_key<&Motion::t_end>("end", "s", {}, "> start", "", false, false,
+              "End time"),
+  };
+  return keys;
+}
+
+const std::vector<Key<Material>>& material_keys() {
+  static const std::vector<Key<Material>> keys = {
+      custom_key<Material>("name", "string", "—", "non-empty, unique", "", true, &material_name_text,
+              "Name used by `fluid[i].material` (and by `sekiryu prepare`)"),
+      num_key<&Material::rho0>("rho0", "kg/m³", kPositive, "", "", false, false,
+              "Reference density of this phase (its own Tait EOS, one `c0` for all)"),
+      name_key<&Material::rheology, kRheologies>("rheology", "", "",
+              "Effective-viscosity law; `elastoplastic`: no viscosity, an elastic deviatoric stress bounded by the yield stress ([rheology.md](rheology.md#elastoplastic-granular-material)) for dry granular material; not with `erodible` or `deposit_speed`. Costs 24 bytes per particle when any material uses it"),
+      num_key<&Material::mu>("mu", "Pa s (HB, HBP: Pa sⁿ)", kNonNegative, "", "", false, false,
+              "Newtonian viscosity; Bingham plastic viscosity; HB/HBP consistency K; Cross zero-shear viscosity"),
+      num_key<&Material::mu_inf>("mu_inf", "Pa s", kNonNegative, "≤ `mu`", "", false, false,
+              "Cross high-shear viscosity"),
+      num_key<&Material::n>("n", "—", {.lo = 0.1, .hi = 3.0}, "", "", false, false,
+              "Flow index (HB, HBP); Cross exponent"),
+      num_key<&Material::m>("m", "s", kPositive, "", "", false, false,
+              "Papanastasiou exponent (HBP)"),
+      num_key<&Material::mu_max>("mu_max", "Pa s", kNonNegative, "", "(automatic)", false, false,
+              "Effective-viscosity cap. Automatic: `rho0 integrator.viscous_dt_coef h c0 / integrator.cfl`, where the viscous time-step limit equals the acoustic one. Newtonian materials are never capped below `mu`"),
+      name_key<&Material::yield, kYields>("yield", "", "",
+              "Yield stress: `tau_y`, or from the effective pressure p' (3-D or plane-strain Drucker-Prager by `dimension`)"),
+      num_key<&Material::tau_y>("tau_y", "Pa", kNonNegative, "", "", false, false,
+              "Constant yield stress (`bingham` and a constant-yield `elastoplastic` need > 0)"),
+      num_key<&Material::cohesion>("cohesion", "Pa", kNonNegative, "", "", false, false,
+              "c of Mohr-Coulomb / Drucker-Prager"),
+      num_key<&Material::phi>("phi", "degrees", {.lo = 0, .hi = 89}, "", "", false, false,
+              "Friction angle (with `phi_2`: the static friction angle, mu_s = tan `phi` for `mohr_coulomb`)"),
+      bool_key<&Material::erodible>("erodible", "needs a yield-stress rheology",
+              "Bed: particles start held (kind 3) and join the flow when they yield"),
+      num_key<&Material::porosity>("porosity", "—", {.lo = 0, .hi = 1, .hi_open = true}, "", "", false, false,
+              "Pore volume fraction"),
+      num_key<&Material::water_content>("water_content", "—", {.lo = 0, .hi = 1}, "≤ `porosity`", "", false, false,
+              "Volumetric water content"),
+      bool_key<&Material::saturated>("saturated", "",
+              "Yield on p' = p - p_w with the saturated pore pressure of 3.16: p' = p (1 - `pore_fluid_rho0`/`rho0`)"),
+      num_key<&Material::pore_fluid_rho0>("pore_fluid_rho0", "kg/m³", kPositive, "< `rho0` when saturated", "", false, false,
+              "Pore water reference density"),
+      num_key<&Material::deposit_speed>("deposit_speed", "m/s", kNonNegative, "yield-stress rheology only", "(off)", false, false,
+              "Deposition: a particle that has flowed faster than this and is back below it comes to rest and is held like a bed particle until a flow faster than this sweeps it and its strain test passes ([rheology.md](rheology.md#deposition)); 0 keeps the capped law's creep. Costs 2 bytes per particle when any material sets it"),
+      when(&elastoplastic, num_key<&Material::shear_modulus>("shear_modulus", "Pa", kNonNegative, "`elastoplastic` only", "(automatic)", false, false,
+              "Elastic shear modulus G. Automatic: Poisson's ratio 0.3 on the EOS bulk modulus rho0 c0², G = 0.46 rho0 c0² (a numerical stiffness like `c0`, not the soil's). The time step's acoustic limit uses the P-wave speed sqrt(c0² + 4 G / (3 rho0)); a stiffer G costs steps but shrinks the tau²/G normal-stress offset of steady shear (rheology.md#rate-dependent-friction-mui)")),
+      when(&mu_i, num_key<&Material::phi_2>("phi_2", "degrees", {.lo = 0, .hi = 89}, "> `phi`; `elastoplastic` with `mohr_coulomb` or `drucker_prager` only; needs `grain_diameter`", "(off)", false, false,
+              "Rate-dependent friction mu(I) ([rheology.md](rheology.md#rate-dependent-friction-mui)): the friction angle at high inertial number; the yield criterion's friction coefficient goes from `phi`'s at I = 0 to `phi_2`'s as I / (`i0` + I). No per-particle field")),
+      when(&mu_i, num_key<&Material::i0>("i0", "—", kPositive, "needs `phi_2`", "", false, false,
+              "Inertial number at which the friction is half-way (Jop, Forterre & Pouliquen 2006, glass beads)")),
+      when(&mu_i, num_key<&Material::grain_diameter>("grain_diameter", "m", kNonNegative, "> 0 with `phi_2`; needs `phi_2`", "", false, false,
+              "Grain size d of the inertial number I = gamma_dot d / sqrt(p' / rho_s)")),
+      when(&mu_i, num_key<&Material::grain_density>("grain_density", "kg/m³", kNonNegative, "needs `phi_2`", "(= `rho0`)", false, false,
+              "Density rho_s of the grains themselves (the bulk `rho0` is about 0.6 rho_s for a dense packing)")),
+      when(&elastoplastic, name_key<&Material::velocity_gradient, kVelocityGradients>("velocity_gradient", "`elastoplastic` only", "",
+              "The velocity gradient that advances the stress. `kernel`: sum_j V_j (v_j - v_i) (x) grad W_ij, about 1% low for a linear field on a lattice (0.992 in 2-D at h = sqrt(2) dp, 0.997 in 3-D at sqrt(3) dp), at any dp. `corrected`: times M^-1 (M = sum_j V_j r_ji (x) grad W_ij, Bonet & Lok 1999), exact for a linear field; 9 flops a neighbour, no field ([rheology.md](rheology.md#elastoplastic-granular-material))")),
+  };
+  return keys;
+}
+
+}  // namespace sekiryu::scene_io
