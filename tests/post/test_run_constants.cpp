@@ -10,6 +10,7 @@
 
 #include "post/synthetic.h"
 #include "sekiryu/post/eos.h"
+#include "sekiryu/post/export.h"
 #include "sekiryu/post/gauges.h"
 #include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/scene.h"
@@ -168,6 +169,60 @@ TEST(RunConstants, ARunFolderExportsItsGaugesWithoutItsScene) {
   EXPECT_EQ(m.run.materials[0].name, "mud");
   EXPECT_EQ(m.run.materials[0].law, "newtonian");
   EXPECT_DOUBLE_EQ(m.run.materials[0].mass, 2000 * 0.05 * 0.05 * 0.05);
+}
+
+// The whole export of a georeferenced two-material run, with its scene file and after it is gone:
+// byte-identical products, in the scene's CRS, with max-pressure (c0) and the erodible flags.
+TEST(RunConstants, AMovedRunFolderExportsTheSameProducts) {
+  TempDir tmp("moved");
+  const fs::path dir = tmp.path / "run";
+  fs::create_directories(dir / "snapshots");
+  const std::string scene_path = (dir / "scene.yaml").string();
+  const std::string text =
+      "dimension: 3\ndp: 0.05\ntime: {end: 1}\nparticles: snapshots/snap_0000.h5\n"
+      "eos: {c0: 20}\ndomain: {min: [-0.5, -0.5, -0.5], max: [2.5, 1, 1]}\n"
+      "georef: {crs: 'EPSG:32633', geotransform: [0, 0.05, 0, 0.5, 0, -0.05]}\n"
+      "materials:\n  - {name: mud, rho0: 2000}\n"
+      "  - {name: bed, rho0: 1900, rheology: bingham, tau_y: 100, erodible: true}\n";
+  std::ofstream(scene_path) << text;
+  const SceneConfig scene = parse_scene(text, scene_path);
+  ParticleSet p;
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 20; ++i) add(p, {(i + 0.5) * 0.05, (j + 0.5) * 0.05, (k + 0.5) * 0.05}, Kind::fluid, {1, 0, 0});
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 40; ++i) add(p, {(i + 0.5) * 0.05, (j + 0.5) * 0.05, -0.025}, Kind::boundary_fixed);
+  make_hydrostatic(p, [](double, double) { return 0.3; }, 20, 2000);
+  const RunConstants rc = run_constants(scene, derive(scene, p));
+  for (int k = 0; k < 2; ++k) {
+    SnapshotMeta m = meta_for(0.05, 0.1 * k, scene_path);
+    m.run = rc;
+    write_snapshot((dir / ("snapshots/snap_000" + std::to_string(k) + ".h5")).string(), p, m);
+  }
+  auto exported = [&](const std::string& out) {
+    ExportOptions o;
+    o.what = {"deposit,max-pressure,volumes"};
+    o.out_dir = (tmp.path / out).string();
+    return export_run(dir.string(), o);
+  };
+  auto read = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const ExportResult with = exported("with");
+  fs::remove(scene_path);
+  const ExportResult without = exported("without");
+  ASSERT_EQ(with.files.size(), without.files.size());
+  EXPECT_TRUE(without.warnings.empty()) << without.warnings.front();
+  EXPECT_DOUBLE_EQ(without.grid.geotransform[3], 0.5);  // on the scene's DTM grid
+  for (const char* f : {"deposit.tif", "max_pressure.tif", "volumes.csv"}) {
+    const std::string a = read(tmp.path / "with" / f), b = read(tmp.path / "without" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, b) << f;
+  }
+  EXPECT_NE(read(tmp.path / "without/volumes.csv").find("fluid_mud_m3"), std::string::npos);
 }
 
 }  // namespace
