@@ -111,4 +111,5 @@ add_subdirectory(apps/sekiryu)
 if(SEKIRYU_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tools/measure)  # the measurement runner: built with the tests, not a test
 endif()

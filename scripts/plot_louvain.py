@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plot the Louvain erosional dam break's profiles (RheologyLouvain.DISABLED_ErosionalDamBreakRunsAndProfiles).
+"""Plot the Louvain erosional dam break's profiles (sekiryu_measure louvain).
 
 Reads the test's printed output (one log per resolution) and draws the free surface and the bed top at each
 printed time into one SVG for docs/validation.md. Needs Debian's python3-matplotlib (run with /usr/bin/python3).

@@ -12,6 +12,8 @@ OMP_NUM_THREADS=1 ctest --test-dir build/ci --output-on-failure -j "$jobs"
 if [ "${SEKIRYU_SKIP_ASAN:-0}" != 1 ]; then
   cmake --preset asan
   cmake --build build/asan -j "$jobs"
-  OMP_NUM_THREADS=1 SEKIRYU_TEST_SCALE=quick ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  # The asan build runs the short variants (test::quick(): SEKIRYU_SANITIZE defines SEKIRYU_TEST_QUICK)
+  # and leaves out the long validation cases.
+  OMP_NUM_THREADS=1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "Hydrostatic|DamBreak2D|Poiseuille|Precision|Rheology[IE]|BedStability|Granular"
 fi

@@ -3,19 +3,20 @@
 // difference is reported (the flow is chaotic, so it is a figure, not an assertion).
 // Skips, saying so, where no CUDA device is visible (CI).
 //
-// SEKIRYU_TEST_CPU_REFERENCE=<dir> splits a test across two machines: where <dir> lacks the test's
+// `gpu_tests --cpu-reference=<dir>` splits a test across two machines: where <dir> lacks the test's
 // CPU snapshots (t = 0.05 and 0.5 s), the CPU half runs and writes them there (then, without a GPU,
 // the test skips); where they exist, only the CUDA half runs and is compared with them. The long
-// CPU halves then run on a workstation, and a short GPU lease suffices (scripts/device_run.sh gpuref).
+// CPU halves then run on a workstation, and a short GPU lease suffices (scripts/device.sh run gpuref).
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 
 #include "sekiryu/sim/cases.h"
 #include "sekiryu/sim/snapshot_io.h"
 #include "support/sim_helpers.h"
+#include "support/test_flags.h"
 
 namespace sekiryu {
 namespace {
@@ -45,18 +46,18 @@ size_t entrained(const ParticleSet& p) {
   return n;
 }
 
-// The CPU half: run live, or read from (or written to) SEKIRYU_TEST_CPU_REFERENCE.
+// The CPU half: run live, or read from (or written to) --cpu-reference.
 struct CpuHalf {
   ParticleSet early, late;
   double time = 0;
   long steps = 0;
 };
 
-// "<dir>/<test name>" under SEKIRYU_TEST_CPU_REFERENCE; empty when it is unset or empty.
+// "<dir>/<test name>" under --cpu-reference=<dir>; empty without the flag.
 std::string reference_base() {
-  const char* dir = std::getenv("SEKIRYU_TEST_CPU_REFERENCE");
-  if (!dir || !*dir) return "";
-  return std::string(dir) + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string& dir = test::flags().cpu_reference;
+  if (dir.empty()) return "";
+  return dir + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
 }
 
 CpuHalf cpu_half(const SceneConfig& s, const ParticleSet& p0, const std::string& base) {

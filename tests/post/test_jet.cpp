@@ -89,30 +89,8 @@ TEST(Jet, SteadyJetOnWallGivesRhoQv) {
   EXPECT_NEAR(loss, exact, 0.15 * exact);
 }
 
-// For the record (DISABLED_: ~20,000 steps): the pair force on the left wall of the settled
-// hydrostatic tank of tests/unit/test_gauges.cpp, against rho g H^2 / 2.
-TEST(DISABLED_Jet, HydrostaticWallPairForce) {
-  const SceneConfig s = test::hydrostatic_tank_scene(IntegratorKind::symplectic);
-  auto e = make_engine(s, build_particles(s), Device::cpu);
-  const char* env = std::getenv("GAUGE_STEPS");
-  const long steps = env ? std::atol(env) : 20000;
-  for (long k = 0; k < steps; ++k) e->step();
-  ParticleSet p;
-  e->download(p);
-  const double dp = s.dp;
-  double top = -1e9;
-  for (size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == 0 && std::abs(p.pos[i].x - 0.3) < 0.1) top = std::max(top, p.pos[i].z);
-  const double H = top, exact = 0.5 * s.eos.rho0 * 9.81 * H * H;
-  const post::WallForceGauge g{"left", {-0.5 * dp, -1, 0.5 * dp}, {0.5 * dp, 1, 1.0}, {-1, 0, 0}};
-  const post::WallReading r = post::evaluate(g, p, e->meta(), post::GaugeEos{e->derived().c0, s.eos.gamma});
-  // The first layer alone: the pair force reaches 2h = 2.6 dp into the wall, so take 3 layers.
-  const post::WallForceGauge g3{"left3", {-2.5 * dp, -1, 0.5 * dp}, {0.5 * dp, 1, 1.0}, {-1, 0, 0}};
-  const post::WallReading r3 = post::evaluate(g3, p, e->meta(), post::GaugeEos{e->derived().c0, s.eos.gamma});
-  std::printf("  t %.3f s, H %.4f m, rho g H^2/2 %.1f N/m: DBC p dp %.1f (%+.1f%%), pair (layer 1) %.1f (%+.1f%%), "
-              "pair (3 layers) %.1f (%+.1f%%)\n", e->time(), H, exact, r.force, 100 * (r.force - exact) / exact,
-              r.pair_force, 100 * (r.pair_force - exact) / exact, r3.pair_force, 100 * (r3.pair_force - exact) / exact);
-}
+// The pair force on the left wall of the settled tank, against rho g H^2 / 2, is a measurement:
+// `sekiryu_measure hydrostatic-wall-force` (tests/cases/post_cases.h).
 
 }  // namespace
 }  // namespace sekiryu

@@ -3,7 +3,6 @@
 // locate a front. They read particles through the public API only.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -15,29 +14,6 @@
 #include "sph/kernels.h"
 
 namespace sekiryu::test {
-
-// SEKIRYU_TEST_DEVICE=cuda runs a validation case on the GPU (the device sweeps); default cpu.
-inline Device device_from_env() {
-  const char* d = std::getenv("SEKIRYU_TEST_DEVICE");
-  return d ? parse_device(d) : Device::cpu;
-}
-
-// SEKIRYU_TEST_CELLS="10,20,40,80" widens a resolution sweep beyond what CI affords.
-inline std::vector<int> cells_from_env(std::vector<int> dflt) {
-  const char* c = std::getenv("SEKIRYU_TEST_CELLS");
-  if (!c) return dflt;
-  std::vector<int> out;
-  std::stringstream ss(c);
-  for (std::string t; std::getline(ss, t, ',');) out.push_back(std::atoi(t.c_str()));
-  return out;
-}
-
-// SEKIRYU_TEST_VELOCITY_GRADIENT=corrected runs the elastoplastic validation cases with the
-// kernel-gradient-corrected stress update (materials' velocity_gradient), for measurement.
-inline VelocityGradient velocity_gradient_from_env() {
-  const char* v = std::getenv("SEKIRYU_TEST_VELOCITY_GRADIENT");
-  return v && std::string(v) == "corrected" ? VelocityGradient::corrected : VelocityGradient::kernel;
-}
 
 inline void run_until(Engine& e, double t) {
   while (e.time() < t - 1e-12) e.step();
@@ -141,10 +117,14 @@ inline void add_floor_and_wall(SceneConfig& s, double dp, double len, double h) 
   s.boundaries.push_back(wall);
 }
 
-// "quick" under sanitizers: fewer steps where a test says so.
-inline bool quick() {
-  const char* s = std::getenv("SEKIRYU_TEST_SCALE");
-  return s && std::string(s) == "quick";
+// Sanitizer builds (SEKIRYU_SANITIZE, the asan preset) define SEKIRYU_TEST_QUICK: fewer steps where
+// a test says so. A property of the build, not a knob.
+constexpr bool quick() {
+#ifdef SEKIRYU_TEST_QUICK
+  return true;
+#else
+  return false;
+#endif
 }
 
 }  // namespace sekiryu::test

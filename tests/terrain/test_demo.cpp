@@ -14,6 +14,7 @@
 #include "sekiryu/terrain/demo.h"
 #include "sekiryu/terrain/dtm.h"
 #include "sekiryu/terrain/prepare.h"
+#include "support/test_flags.h"
 #include "terrain_fixtures.h"
 
 namespace sekiryu::terrain {
@@ -23,10 +24,10 @@ using namespace test;
 const fs::path kDemo = fs::path(SEKIRYU_DATA_DIR) / "demo-catchment";
 constexpr double kPi = 3.14159265358979323846;
 
-// SEKIRYU_REGENERATE_DEMO=1 terrain_tests --gtest_filter='DemoCatchment.*' rewrites the files.
+// `terrain_tests --regenerate-demo --gtest_filter='DemoCatchment.*'` rewrites the files.
 TEST(DemoCatchment, CommittedFilesAreTheGenerators) {
   const DemoCatchment d;
-  if (std::getenv("SEKIRYU_REGENERATE_DEMO")) write_demo_catchment(d, kDemo.string());
+  if (::sekiryu::test::flags().regenerate_demo) write_demo_catchment(d, kDemo.string());
   const auto dir = fresh_dir("demo_gen");
   write_demo_catchment(d, dir.string());
   for (const char* f : {"area.geojson", "source.geojson", "erosion.geojson", "check_dam.geojson", "buildings.geojson"})

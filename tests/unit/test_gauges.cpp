@@ -36,8 +36,7 @@ const Settled& settled() {
     const ParticleSet p0 = build_particles(r.scene);
     auto e = make_engine(r.scene, p0, Device::cpu);
     const auto t0 = std::chrono::steady_clock::now();
-    const char* env = std::getenv("GAUGE_STEPS");
-    const long steps = env ? std::atol(env) : 20000;  // as test_hydrostatic.cpp: 4000 and 10000 steps
+    const long steps = 20000;  // as test_hydrostatic.cpp: 4000 and 10000 steps
     // leave acoustic oscillation (point gauge -2.7% and -2.5%), 20000 steps +1.0%
     for (long n = 0; n < steps; ++n) e->step();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

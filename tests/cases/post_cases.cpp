@@ -1,26 +1,50 @@
-// Timings of export and render on synthetic snapshots (docs/performance.md, "Products"); not a
-// test: DISABLED_ so CI skips it. Run:
-//   SEKIRYU_BENCH_PARTICLES=150000 post_tests --gtest_also_run_disabled_tests --gtest_filter='*Bench*'
-// A slope z = 0.2 x with 2 boundary layers under it and a fluid lobe on it, moving at 1 m/s.
-// SEKIRYU_BENCH_KEEP=DIR writes the run (DIR/run: scene.yaml + snapshots/snap_0000.h5) there and
-// keeps it, so `sekiryu export` / `render` can be timed on it (scripts/device_run_post.sh).
-#include <gtest/gtest.h>
+// Post-processing measurements (post_cases.h).
+#include "cases/post_cases.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
+#include <stdexcept>
 
 #include "post/synthetic.h"
-#include "sekiryu/post/export.h"
+#include "sekiryu/post/gauges.h"
+#include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/snapshot_io.h"
+#include "support/sim_helpers.h"
+#ifdef SEKIRYU_HAVE_GEO
+#include "sekiryu/post/export.h"
+#endif
 #ifdef SEKIRYU_HAVE_RENDER
 #include "sekiryu/post/render.h"
 #endif
 
-namespace sekiryu::post {
+namespace sekiryu::cases {
+
+WallForce hydrostatic_wall_pair_force(long steps) {
+  const SceneConfig s = test::hydrostatic_tank_scene(IntegratorKind::symplectic);
+  auto e = make_engine(s, build_particles(s), Device::cpu);
+  for (long k = 0; k < steps; ++k) e->step();
+  ParticleSet p;
+  e->download(p);
+  const double dp = s.dp;
+  double top = -1e9;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == 0 && std::abs(p.pos[i].x - 0.3) < 0.1) top = std::max(top, p.pos[i].z);
+  const double H = top, exact = 0.5 * s.eos.rho0 * 9.81 * H * H;
+  const post::WallForceGauge g{"left", {-0.5 * dp, -1, 0.5 * dp}, {0.5 * dp, 1, 1.0}, {-1, 0, 0}};
+  const post::WallReading r = post::evaluate(g, p, e->meta(), post::GaugeEos{e->derived().c0, s.eos.gamma});
+  // The first layer alone: the pair force reaches 2h = 2.6 dp into the wall, so take 3 layers.
+  const post::WallForceGauge g3{"left3", {-2.5 * dp, -1, 0.5 * dp}, {0.5 * dp, 1, 1.0}, {-1, 0, 0}};
+  const post::WallReading r3 = post::evaluate(g3, p, e->meta(), post::GaugeEos{e->derived().c0, s.eos.gamma});
+  std::printf("  t %.3f s, H %.4f m, rho g H^2/2 %.1f N/m: DBC p dp %.1f (%+.1f%%), pair (layer 1) %.1f (%+.1f%%), "
+              "pair (3 layers) %.1f (%+.1f%%)\n", e->time(), H, exact, r.force, 100 * (r.force - exact) / exact,
+              r.pair_force, 100 * (r.pair_force - exact) / exact, r3.pair_force, 100 * (r3.pair_force - exact) / exact);
+  return {e->time(), H, exact, r.force, r.pair_force, r3.pair_force};
+}
+
+#ifdef SEKIRYU_HAVE_GEO
 namespace {
 
 double since(std::chrono::steady_clock::time_point t) {
@@ -28,7 +52,9 @@ double since(std::chrono::steady_clock::time_point t) {
 }
 
 // ~n particles: a plane of a x 0.8a (2 layers) and a lobe over its middle 0.6a x 0.6a, `layers` deep.
+// A slope z = 0.2 x with 2 boundary layers under it and a fluid lobe on it, moving at 1 m/s.
 ParticleSet slope(size_t n, double dp) {
+  using post::add;
   // Fluid dominates: layers (0.36 a^2 / dp^2) = n with layers = 0.04 a / dp (4% of the width deep).
   const double a = std::cbrt(double(n) * dp * dp * dp / (0.04 * 0.36));
   const double lx = std::max(a, 20 * dp), ly = 0.8 * lx;
@@ -48,13 +74,13 @@ ParticleSet slope(size_t n, double dp) {
   return p;
 }
 
-TEST(DISABLED_Bench, ExportAndRender) {
-  const char* env = std::getenv("SEKIRYU_BENCH_PARTICLES");
-  const size_t n = env ? size_t(std::atof(env)) : 150000;
+}  // namespace
+
+void bench_products(size_t n, const std::string& keep_dir, bool no_vdb) {
+  using namespace post;
   const double dp = 0.05;
   TempDir tmp("bench");
-  const char* keep = std::getenv("SEKIRYU_BENCH_KEEP");
-  const fs::path run = keep ? fs::path(keep) / "run" : tmp.path / "run";
+  const fs::path run = !keep_dir.empty() ? fs::path(keep_dir) / "run" : tmp.path / "run";
   fs::create_directories(run / "snapshots");
   // A scene beside the snapshot: c0 for max-pressure (the run has no georef: no CRS).
   const std::string scene = (run / "scene.yaml").string();
@@ -75,7 +101,7 @@ TEST(DISABLED_Bench, ExportAndRender) {
     ExportOptions o;
     o.what = {what};
     o.out_dir = (tmp.path / "out").string();
-    if (std::string(what) == "level-set" && std::getenv("SEKIRYU_BENCH_NO_VDB")) continue;
+    if (std::string(what) == "level-set" && no_vdb) continue;
     if (std::string(what) == "level-set" &&
         std::none_of(products().begin(), products().end(), [](const ProductInfo& pi) { return std::string(pi.name) == "level-set"; }))
       continue;
@@ -101,6 +127,10 @@ TEST(DISABLED_Bench, ExportAndRender) {
   }
 #endif
 }
+#else
+void bench_products(size_t, const std::string&, bool) {
+  throw std::runtime_error("bench-products needs a build with GDAL (SEKIRYU_GEO)");
+}
+#endif
 
-}  // namespace
-}  // namespace sekiryu::post
+}  // namespace sekiryu::cases

@@ -1,0 +1,3 @@
+# The measurement runner (README.md): built with the tests, not registered with ctest.
+add_executable(sekiryu_measure sekiryu_measure.cpp)
+target_link_libraries(sekiryu_measure PRIVATE sekiryu_test_cases sekiryu_warnings nlohmann_json::nlohmann_json yaml-cpp)
