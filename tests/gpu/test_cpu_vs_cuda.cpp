@@ -7,11 +7,17 @@
 // CPU snapshots (t = 0.05 and 0.5 s), the CPU half runs and writes them there (then, without a GPU,
 // the test skips); where they exist, only the CUDA half runs and is compared with them. The long
 // CPU halves then run on a workstation, and a short GPU lease suffices (scripts/device.sh run gpuref).
-
+//
+// Pass level: CpuVsCuda.RandomParticlesOneStep compares one step from the same random state,
+// particle by particle (accelerations and drho/dt), so that a pass that differs between the
+// backends shows without a chaotic flow in between.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 
 #include "sekiryu/sim/cases.h"
 #include "sekiryu/sim/snapshot_io.h"
@@ -181,6 +187,84 @@ TEST(CpuVsCuda, ElastoplasticCollapse3D) { compare(false, false, 0, false, true)
 TEST(CpuVsCuda, ElastoplasticMuICollapse3D) { compare(false, false, 0, true, true, true); }
 // The same with the kernel-gradient-corrected stress update (velocity_gradient: corrected).
 TEST(CpuVsCuda, ElastoplasticMuICorrectedGradientCollapse3D) { compare(false, false, 0, true, true, true, true); }
+
+// One step from the same random state on both backends: 4,096 fluid particles on a jittered
+// lattice (up to 0.3 dp off it, so that no pair is closer than 0.4 dp) in a 3-D box periodic on all
+// sides, velocities up to 0.5 m/s, densities rho0 +- 1%, no gravity; defaults otherwise (Wendland,
+// artificial viscosity, density diffusion), Verlet at a fixed dt. Verlet's first step is an Euler
+// step, so (v1 - v0) / dt is each particle's acceleration and (rho1 - rho0) / dt its drho/dt.
+// Tolerance: float sums in another order, |CPU - CUDA| <= 1e-4 of the largest |a| (|drho/dt|)
+// over the particles, plus the rounding of v1 and rho1 to float (2 ulp / dt).
+TEST(CpuVsCuda, RandomParticlesOneStep) {
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA pass comparison not run";
+  const int side = 16;
+  const double dp = 0.02, L = side * dp, dt = 1e-5;
+  SceneConfig s;
+  s.file = "<random particles>";
+  s.name = "random-particles";
+  s.dimension = 3;
+  s.dp = dp;
+  s.t_end = 1;
+  s.gravity = {0, 0, 0};
+  s.eos.c0 = 20;
+  s.integrator.kind = IntegratorKind::verlet;
+  s.integrator.dt_fixed = dt;
+  s.domain.min = Vec3d{0, 0, 0};
+  s.domain.max = Vec3d{L, L, L};
+  s.domain.periodic = {true, true, true};
+  std::mt19937 rng(20261221);
+  std::uniform_real_distribution<double> jitter(-0.3 * dp, 0.3 * dp), speed(-0.5, 0.5), drho(-0.01, 0.01);
+  ParticleSet p0;
+  for (int k = 0; k < side; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {
+        p0.pos.push_back({(i + 0.5) * dp + jitter(rng), (j + 0.5) * dp + jitter(rng), (k + 0.5) * dp + jitter(rng)});
+        p0.vel.push_back({float(speed(rng)), float(speed(rng)), float(speed(rng))});
+        p0.rho.push_back(float(s.eos.rho0 * (1 + drho(rng))));
+        p0.id.push_back(uint32_t(p0.id.size()));
+        p0.kind.push_back(uint8_t(Kind::fluid));
+        p0.group.push_back(0);
+        p0.material.push_back(0);
+      }
+  auto cpu = make_engine(s, p0, Device::cpu);
+  auto gpu = make_engine(s, p0, Device::cuda);
+  cpu->step();
+  gpu->step();
+  ASSERT_DOUBLE_EQ(cpu->dt(), dt);
+  ASSERT_DOUBLE_EQ(gpu->dt(), dt);
+  const ParticleSet a = test::snapshot(*cpu), b = test::snapshot(*gpu);
+  ASSERT_EQ(a.size(), p0.size());
+  ASSERT_EQ(b.size(), p0.size());
+  std::vector<Vec3d> acc_a(a.size()), acc_b(a.size());
+  std::vector<double> dr_a(a.size()), dr_b(a.size());
+  double acc_max = 0, dr_max = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    acc_a[i] = (to_double(a.vel[i]) - to_double(p0.vel[i])) * (1 / dt);
+    acc_b[i] = (to_double(b.vel[i]) - to_double(p0.vel[i])) * (1 / dt);
+    dr_a[i] = (double(a.rho[i]) - p0.rho[i]) / dt;
+    dr_b[i] = (double(b.rho[i]) - p0.rho[i]) / dt;
+    acc_max = std::max(acc_max, std::sqrt(norm2(acc_a[i])));
+    dr_max = std::max(dr_max, std::abs(dr_a[i]));
+  }
+  ASSERT_GT(acc_max, 0.0) << "no force: the case does not exercise the passes";
+  ASSERT_GT(dr_max, 0.0);
+  const double ulp_v = 0.5 * 1.2e-7, ulp_rho = 1.2e-7 * s.eos.rho0 * 1.02;
+  double worst_acc = 0, worst_dr = 0;
+  size_t bad = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const double da = std::sqrt(norm2(acc_a[i] - acc_b[i])), dd = std::abs(dr_a[i] - dr_b[i]);
+    worst_acc = std::max(worst_acc, da);
+    worst_dr = std::max(worst_dr, dd);
+    const bool ok = da <= 1e-4 * acc_max + 2 * ulp_v / dt && dd <= 1e-4 * dr_max + 2 * ulp_rho / dt;
+    if (!ok && bad++ < 5)
+      ADD_FAILURE() << "particle " << i << ": |a| CPU " << std::sqrt(norm2(acc_a[i])) << ", difference " << da
+                    << " m/s2; drho/dt CPU " << dr_a[i] << ", CUDA " << dr_b[i];
+  }
+  std::printf("  random particles, %zu, one step: largest |a| %.3e m/s2, |drho/dt| %.3e kg/m3/s; largest CPU-CUDA "
+              "difference %.3e m/s2 (%.1e of it), %.3e kg/m3/s (%.1e of it)\n",
+              a.size(), acc_max, dr_max, worst_acc, worst_acc / acc_max, worst_dr, worst_dr / dr_max);
+  EXPECT_EQ(bad, 0u);
+}
 
 }  // namespace
 }  // namespace sekiryu
