@@ -1,5 +1,5 @@
 # Dry granular column collapse (2-D), aspect ratio a = H0 / L0 = 0.5, H0 = 0.1 m, 40 particle rows:
-# the a = 0.5 column of GranularCollapse.MuIDepositInPublishedBand at SEKIRYU_TEST_CELLS=40
+# the a = 0.5 column of GranularCollapse.MuIDepositExpectedMissAt20Rows at 40 rows (sekiryu_measure collapse --model mu-i --rows 40)
 # (docs/validation.md). Elastoplastic Mohr-Coulomb phi 30 with the mu(I) rise Jop et al. (2006)
 # measured on glass beads; the column stands against a wall at x = 0 and is released at t = 0.
 # Deposit at t_end = 8 sqrt(H0/g): dL/L0 0.620 (published band 0.6-0.8), top undisturbed. 40 rows

@@ -338,14 +338,20 @@ TEST_P(GranularCollapse, RunoutWithinPublishedBand) {
   EXPECT_LT(c2.runout, 3.5);
 }
 
-// Stopped elastoplastic deposits (deposit at 8 sqrt(H0/g), growth from 6 to 8 sqrt(H0/g)) against
-// the published band at 20 rows (the runner's collapse case sweeps 40, 80, 160): a = 0.5 -> 0.6-0.8
-// with the top undisturbed, a = 2 -> 2.4-3.5. The lower edges are scaled by lo05 and lo2 (a
-// measured coarse-resolution miss, stated where it is used).
-void expect_stopped_deposits_in_band(bool mu_i, double lo05, double lo2, Device device) {
+// Stopped elastoplastic deposits at 20 rows (deposit at 8 sqrt(H0/g), growth from 6 to 8
+// sqrt(H0/g)) against the published band: a = 0.5 -> 0.6-0.8 with the top undisturbed, a = 2 ->
+// 2.4-3.5. Where the 20-row deposit lies below the band (`miss` > 0: the figure docs/validation.md
+// gives) it is a documented expected miss: asserted below the band's lower edge and within 3% of
+// the documented figure, so that the test fails when the miss grows and when it closes (then the
+// band applies: update the test and the docs). The band from 40 and 80 rows is measured by
+// tools/measure/sweeps/collapse.yaml.
+struct DepositExpectation {
+  double a, lo, hi;
+  double miss = 0;  // the documented 20-row run-out below lo; 0: in the band
+};
+void expect_stopped_deposits(bool mu_i, const DepositExpectation (&expect)[2], Device device) {
   const int n = 20;
-  struct Band { double a, lo, hi; };
-  for (const Band b : {Band{0.5, 0.6, 0.8}, Band{2.0, 2.4, 3.5}}) {
+  for (const DepositExpectation& b : expect) {
     const auto t0 = std::chrono::steady_clock::now();
     const Collapse c = collapse(b.a, 0.1, n, 0, 8, true, mu_i, Knobs{.device = device});
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -354,9 +360,13 @@ void expect_stopped_deposits_in_band(bool mu_i, double lo05, double lo2, Device 
                 "%+.2f%% from 6 to 8), H/H0 %.3f at 2.5, %.3f at 8; %.1f s wall\n",
                 mu_i ? "mu(I)" : "elastoplastic", b.a, n, c.runout, c.runout_mid, c.runout_late, b.lo, b.hi,
                 100 * growth, c.height, c.height_late, wall);
-    const double lo = (b.a < 1 ? lo05 : lo2) * b.lo;
-    EXPECT_GT(c.runout_late, lo) << "a = " << b.a << ", " << n << " rows";
-    EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
+    if (b.miss > 0) {
+      EXPECT_LT(c.runout_late, b.lo) << "a = " << b.a << ": the documented miss has closed: assert the band, update the docs";
+      EXPECT_NEAR(c.runout_late, b.miss, 0.03 * b.miss) << "a = " << b.a << ": the documented miss";
+    } else {
+      EXPECT_GT(c.runout_late, b.lo) << "a = " << b.a << ", " << n << " rows";
+      EXPECT_LT(c.runout_late, b.hi) << "a = " << b.a << ", " << n << " rows";
+    }
     EXPECT_LT(std::abs(growth), 0.01) << "a = " << b.a << ": the deposit must have stopped";
     if (b.a < 1) {
       EXPECT_GT(c.height_late, 1.0 - 1.0 / n) << "the top stays undisturbed";
@@ -366,18 +376,20 @@ void expect_stopped_deposits_in_band(bool mu_i, double lo05, double lo2, Device 
 
 // The same columns as an elastoplastic material (rheology: elastoplastic, Mohr-Coulomb phi 30):
 // the column stands on its own elastic stress, so nothing holds it and nothing creeps. a = 0.5 in
-// the band; a = 2 just below its lower edge at 20 rows (2.370 against 2.4, in it at 40: 2.755;
-// docs/validation.md), asserted within 2% of the edge: the measured miss, not a pass.
-TEST_P(GranularCollapse, ElastoplasticDepositInPublishedBand) { expect_stopped_deposits_in_band(false, 1.0, 0.98, device()); }
+// the band (0.654); a = 2 an expected miss at 20 rows: 2.370 against 2.4 (in the band at 40 rows:
+// 2.755; docs/validation.md).
+TEST_P(GranularCollapse, ElastoplasticDepositInBandA2ExpectedMiss) {
+  expect_stopped_deposits(false, {{0.5, 0.6, 0.8}, {2.0, 2.4, 3.5, 2.370}}, device());
+}
 
 // The same elastoplastic columns with a rate-dependent friction mu(I) (collapse(): phi 30, with
 // the rise to phi_2, I0, d and rho_s of Jop et al.'s glass beads) on a no-slip floor
-// (docs/validation.md has the sweep). In the band from 80 rows on (0.661, 2.441; the runner's
-// collapse case); at 20 rows the columns run out 11% and 13% short of the band's lower edges
-// (0.534, 2.082; 40 rows 0.620, 2.342: the shortfall falls with dp), so CI asserts the 20-row
-// deposits within 15% of those edges, stopped, top undisturbed: a measured coarse-resolution miss,
-// not a pass.
-TEST_P(GranularCollapse, MuIDepositInPublishedBand) { expect_stopped_deposits_in_band(true, 0.85, 0.85, device()); }
+// (docs/validation.md has the sweep). In the band from 80 rows on (0.661, 2.441:
+// tools/measure/sweeps/collapse.yaml); at 20 rows both columns are expected misses, 11% and 13%
+// short of the band's lower edges (0.534, 2.082; 40 rows 0.620, 2.342: the shortfall falls with dp).
+TEST_P(GranularCollapse, MuIDepositExpectedMissAt20Rows) {
+  expect_stopped_deposits(true, {{0.5, 0.6, 0.8, 0.534}, {2.0, 2.4, 3.5, 2.082}}, device());
+}
 
 // The bundled example data/scenes/granular-collapse-2d.yaml is the a = 0.5 column of the test
 // above at 40 rows (the runner's collapse case, rows 40), so the deposit validation.md gives for it is this
