@@ -82,7 +82,7 @@ TEST(Gauges, PointGaugeReadsHydrostaticPressure) {
   EXPECT_EQ(air.pressure, 0.0);
 }
 
-TEST(Gauges, WallForceOnLeftWallIsHydrostatic) {
+TEST(Gauges, WallForceOnLeftWallOverReadsExpectedMiss) {
   const Settled& st = settled();
   const double dp = st.scene.dp, g = 9.81, rho0 = st.scene.eos.rho0;
   // DBC: the first wall layer sits at x = 0, fluid starts at x = dp (and z = dp), so the fluid
@@ -102,14 +102,17 @@ TEST(Gauges, WallForceOnLeftWallIsHydrostatic) {
               H, r.particles, r.force, exact, 100 * (r.force - exact) / exact);
   std::printf("  (with the corner particle, H + dp = %.4f m: F = %.2f N/m vs %.2f N/m, error %.2f%%)\n",
               H + dp, rc.force, exact_c, 100 * (rc.force - exact_c) / exact_c);
-  // The 3% target of issue 4 does NOT hold with the DBC approximation: measured +10.7% at
-  // 20000 steps (+7.3% at 4000, +6.7% at 10000; the same with the corner particle against
-  // H + dp). The DBC wall particles carry more than the hydrostatic pressure at their own
-  // height (about rho g 0.7 dp more here: the repulsive excess that keeps the fluid one dp
-  // away), so p_b dp over-reads the force. Asserted: an over-estimate, within 15%, until a
-  // better estimate (fluid pressure interpolated at the wall, or mDBC) replaces it.
-  EXPECT_GT(r.force, exact);
-  EXPECT_NEAR(r.force, exact, 0.15 * exact);
+  // A documented expected miss (docs/products.md, "Gauges"): the 3% target of issue 4 is not met
+  // with the DBC approximation, measured +10.7% at 20000 steps (+7.3% at 4000, +6.7% at 10000;
+  // the same with the corner particle against H + dp). The DBC wall particles carry more than the
+  // hydrostatic pressure at their own height (about rho g 0.7 dp more here: the repulsive excess
+  // that keeps the fluid one dp away), so p_b dp over-reads the force. Asserted as the miss: more
+  // than 3% over, and +10.7% within 2 points, so that the test fails when the miss grows or closes
+  // (then assert the 3% and update the docs), until a better estimate (fluid pressure
+  // interpolated at the wall, or mDBC) replaces it.
+  const double err = (r.force - exact) / exact;
+  EXPECT_GT(err, 0.03) << "the documented miss has closed: assert the 3% target, update docs/products.md";
+  EXPECT_NEAR(err, 0.107, 0.02) << "the documented miss";
 }
 
 TEST(Gauges, WritesCsvSeriesFromRunFolder) {
