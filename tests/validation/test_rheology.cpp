@@ -31,9 +31,15 @@ SEKIRYU_DEVICE_TEST_SUITE(GranularCollapse);
 SEKIRYU_DEVICE_TEST_SUITE(RheologyExtremes);
 SEKIRYU_DEVICE_TEST_SUITE(GranularStepCollapse);
 
-// The channel at 10 and 20 cells (tools/measure/sweeps/poiseuille.yaml runs 40 and 80).
-
-void check_channel(const char* name, const Channel& c, double mu_max, double t_end, double tol, Device device) {
+// The channel at 10 and 20 cells (tools/measure/sweeps/poiseuille.yaml runs 40 and 80). The
+// target, 3% on plug and Q, is met only at 40-80 cells; at 20 cells each channel is a documented
+// expected miss (docs/validation.md): plug and Q errors asserted within 1 point of the documented
+// 20-cell figures (so that the test fails when a miss grows or closes: then update the docs), and
+// the error falling from 10 to 20 cells.
+struct Expected20 {
+  double plug_pct, q_pct;  // documented errors at 20 cells, %
+};
+void check_channel(const char* name, const Channel& c, double mu_max, double t_end, Expected20 want, Device device) {
   const double up = c.plug(), q = c.flow_rate();
   std::printf("  %s: exact plug %.5f m/s, Q %.5e m2/s (y0 = %.4f m)\n", name, up, q, c.y0());
   double prev = 1e30;
@@ -44,47 +50,49 @@ void check_channel(const char* name, const Channel& c, double mu_max, double t_e
                 name, cells, mu_max, r.plug, 100 * ep, r.q, 100 * eq, r.steps, r.wall);
     const double err = std::max(std::abs(ep), std::abs(eq));
     if (cells >= 20) {
-      EXPECT_LT(std::abs(ep), tol) << name;
-      EXPECT_LT(std::abs(eq), tol) << name;
+      EXPECT_NEAR(100 * ep, want.plug_pct, 1.0) << name << ": plug, the documented 20-cell miss";
+      EXPECT_NEAR(100 * eq, want.q_pct, 1.0) << name << ": Q, the documented 20-cell miss";
       EXPECT_LT(err, prev) << name << ": no convergence from 10 to 20 cells";
     }
     prev = err;
   }
 }
 
+// Expected miss at 20 cells: plug +4.73%, Q +0.03% (3% met by Q only; 40 and 80 cells miss too:
+// docs/validation.md).
 TEST_P(RheologyPoiseuille, BinghamPlugAndFlowRate) {
   Channel c;  // tau_y 5 Pa, mu_p 2 Pa s, G 200 Pa/m, h 0.05 m: xi = 0.5
-  check_channel("Bingham", c, 100.0, 3.0, 0.06, device());
+  check_channel("Bingham", c, 100.0, 3.0, {4.73, 0.03}, device());
 }
 
 // The same channel with the arithmetic pair mean (viscosity.pair_mean): far worse at coarse
 // resolution (the yield surface is smeared over the rows next to it), better once it is resolved:
-// docs/validation.md has the 40- and 80-cell figures (3% still missed at 80). CI: 15% at 20 cells and the
-// convergence from 10.
+// docs/validation.md has the 40- and 80-cell figures (3% still missed at 80). Expected miss at 20
+// cells: plug -12.1%, Q -13.2%.
 TEST_P(RheologyPoiseuille, BinghamArithmeticPairMean) {
   Channel c;
   c.mean = PairMean::arithmetic;
-  check_channel("Bingham (arithmetic pair mean)", c, 100.0, 3.0, 0.15, device());
+  check_channel("Bingham (arithmetic pair mean)", c, 100.0, 3.0, {-12.1, -13.2}, device());
 }
 
 // The channel with viscosity.renormalise and the arithmetic pair mean: the combination that
 // meets 3% at 80 cells (docs/validation.md: plug +1.95%, Q +1.11%; -1.44 / -2.16% at 40). 20 cells
-// are far too coarse for it (about -15%): CI asserts 20% there and the convergence from 10.
+// are far too coarse for it: expected miss, plug -14.69%, Q -15.73%.
 TEST_P(RheologyPoiseuille, BinghamRenormalisedArithmetic) {
   Channel c;
   c.renormalise = true;
   c.mean = PairMean::arithmetic;
-  check_channel("Bingham (renormalised, arithmetic pair mean)", c, 100.0, 3.0, 0.20, device());
+  check_channel("Bingham (renormalised, arithmetic pair mean)", c, 100.0, 3.0, {-14.69, -15.73}, device());
 }
 
+// 20 cells are too coarse for the 3% target (met at 80: docs/validation.md): expected miss at 20
+// cells, plug -19.5%, Q -25.0%.
 TEST_P(RheologyPoiseuille, HerschelBulkleyPlugAndFlowRate) {
   Channel c;  // reference README example: tau_y 5 Pa, K 2 Pa s^n, n 0.5 -> plug 0.0521 m/s
   c.law = RheologyKind::herschel_bulkley;
   c.n = 0.5;
   EXPECT_NEAR(c.plug(), 0.0521, 1e-4);
-  // 20 cells are too coarse for the 3% target (docs/validation.md has the 40-cell figure): the CI
-  // check is the convergence and a 30% band.
-  check_channel("Herschel-Bulkley", c, 100.0, 3.0, 0.30, device());
+  check_channel("Herschel-Bulkley", c, 100.0, 3.0, {-19.5, -25.0}, device());
 }
 
 }  // namespace
