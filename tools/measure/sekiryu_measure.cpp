@@ -32,7 +32,14 @@ using json = nlohmann::ordered_json;
 // A run's parameters: key -> value (lists comma-separated). Every key given must be read.
 class Params {
  public:
-  void set(const std::string& k, const std::string& v) { kv_[k] = v; }
+  // soft: a key the command line gives to every run of a sweep; a run whose case has no use for
+  // it ignores it.
+  void set(const std::string& k, const std::string& v, bool soft = false) {
+    kv_[k] = v;
+    if (soft) soft_.insert(k);
+    else soft_.erase(k);
+  }
+  bool used(const std::string& k) const { return used_.count(k) > 0; }
   bool has(const std::string& k) const { return kv_.count(k) > 0; }
   const std::map<std::string, std::string>& items() const { return kv_; }
   std::string str(const std::string& k, const std::string& dflt) {
@@ -73,7 +80,7 @@ class Params {
   }
   void check_all_used(const std::string& what) const {
     for (const auto& [k, v] : kv_)
-      if (!used_.count(k)) throw std::invalid_argument(what + ": unknown parameter '" + k + "'");
+      if (!used_.count(k) && !soft_.count(k)) throw std::invalid_argument(what + ": unknown parameter '" + k + "'");
   }
   json to_json() const {
     json j = json::object();
@@ -89,7 +96,7 @@ class Params {
     return v;
   }
   std::map<std::string, std::string> kv_;
-  std::set<std::string> used_;
+  std::set<std::string> used_, soft_;
 };
 
 double pct(double v, double ref) { return 100 * (v - ref) / ref; }
@@ -385,7 +392,8 @@ void usage(FILE* f) {
                "  sekiryu_measure --list\n"
                "Lists are comma-separated (--cells 10,20,40). Every solver case takes --device cpu|cuda and\n"
                "--profile true. A sweep file: runs: [{name: ..., case: ..., KEY: VALUE or [V, ...]}, ...];\n"
-               "keys given with --sweep (--device cuda, --rows 40,80) override the file's in every run.\n\nCases:\n");
+               "keys given with --sweep (--device cuda, --rows 40,80) override the file's in every run that\n"
+               "takes them (an error if none does).\n\nCases:\n");
   for (const Case& c : all_cases()) std::fprintf(f, "  %-24s %s\n", c.name, c.help);
 }
 
@@ -470,7 +478,7 @@ int main(int argc, char** argv) {
       if (!cli.case_name.empty()) throw std::invalid_argument("give a case or --sweep, not both");
       for (Run& r : read_sweep(sweep)) {
         if (!only.empty() && std::find(only.begin(), only.end(), r.name) == only.end()) continue;
-        for (const auto& [k, v] : cli.params.items()) r.params.set(k, v);  // the command line's keys win
+        for (const auto& [k, v] : cli.params.items()) r.params.set(k, v, true);  // the command line's keys win
         runs.push_back(std::move(r));
       }
       if (runs.empty()) throw std::invalid_argument(sweep + ": no run selected");
@@ -479,6 +487,7 @@ int main(int argc, char** argv) {
       cli.name = cli.case_name;
       runs.push_back(std::move(cli));
     }
+    std::set<std::string> overrides_used;
     json doc = {{"tool", "sekiryu_measure"}, {"sweep", sweep}, {"cuda_device", cuda_device_name()}, {"runs", json::array()}};
     for (Run& r : runs) {
       const Case& c = find_case(r.case_name);
@@ -487,11 +496,18 @@ int main(int argc, char** argv) {
       const json params = r.params.to_json();
       const auto t0 = std::chrono::steady_clock::now();
       const Rows rows = c.run(r.params);
+      for (const auto& [k, v] : cli.params.items())
+        if (r.params.used(k)) overrides_used.insert(k);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       print_table(r.name + " (" + r.case_name + ", " + std::to_string(int(std::lround(wall))) + " s wall)", rows);
       doc["runs"].push_back({{"name", r.name}, {"case", r.case_name}, {"params", params}, {"wall_s", wall}, {"rows", rows}});
       if (!json_path.empty()) std::ofstream(json_path) << doc.dump(2) << "\n";  // after every run: a long sweep keeps its part
     }
+    for (const auto& [k, v] : cli.params.items())
+      if (!sweep.empty() && !overrides_used.count(k)) {
+        std::fprintf(stderr, "sekiryu_measure: --%s: no run of the sweep takes it\n", k.c_str());
+        return 1;
+      }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sekiryu_measure: %s\n", e.what());
