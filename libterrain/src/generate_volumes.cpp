@@ -1,0 +1,130 @@
+// Erosion beds and sources on the lattice: volume-matched particle counts per column (generate()).
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "generate_stages.h"
+#include "sekiryu/sim/scene.h"
+#include "text_util.h"
+
+namespace sekiryu::terrain::detail {
+
+void place_beds(const Lattice& lat, const std::vector<ErosionZone>& zones, const GenerateOptions& o,
+                const std::vector<int32_t>& st_n, Model& m, std::vector<int32_t>& nbed, std::vector<uint8_t>& bed_mat) {
+  const double dp = lat.dp;
+  const size_t ncols = lat.ncols;
+  auto column = [&](int64_t gi, int64_t gj, double x, double y, const std::string& who, const char* what) {
+    return lat.column(gi, gj, x, y, who, what);
+  };
+  std::vector<uint8_t> bed_claimed(zones.empty() ? 0 : ncols, 0);
+  for (const ErosionZone& z : zones) {
+    BedReport rep;
+    rep.label = z.shape.label();
+    rep.material = material_name(o, z.material);
+    rep.polygon_area = z.shape.area;
+    std::vector<std::pair<size_t, double>> cols;  // column, target depth
+    double dsum = 0;
+    columns_in(z.shape, dp, [&](int64_t gi, int64_t gj, double x, double y) {
+      const size_t c = column(gi, gj, x, y, rep.label, "erosion zone");
+      if (st_n[c] > 0) {  // dams and buildings stand on the terrain: no bed under them
+        ++rep.structure_columns;
+        return;
+      }
+      if (bed_claimed[c]) return;  // overlapping zones: the first keeps the column
+      bed_claimed[c] = 1;
+      double d = 0;
+      if (z.depth) {
+        d = *z.depth;
+      } else {
+        const auto v = z.depth_raster->elevation(x, y);
+        if (!v)
+          throw InputError(rep.label + ": the bed-depth raster " + z.depth_raster->file + " has no value (nodata or outside) at " +
+                           at(x, y));
+        if (!(*v >= 0))
+          throw InputError(rep.label + ": the bed-depth raster " + z.depth_raster->file + " gives bed_depth = " + num(*v) +
+                           " m at " + at(x, y) + ": must be >= 0");
+        d = *v;
+      }
+      cols.emplace_back(c, d);
+      dsum += d;
+    });
+    const size_t all = cols.size() + rep.structure_columns;
+    if (all == 0) throw InputError(rep.label + ": covers no lattice column at dp = " + num(dp) + " m (area " + num(z.shape.area) + " m2)");
+    rep.mean_depth = cols.empty() ? 0 : dsum / double(cols.size());
+    // The polygon's area, not the lattice's footprint of it, less what structures cover.
+    rep.target_volume = z.shape.area * (cols.empty() ? 0.0 : dsum / double(all));
+    const double target_n = rep.target_volume / (dp * dp * dp);
+    if (target_n > double(o.max_particles)) throw InputError(too_many(size_t(target_n), o, rep.label));
+    const size_t n = size_t(std::llround(target_n));
+    double cum = 0;
+    size_t given = 0;
+    for (const auto& [c, d] : cols) {
+      cum += d;
+      const size_t upto = dsum > 0 ? size_t(std::llround(double(n) * cum / dsum)) : 0;
+      const int32_t k = int32_t(upto - given);
+      given = upto;
+      nbed[c] = k;
+      bed_mat[c] = uint8_t(z.material);
+      if (k > 0) ++rep.columns;
+      rep.max_depth = std::max(rep.max_depth, k * dp);
+    }
+    rep.particles = n;
+    rep.volume = double(n) * dp * dp * dp;
+    m.bed += n;
+    m.beds.push_back(rep);
+  }
+}
+
+size_t place_sources(const Lattice& lat, const std::vector<Source>& sources, const GenerateOptions& o,
+                     const std::vector<int16_t>& st_owner, const std::vector<uint8_t>& boulder_col, Model& m,
+                     std::vector<Col>& fluid_cols) {
+  const double dp = lat.dp;
+  const size_t ncols = lat.ncols;
+  auto column = [&](int64_t gi, int64_t gj, double x, double y, const std::string& who, const char* what) {
+    return lat.column(gi, gj, x, y, who, what);
+  };
+  std::vector<uint8_t> claimed(ncols, 0);
+  size_t nf = 0;
+  for (const Source& s : sources) {
+    SourceReport rep;
+    rep.label = s.shape.label();
+    rep.material = material_name(o, s.material);
+    rep.polygon_area = s.shape.area;
+    rep.target_volume = target_volume(s);
+    std::vector<size_t> cols;
+    columns_in(s.shape, dp, [&](int64_t gi, int64_t gj, double x, double y) {
+      const size_t c = column(gi, gj, x, y, rep.label, "source");
+      if (st_owner[c])
+        throw InputError(rep.label + ": the source overlaps " + m.structures[size_t(st_owner[c] - 1)].label + " at " +
+                         at(x, y) + "; a source must lie beside dams and buildings");
+      if (!boulder_col.empty() && boulder_col[c])
+        throw InputError(rep.label + ": the source overlaps a boulder at " + at(x, y) + "; place boulders beside sources");
+      if (claimed[c]) return;  // overlapping sources: the first one keeps the column
+      claimed[c] = 1;
+      cols.push_back(c);
+    });
+    if (cols.empty())
+      throw InputError(rep.label + ": covers no lattice column at dp = " + num(dp) + " m (area " + num(s.shape.area) + " m2)");
+    const double target_n = rep.target_volume / (dp * dp * dp);
+    if (target_n > double(o.max_particles)) throw InputError(too_many(size_t(target_n), o, rep.label));
+    const size_t n = size_t(std::llround(target_n));
+    if (n == 0)
+      throw InputError(rep.label + ": a volume of " + num(rep.target_volume) + " m3 is less than one particle (dp^3 = " +
+                       num(dp * dp * dp) + " m3)");
+    const size_t nc = cols.size();
+    for (size_t q = 0; q < nc; ++q) {
+      const int32_t k = int32_t((q + 1) * n / nc - q * n / nc);
+      if (k > 0) fluid_cols.push_back({cols[q], k, s.material});
+      rep.max_depth = std::max(rep.max_depth, k * dp);
+    }
+    rep.columns = nc;
+    rep.particles = n;
+    rep.volume = double(n) * dp * dp * dp;
+    rep.mean_depth = double(n) * dp / double(nc);
+    nf += n;
+    m.sources.push_back(rep);
+  }
+  return nf;
+}
+
+}  // namespace sekiryu::terrain::detail
