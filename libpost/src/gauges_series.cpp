@@ -1,0 +1,180 @@
+// Gauge series over a run's snapshots: CSV per gauge, one HDF5 table file, wall pressure maps.
+#include "sekiryu/post/gauges.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "gauges_internal.h"
+#include "sekiryu/post/run_files.h"
+#include "sekiryu/post/table.h"
+#include "sekiryu/post/vtk_writer.h"
+#include "sekiryu/sim/scene.h"   // InputError
+#include "sekiryu/sim/snapshot_io.h"
+
+namespace sekiryu::post {
+namespace fs = std::filesystem;
+
+namespace {
+
+using detail::check_names;
+
+void check_eos(const GaugeEos& eos) {
+  if (!(eos.c0 > 0) || !std::isfinite(eos.c0))
+    throw InputError("gauges: the speed of sound c0 must be > 0 (got " + std::to_string(eos.c0) + ")");
+  if (!(eos.gamma > 0)) throw InputError("gauges: gamma must be > 0");
+}
+
+std::vector<std::string> snapshots_of(const std::string& run_dir) {
+  fs::path dir = fs::path(run_dir) / "snapshots";
+  if (!fs::is_directory(dir)) dir = fs::path(run_dir);
+  std::vector<std::string> snaps;
+  std::error_code ec;
+  if (fs::is_directory(dir, ec))
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (e.is_regular_file() && name.rfind("snap_", 0) == 0 && e.path().extension() == ".h5")
+        snaps.push_back(e.path().string());
+    }
+  std::sort(snaps.begin(), snaps.end());
+  if (snaps.empty()) throw InputError("no snapshots (snap_NNNN.h5) in '" + dir.string() + "'");
+  return snaps;
+}
+
+}  // namespace
+
+std::vector<std::string> write_gauges(const std::string& run_dir, const std::string& out_dir,
+                                      const GaugeSet& gauges, const GaugeEos& eos, const GaugeOutput& output) {
+  check_eos(eos);
+  check_names(gauges);
+  const std::vector<std::string> snaps = snapshots_of(run_dir);
+
+  std::vector<Table> tables;
+  for (const auto& g : gauges.points)
+    tables.push_back({g.name, {"time_s", "pressure_Pa", "vx_m_s", "vy_m_s", "vz_m_s", "depth_m", "neighbours",
+                               "pore_pressure_Pa"}, {}});
+  for (const auto& g : gauges.walls)
+    tables.push_back({g.name, {"time_s", "force_N_or_N_per_m", "mean_pressure_Pa", "particles", "pair_force_N_or_N_per_m"}, {}});
+  for (const auto& g : gauges.sections)
+    tables.push_back({g.name, {"time_s", "discharge_flux_m3_s", "discharge_crossing_m3_s", "mass_flux_kg_s",
+                               "particles_in_slab", "particles_crossed"}, {}});
+  // Wall maps: per wall, per patch, the peak of each pressure and when it came.
+  struct Peak {
+    WallPatch w;
+    double p = -std::numeric_limits<double>::infinity(), tp = std::numeric_limits<double>::quiet_NaN();
+    double pp = -std::numeric_limits<double>::infinity(), tpp = std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<std::map<std::pair<long, long>, Peak>> peaks(output.wall_maps ? gauges.walls.size() : 0);
+  ParticleSet prev;
+  double prev_time = 0;
+  for (size_t k = 0; k < snaps.size(); ++k) {
+    SnapshotMeta m;
+    ParticleSet p = read_run_snapshot(snaps[k], &m);  // InputError naming the file
+    if (!(m.h > 0) || !(m.dp > 0) || !(m.mass > 0) || !(m.rho0 > 0))
+      throw InputError(snaps[k] + ": snapshot metadata lacks h, dp, mass or rho0");
+    size_t t = 0;
+    for (const auto& g : gauges.points) {
+      const PointReading r = evaluate(g, p, m, eos);
+      tables[t++].rows.push_back({m.time, r.pressure, r.velocity.x, r.velocity.y, r.velocity.z, r.depth,
+                                  double(r.neighbours), r.pore_pressure});
+    }
+    for (size_t w = 0; w < gauges.walls.size(); ++w) {
+      const WallForceGauge& g = gauges.walls[w];
+      const WallReading r = evaluate(g, p, m, eos);
+      tables[t++].rows.push_back({m.time, r.force, r.mean_pressure, double(r.particles), r.pair_force});
+      if (!output.wall_maps) continue;
+      for (const WallPatch& patch : wall_pressure_map(g, p, m, eos)) {
+        Peak& e = peaks[w][{patch.i, patch.j}];
+        if (std::isnan(e.tp)) e.w = patch;
+        if (patch.pressure > e.p) {
+          e.p = patch.pressure;
+          e.tp = m.time;
+          e.w.face = patch.face;  // where the patch was then (a moving wall moves)
+        }
+        if (patch.pair_pressure > e.pp) {
+          e.pp = patch.pair_pressure;
+          e.tpp = m.time;
+        }
+        e.w.particles = std::max(e.w.particles, patch.particles);
+      }
+    }
+    for (const auto& g : gauges.sections) {
+      const SectionReading r = evaluate(g, p, m, k ? &prev : nullptr, prev_time, &eos);
+      tables[t++].rows.push_back({m.time, r.flux, r.crossing, r.mass_flux, double(r.in_slab), double(r.crossed)});
+    }
+    if (!gauges.sections.empty()) {
+      prev = std::move(p);
+      prev_time = m.time;
+    }
+  }
+
+  // Map tables: one row per patch (sorted by patch index), and the same as VTK points.
+  std::vector<Table> maps;
+  std::vector<std::vector<Vec3d>> map_points;
+  for (size_t w = 0; w < peaks.size(); ++w) {
+    Table t{gauges.walls[w].name + "_pressure_map",
+            {"i", "j", "x_m", "y_m", "z_m", "peak_pressure_Pa", "peak_time_s", "peak_pair_pressure_Pa",
+             "pair_peak_time_s", "particles"},
+            {}};
+    std::vector<Vec3d> pts;
+    for (const auto& [key, e] : peaks[w]) {
+      t.rows.push_back({double(e.w.i), double(e.w.j), e.w.face.x, e.w.face.y, e.w.face.z, e.p, e.tp, e.pp, e.tpp,
+                        double(e.w.particles)});
+      pts.push_back(e.w.face);
+    }
+    maps.push_back(std::move(t));
+    map_points.push_back(std::move(pts));
+  }
+  std::vector<std::string> finals;
+  for (const auto& t : tables) finals.push_back((fs::path(out_dir) / ("gauges_" + t.name + ".csv")).string());
+  for (const auto& t : maps) {
+    finals.push_back((fs::path(out_dir) / ("gauges_" + t.name + ".csv")).string());
+    finals.push_back((fs::path(out_dir) / ("gauges_" + t.name + ".vtp")).string());
+  }
+  std::vector<Table> all = tables;
+  all.insert(all.end(), maps.begin(), maps.end());
+  if (output.h5 && !all.empty()) finals.push_back((fs::path(out_dir) / "gauges.h5").string());
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError("gauges: cannot create the output folder '" + out_dir + "': " + ec.message());
+  try {
+    for (size_t k = 0; k < tables.size(); ++k) write_csv(temp_path(finals[k]), tables[k]);
+    for (size_t w = 0; w < maps.size(); ++w) {
+      const std::string& csv = finals[tables.size() + 2 * w];
+      const std::string& vtp = finals[tables.size() + 2 * w + 1];
+      write_csv(temp_path(csv), maps[w]);
+      std::vector<std::pair<std::string, std::vector<float>>> fields;
+      for (const size_t c : {5, 6, 7, 8}) {
+        std::vector<float> v;
+        for (const auto& row : maps[w].rows) v.push_back(float(row[c]));
+        fields.emplace_back(maps[w].columns[c], std::move(v));
+      }
+      write_points_vtp(temp_path(vtp), map_points[w], fields,
+                       "sekiryu wall pressure map '" + gauges.walls[w].name +
+                           "': points on the wall surface (m); peak_pressure_Pa: fluid pressure interpolated at the "
+                           "wall, peak_pair_pressure_Pa: pair force / patch area, peak over the snapshots at "
+                           "peak_time_s, pair_peak_time_s (s)");
+    }
+    if (output.h5 && !all.empty()) write_h5(temp_path(finals.back()), all);
+    publish(finals);
+  } catch (...) {
+    discard(finals);
+    throw;
+  }
+  return finals;
+}
+
+std::vector<std::string> write_scene_gauges(const std::string& run_dir, const std::string& out_dir) {
+  const std::vector<std::string> snaps = snapshots_of(run_dir);
+  SnapshotMeta m;
+  const ParticleSet p = read_run_snapshot(snaps.front(), &m);
+  const RunGauges g = run_gauges(snaps.front(), m, p);
+  if (g.set.empty()) return {};
+  return write_gauges(run_dir, out_dir, g.set, g.eos, GaugeOutput{true, true});
+}
+
+}  // namespace sekiryu::post
