@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "format.h"
 #include "gauges_internal.h"
 #include "sekiryu/sim/engine.h"  // derive
 #include "sekiryu/sim/scene.h"   // InputError, load_scene
@@ -48,14 +49,7 @@ namespace {
 
 using detail::check_names;
 
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
-
+using detail::num;
 
 std::string where(const std::string& file, const YAML::Node& n) {
   return file + ":" + std::to_string(n.Mark().line + 1);

@@ -4,45 +4,23 @@
 #include <hdf5.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "format.h"
+
 namespace sekiryu::post {
-namespace fs = std::filesystem;
-
-std::string temp_path(const std::string& final_path) {
-  const fs::path p(final_path);
-  return (p.parent_path() / (p.stem().string() + ".tmp" + p.extension().string())).string();
-}
-
-void publish(const std::vector<std::string>& finals) {
-  for (const auto& f : finals) {
-    std::error_code ec;
-    fs::rename(temp_path(f), f, ec);
-    if (ec) throw std::runtime_error("cannot rename " + temp_path(f) + " to " + f + ": " + ec.message());
-  }
-}
-
-void discard(const std::vector<std::string>& finals) {
-  for (const auto& f : finals) {
-    std::error_code ec;
-    fs::remove(temp_path(f), ec);
-  }
-}
 
 void write_csv(const std::string& path, const Table& t) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write " + path);
   for (size_t c = 0; c < t.columns.size(); ++c) f << (c ? "," : "") << t.columns[c];
   f << "\n";
-  f.precision(10);
   for (const auto& row : t.rows) {
     for (size_t c = 0; c < row.size(); ++c) {
       if (c) f << ",";
-      if (std::isnan(row[c])) f << "nan";
-      else f << row[c];
+      f << detail::num(row[c]);
     }
     f << "\n";
   }

@@ -11,11 +11,12 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "gdal_setup.h"
+#include "sekiryu/post/files.h"
 #include "sekiryu/post/gauges.h"
 #include "sekiryu/post/level_set.h"
 #include "sekiryu/post/run_files.h"
@@ -76,21 +77,8 @@ std::vector<std::string> parse_products(const std::string& csv) {
 
 namespace {
 
-void gdal_init() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
-
-std::string gdal_error(const std::string& what) {
-  const char* msg = CPLGetLastErrorMsg();
-  return what + (msg && *msg ? std::string(": ") + msg : std::string());
-}
-
-// "<dir>/<stem>.tmp<ext>": drivers that check extensions (GPKG) still see theirs.
-std::string temp_name(const std::string& path) {
-  const fs::path p(path);
-  return (p.parent_path() / (p.stem().string() + ".tmp" + p.extension().string())).string();
-}
+using detail::gdal_error;
+using detail::gdal_init;
 
 struct SrsHolder {
   OGRSpatialReference srs;
@@ -101,11 +89,13 @@ SrsHolder make_srs(const std::string& crs) {
   SrsHolder h;
   if (crs.empty()) return h;
   h.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  CPLErrorReset();
-  const OGRErr err = h.srs.SetFromUserInput(crs.c_str());
-  const std::string why = CPLGetLastErrorMsg();
-  CPLPopErrorHandler();
+  OGRErr err;
+  std::string why;
+  {
+    const detail::QuietGdal quiet;
+    err = h.srs.SetFromUserInput(crs.c_str());
+    why = CPLGetLastErrorMsg();
+  }
   if (err != OGRERR_NONE)
     throw InputError("CRS '" + crs + "' is not one GDAL reads" + (why.empty() ? std::string() : " (" + why + ")"));
   h.set = true;
@@ -212,16 +202,10 @@ std::string extent_driver(const std::string& path) {
   throw InputError("extent file '" + path + "': expected .gpkg or .geojson");
 }
 
-void publish(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
-}
-
 }  // namespace
 
 void write_cog(const std::string& path, const Raster& r) {
-  const std::string tmp = temp_name(path);
+  const std::string tmp = temp_path(path);
   try {
     write_cog_to(tmp, r);
     publish(tmp, path);
@@ -233,7 +217,7 @@ void write_cog(const std::string& path, const Raster& r) {
 }
 
 std::pair<double, double> write_extent(const std::string& path, const Raster& r, double threshold) {
-  const std::string drv = extent_driver(path), tmp = temp_name(path);
+  const std::string drv = extent_driver(path), tmp = temp_path(path);
   try {
     const auto res = write_extent_to(tmp, drv, r, threshold);
     publish(tmp, path);
@@ -416,7 +400,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     auto raster = [&](const char* name, const char* file, const Raster& r) {
       if (!wants(name)) return;
       const std::string path = (out / file).string();
-      staged.emplace_back(temp_name(path), path);
+      staged.emplace_back(temp_path(path), path);
       write_cog_to(staged.back().first, r);
     };
     raster("deposit", "deposit.tif", deposit);
@@ -428,7 +412,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     raster("erosion-depth", "erosion_depth.tif", erosion);
     if (wants("terrain")) {
       const std::string path = (out / "terrain.vtp").string();
-      staged.emplace_back(temp_name(path), path);
+      staged.emplace_back(temp_path(path), path);
       write_terrain_vtp(staged.back().first, terrain0);
     }
 #ifdef SEKIRYU_HAVE_VDB
@@ -437,7 +421,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         SnapshotMeta m;
         const ParticleSet p = read_run_snapshot(snaps[k], &m);
         const std::string path = (out / ("flow_" + fs::path(snaps[k]).stem().string().substr(5) + ".vdb")).string();
-        staged.emplace_back(temp_name(path), path);
+        staged.emplace_back(temp_path(path), path);
         const LevelSetInfo li = write_flow_level_set(staged.back().first, p, m);
         log("level set " + path + ": " + std::to_string(li.active_voxels) + " active voxels of " +
             std::to_string(li.voxel) + " m from " + std::to_string(li.particles) + " particles");
@@ -446,7 +430,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (wants("volumes")) {
       for (const char* file : {"volumes.csv", "volumes.h5"}) {
         const std::string path = (out / file).string();
-        staged.emplace_back(temp_name(path), path);
+        staged.emplace_back(temp_path(path), path);
         if (std::string(file).ends_with(".csv")) write_csv(staged.back().first, volumes);
         else write_h5(staged.back().first, {volumes});
       }
@@ -454,7 +438,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (wants("extent")) {
       for (const char* file : {"extent.gpkg", "extent.geojson"}) {
         const std::string path = (out / file).string();
-        staged.emplace_back(temp_name(path), path);
+        staged.emplace_back(temp_path(path), path);
         const auto [a, per] = write_extent_to(staged.back().first, extent_driver(path), max_depth, opt.threshold);
         res.extent_area = a;
         res.extent_perimeter = per;

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "render_internal.h"
+#include "sekiryu/post/files.h"
 #include "sekiryu/post/run_files.h"
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/sim/snapshot_io.h"
@@ -185,8 +186,7 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
       log("  " + final_path + " (t = " + fmt(m.time, 4) + " s)");
     }
     for (const auto& [tmp, path] : staged) {
-      fs::rename(tmp, path, ec);
-      if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+      publish(tmp, path);
       res.images.push_back(path);
     }
   } catch (...) {

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "render_internal.h"
+#include "sekiryu/post/files.h"
 #include "sekiryu/sim/scene.h"
 
 namespace sekiryu::post {
@@ -331,8 +332,7 @@ Image render_state(const ParticleSet& p, const SnapshotMeta& meta, const RenderO
 }
 
 void write_png(const std::string& path, const Image& img) {
-  const fs::path p(path);
-  const std::string tmp = (p.parent_path() / (p.stem().string() + ".tmp.png")).string();
+  const std::string tmp = temp_path(path);
   cairo_surface_t* s = to_cairo(img.rgba, img.width, img.height);
   const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
   cairo_surface_destroy(s);
@@ -341,8 +341,7 @@ void write_png(const std::string& path, const Image& img) {
     fs::remove(tmp, ec);
     throw std::runtime_error("cannot write " + path + ": " + cairo_status_to_string(st));
   }
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  publish(tmp, path);
 }
 
 Image read_png(const std::string& path) {

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "sekiryu/post/files.h"
 #include "sekiryu/sim/scene.h"
 
 namespace sekiryu::post {
@@ -48,8 +49,7 @@ LevelSetInfo write_flow_level_set(const std::string& path, const ParticleSet& p,
     raster.finalize(true);
   }
   LevelSetInfo info{grid->activeVoxelCount(), list.pos.size(), voxel};
-  const std::filesystem::path fp(path);
-  const std::string tmp = (fp.parent_path() / (fp.stem().string() + ".tmp.vdb")).string();
+  const std::string tmp = temp_path(path);
   try {
     openvdb::io::File file(tmp);
     file.write({grid});
@@ -59,9 +59,7 @@ LevelSetInfo write_flow_level_set(const std::string& path, const ParticleSet& p,
     std::filesystem::remove(tmp, ec);
     throw std::runtime_error("cannot write " + path + ": " + e.what());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  publish(tmp, path);
   return info;
 }
 
