@@ -10,6 +10,7 @@ add_library(sekiryu_sim
   src/host/snapshot_io.cpp
   src/host/run.cpp
   src/host/cases.cpp
+  src/host/bench.cpp
   src/cpu/engine_cpu.cpp)
 target_include_directories(sekiryu_sim PUBLIC include PRIVATE src)
 target_link_libraries(sekiryu_sim

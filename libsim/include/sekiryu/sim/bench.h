@@ -1,0 +1,54 @@
+#pragma once
+// The benchmark (`sekiryu bench`): particle-steps per second, bytes per particle, phase split and
+// time to solution on the DualSPHysics dam break (or the erosion and granular columns), for one
+// or more sizes and settings. Host API; the CLI prints the rows and writes the JSON.
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sekiryu/sim/engine.h"
+
+namespace sekiryu::bench {
+
+struct BenchOptions {
+  std::vector<double> particles;  // target sizes; with dp empty: the reference dp
+  double dp = 0;
+  std::string settings = "both";  // dualsphysics, defaults or both (dambreak only)
+  Device device = Device::automatic;
+  long steps = 100, warmup = 10;
+  double t_solution = 1.5;        // simulated time for time-to-solution (s)
+  bool no_output = false;         // skip timing a snapshot write
+  int cells_per_support = 0;      // > 0: overrides neighbours.cells_per_support
+  std::string scene_case = "dambreak";  // "erosion": rheology + erodible bed; "granular": elastoplastic
+};
+
+// One size and setting. Phases in s per step from a second, synchronised pass.
+struct BenchCase {
+  std::string settings;  // "dualsphysics" or "defaults"
+  std::string scene_case;
+  std::string device;
+  double dp = 0;
+  size_t particles = 0, fluid = 0, boundary = 0;
+  long steps = 0;
+  double loop_wall_s = 0, particle_steps_per_s = 0, bytes_per_particle = 0;
+  size_t device_bytes = 0;
+  double mean_dt_s = 0, time_to_solution_s = 0, t_solution_s = 0, build_particles_s = 0;
+  int cells_per_support = 0;
+  PhaseTimes phase_s_per_step;  // sort, neighbours, forces, integrate
+  double output_one_snapshot_s = -1;  // -1: not timed
+  PhaseTimes phase_fraction;
+};
+
+struct BenchResult {
+  std::string date;  // UTC, YYYY-MM-DD
+  std::string cpu;   // /proc/cpuinfo model name
+  int threads = 0;   // OpenMP
+  std::string cuda_device;
+  std::vector<BenchCase> results;
+};
+
+// Runs every (dp, settings) case in order; on_case, if set, sees each as it completes.
+BenchResult run(const BenchOptions& o, const std::function<void(const BenchCase&)>& on_case = {});
+
+}  // namespace sekiryu::bench
