@@ -47,71 +47,72 @@ std::vector<std::string> snapshots_of(const std::string& run_dir) {
 
 }  // namespace
 
-std::vector<std::string> write_gauges(const std::string& run_dir, const std::string& out_dir,
-                                      const GaugeSet& gauges, const GaugeEos& eos, const GaugeOutput& output) {
+GaugeSeries::Peak::Peak()
+    : p(-std::numeric_limits<double>::infinity()), tp(std::numeric_limits<double>::quiet_NaN()),
+      pp(-std::numeric_limits<double>::infinity()), tpp(std::numeric_limits<double>::quiet_NaN()) {}
+
+GaugeSeries::GaugeSeries(const GaugeSet& gauges, const GaugeEos& eos, const GaugeOutput& output)
+    : gauges_(gauges), eos_(eos), output_(output) {
   check_eos(eos);
   check_names(gauges);
-  const std::vector<std::string> snaps = snapshots_of(run_dir);
-
-  std::vector<Table> tables;
   for (const auto& g : gauges.points)
-    tables.push_back({g.name, {"time_s", "pressure_Pa", "vx_m_s", "vy_m_s", "vz_m_s", "depth_m", "neighbours",
-                               "pore_pressure_Pa"}, {}});
+    tables_.push_back({g.name, {"time_s", "pressure_Pa", "vx_m_s", "vy_m_s", "vz_m_s", "depth_m", "neighbours",
+                                "pore_pressure_Pa"}, {}});
   for (const auto& g : gauges.walls)
-    tables.push_back({g.name, {"time_s", "force_N_or_N_per_m", "mean_pressure_Pa", "particles", "pair_force_N_or_N_per_m"}, {}});
+    tables_.push_back({g.name, {"time_s", "force_N_or_N_per_m", "mean_pressure_Pa", "particles", "pair_force_N_or_N_per_m"}, {}});
   for (const auto& g : gauges.sections)
-    tables.push_back({g.name, {"time_s", "discharge_flux_m3_s", "discharge_crossing_m3_s", "mass_flux_kg_s",
-                               "particles_in_slab", "particles_crossed"}, {}});
+    tables_.push_back({g.name, {"time_s", "discharge_flux_m3_s", "discharge_crossing_m3_s", "mass_flux_kg_s",
+                                "particles_in_slab", "particles_crossed"}, {}});
   // Wall maps: per wall, per patch, the peak of each pressure and when it came.
-  struct Peak {
-    WallPatch w;
-    double p = -std::numeric_limits<double>::infinity(), tp = std::numeric_limits<double>::quiet_NaN();
-    double pp = -std::numeric_limits<double>::infinity(), tpp = std::numeric_limits<double>::quiet_NaN();
-  };
-  std::vector<std::map<std::pair<long, long>, Peak>> peaks(output.wall_maps ? gauges.walls.size() : 0);
-  ParticleSet prev;
-  double prev_time = 0;
-  for (size_t k = 0; k < snaps.size(); ++k) {
-    SnapshotMeta m;
-    ParticleSet p = read_run_snapshot(snaps[k], &m);  // InputError naming the file
-    if (!(m.h > 0) || !(m.dp > 0) || !(m.mass > 0) || !(m.rho0 > 0))
-      throw InputError(snaps[k] + ": snapshot metadata lacks h, dp, mass or rho0");
-    size_t t = 0;
-    for (const auto& g : gauges.points) {
-      const PointReading r = evaluate(g, p, m, eos);
-      tables[t++].rows.push_back({m.time, r.pressure, r.velocity.x, r.velocity.y, r.velocity.z, r.depth,
-                                  double(r.neighbours), r.pore_pressure});
-    }
-    for (size_t w = 0; w < gauges.walls.size(); ++w) {
-      const WallForceGauge& g = gauges.walls[w];
-      const WallReading r = evaluate(g, p, m, eos);
-      tables[t++].rows.push_back({m.time, r.force, r.mean_pressure, double(r.particles), r.pair_force});
-      if (!output.wall_maps) continue;
-      for (const WallPatch& patch : wall_pressure_map(g, p, m, eos)) {
-        Peak& e = peaks[w][{patch.i, patch.j}];
-        if (std::isnan(e.tp)) e.w = patch;
-        if (patch.pressure > e.p) {
-          e.p = patch.pressure;
-          e.tp = m.time;
-          e.w.face = patch.face;  // where the patch was then (a moving wall moves)
-        }
-        if (patch.pair_pressure > e.pp) {
-          e.pp = patch.pair_pressure;
-          e.tpp = m.time;
-        }
-        e.w.particles = std::max(e.w.particles, patch.particles);
+  peaks_.resize(output.wall_maps ? gauges.walls.size() : 0);
+}
+
+void GaugeSeries::add(size_t k, const std::string& snapshot, const SnapshotMeta& m, const ParticleSet& p) {
+  if (!(m.h > 0) || !(m.dp > 0) || !(m.mass > 0) || !(m.rho0 > 0))
+    throw InputError(snapshot + ": snapshot metadata lacks h, dp, mass or rho0");
+  const GaugeSet& gauges = gauges_;
+  const GaugeEos& eos = eos_;
+  size_t t = 0;
+  for (const auto& g : gauges.points) {
+    const PointReading r = evaluate(g, p, m, eos);
+    tables_[t++].rows.push_back({m.time, r.pressure, r.velocity.x, r.velocity.y, r.velocity.z, r.depth,
+                                 double(r.neighbours), r.pore_pressure});
+  }
+  for (size_t w = 0; w < gauges.walls.size(); ++w) {
+    const WallForceGauge& g = gauges.walls[w];
+    const WallReading r = evaluate(g, p, m, eos);
+    tables_[t++].rows.push_back({m.time, r.force, r.mean_pressure, double(r.particles), r.pair_force});
+    if (!output_.wall_maps) continue;
+    for (const WallPatch& patch : wall_pressure_map(g, p, m, eos)) {
+      Peak& e = peaks_[w][{patch.i, patch.j}];
+      if (std::isnan(e.tp)) e.w = patch;
+      if (patch.pressure > e.p) {
+        e.p = patch.pressure;
+        e.tp = m.time;
+        e.w.face = patch.face;  // where the patch was then (a moving wall moves)
       }
-    }
-    for (const auto& g : gauges.sections) {
-      const SectionReading r = evaluate(g, p, m, k ? &prev : nullptr, prev_time, &eos);
-      tables[t++].rows.push_back({m.time, r.flux, r.crossing, r.mass_flux, double(r.in_slab), double(r.crossed)});
-    }
-    if (!gauges.sections.empty()) {
-      prev = std::move(p);
-      prev_time = m.time;
+      if (patch.pair_pressure > e.pp) {
+        e.pp = patch.pair_pressure;
+        e.tpp = m.time;
+      }
+      e.w.particles = std::max(e.w.particles, patch.particles);
     }
   }
+  for (const auto& g : gauges.sections) {
+    const SectionReading r = evaluate(g, p, m, k ? &prev_ : nullptr, prev_time_, &eos);
+    tables_[t++].rows.push_back({m.time, r.flux, r.crossing, r.mass_flux, double(r.in_slab), double(r.crossed)});
+  }
+  if (!gauges.sections.empty()) {
+    prev_ = p;
+    prev_time_ = m.time;
+  }
+}
 
+std::vector<std::string> GaugeSeries::write(const std::string& out_dir) const {
+  const GaugeSet& gauges = gauges_;
+  const GaugeOutput& output = output_;
+  const std::vector<Table>& tables = tables_;
+  const auto& peaks = peaks_;
   // Map tables: one row per patch (sorted by patch index), and the same as VTK points.
   std::vector<Table> maps;
   std::vector<std::vector<Vec3d>> map_points;
@@ -166,6 +167,13 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
     throw;
   }
   return finals;
+}
+
+std::vector<std::string> write_gauges(const std::string& run_dir, const std::string& out_dir,
+                                      const GaugeSet& gauges, const GaugeEos& eos, const GaugeOutput& output) {
+  GaugeSeries series(gauges, eos, output);
+  process_snapshots(snapshots_of(run_dir), {&series});
+  return series.write(out_dir);
 }
 
 std::vector<std::string> write_scene_gauges(const std::string& run_dir, const std::string& out_dir) {

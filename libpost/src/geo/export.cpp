@@ -19,6 +19,7 @@
 #include "sekiryu/post/files.h"
 #include "sekiryu/post/gauges.h"
 #include "sekiryu/post/level_set.h"
+#include "sekiryu/post/process.h"
 #include "sekiryu/post/run_files.h"
 #include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/post/volumes.h"
@@ -273,9 +274,10 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   VolumeOptions vol_opt;
   Table volumes;
   volumes.name = "volumes";
-  for (size_t k = 0; k < snaps.size(); ++k) {
-    SnapshotMeta meta;
-    const ParticleSet p = read_run_snapshot(snaps[k], &meta);
+  // One pass over the snapshots: the rasters and volumes here, the scene's gauges and the
+  // level sets' snapshots as stages beside them.
+  std::optional<GaugeSeries> gauge_series;
+  FunctionStage products([&](size_t k, const std::string&, const SnapshotMeta& meta, const ParticleSet& p) {
     if (k == 0) {
       // Scene gauges are checked (parsed, inside the domain) before any snapshot is binned,
       // with the first snapshot (read once, here).
@@ -287,7 +289,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
           });
           if (asked) throw InputError("gauges: the run's scene file '" + meta.scene_file + "' is not there");
         } else {
-          gauges = !run_gauges(snaps[k], meta, p).set.empty();
+          const RunGauges g = run_gauges(snaps[k], meta, p);
+          gauges = !g.set.empty();
+          if (gauges) gauge_series.emplace(g.set, g.eos, GaugeOutput{true, true});
         }
       }
       // Pressure needs the run's EOS: the snapshot's run constants, the caller's, or (a snapshot
@@ -387,7 +391,22 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         }
     }
     log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");
-  }
+  });
+  FunctionStage gauge_stage([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+    if (gauge_series) gauge_series->add(k, snap, m, p);
+  });
+#ifdef SEKIRYU_HAVE_VDB
+  // The level sets' snapshots, kept from the pass (written with the other products below).
+  std::vector<std::pair<SnapshotMeta, ParticleSet>> level_set_state(level_set_at.size());
+  FunctionStage level_set_stage([&](size_t k, const std::string&, const SnapshotMeta& m, const ParticleSet& p) {
+    if (!wants("level-set")) return;
+    for (size_t q = 0; q < level_set_at.size(); ++q)
+      if (level_set_at[q] == k) level_set_state[q] = {m, p};
+  });
+  process_snapshots(snaps, {&products, &gauge_stage, &level_set_stage});
+#else
+  process_snapshots(snaps, {&products, &gauge_stage});
+#endif
   res.snapshots = int(snaps.size());
 
   // Every product goes to a temporary name first; only when all are written are they renamed.
@@ -417,9 +436,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     }
 #ifdef SEKIRYU_HAVE_VDB
     if (wants("level-set"))
-      for (const size_t k : level_set_at) {
-        SnapshotMeta m;
-        const ParticleSet p = read_run_snapshot(snaps[k], &m);
+      for (size_t q = 0; q < level_set_at.size(); ++q) {
+        const size_t k = level_set_at[q];
+        const auto& [m, p] = level_set_state[q];
         const std::string path = (out / ("flow_" + fs::path(snaps[k]).stem().string().substr(5) + ".vdb")).string();
         staged.emplace_back(temp_path(path), path);
         const LevelSetInfo li = write_flow_level_set(staged.back().first, p, m);
@@ -450,7 +469,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       res.files.push_back(path);
     }
     if (gauges)
-      for (const auto& f : write_scene_gauges(run_dir, out.string())) res.files.push_back(f);
+      for (const auto& f : gauge_series->write(out.string())) res.files.push_back(f);
   } catch (...) {
     for (const auto& [tmp, path] : staged) fs::remove(tmp, ec);
     throw;

@@ -2,10 +2,14 @@
 // Gauges from a run's snapshots (docs/products.md, "Gauges"): point gauges (pressure,
 // velocity, flow depth) and wall-force gauges (force of the fluid on the boundary particles
 // in a box). Host-only, no GDAL. Works for 2-D (x-z plane) and 3-D snapshots.
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sekiryu/post/eos.h"  // GaugeEos: c0, gamma, materials
+#include "sekiryu/post/process.h"
+#include "sekiryu/post/table.h"
 #include "sekiryu/sim/particles.h"
 #include "sekiryu/sim/vec.h"
 
@@ -128,6 +132,32 @@ struct GaugeOutput {
   // Per wall gauge also OUT/gauges_<name>_pressure_map.csv and .vtp: per patch of the wall face
   // (wall_pressure_map) the peak over the snapshots of both pressures and the time of each peak.
   bool wall_maps = false;
+};
+
+// The gauge series as a stage of one pass over a run (process.h): a row per gauge per snapshot,
+// the wall maps' peaks, then write() for the files write_gauges describes. Throws InputError on
+// an empty or duplicate gauge name or c0 <= 0 (construction), or a snapshot without h, dp, mass
+// or rho0 (add).
+class GaugeSeries : public Stage {
+ public:
+  GaugeSeries(const GaugeSet& gauges, const GaugeEos& eos, const GaugeOutput& output);
+  void add(size_t k, const std::string& snapshot, const SnapshotMeta& m, const ParticleSet& p) override;
+  // Stages every file, renames all into place once all are written; returns the final paths.
+  std::vector<std::string> write(const std::string& out_dir) const;
+
+ private:
+  struct Peak {
+    WallPatch w;
+    double p, tp, pp, tpp;
+    Peak();
+  };
+  GaugeSet gauges_;
+  GaugeEos eos_;
+  GaugeOutput output_;
+  std::vector<Table> tables_;
+  std::vector<std::map<std::pair<long, long>, Peak>> peaks_;
+  ParticleSet prev_;
+  double prev_time_ = 0;
 };
 
 // Reads every snapshot of a run folder (RUN/snapshots/snap_*.h5, or RUN itself if it holds
