@@ -11,13 +11,15 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "gdal_setup.h"
+#include "sekiryu/post/files.h"
 #include "sekiryu/post/gauges.h"
 #include "sekiryu/post/level_set.h"
+#include "sekiryu/post/process.h"
 #include "sekiryu/post/run_files.h"
 #include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/post/volumes.h"
@@ -76,21 +78,8 @@ std::vector<std::string> parse_products(const std::string& csv) {
 
 namespace {
 
-void gdal_init() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
-
-std::string gdal_error(const std::string& what) {
-  const char* msg = CPLGetLastErrorMsg();
-  return what + (msg && *msg ? std::string(": ") + msg : std::string());
-}
-
-// "<dir>/<stem>.tmp<ext>": drivers that check extensions (GPKG) still see theirs.
-std::string temp_name(const std::string& path) {
-  const fs::path p(path);
-  return (p.parent_path() / (p.stem().string() + ".tmp" + p.extension().string())).string();
-}
+using detail::gdal_error;
+using detail::gdal_init;
 
 struct SrsHolder {
   OGRSpatialReference srs;
@@ -101,11 +90,13 @@ SrsHolder make_srs(const std::string& crs) {
   SrsHolder h;
   if (crs.empty()) return h;
   h.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  CPLPushErrorHandler(CPLQuietErrorHandler);
-  CPLErrorReset();
-  const OGRErr err = h.srs.SetFromUserInput(crs.c_str());
-  const std::string why = CPLGetLastErrorMsg();
-  CPLPopErrorHandler();
+  OGRErr err;
+  std::string why;
+  {
+    const detail::QuietGdal quiet;
+    err = h.srs.SetFromUserInput(crs.c_str());
+    why = CPLGetLastErrorMsg();
+  }
   if (err != OGRERR_NONE)
     throw InputError("CRS '" + crs + "' is not one GDAL reads" + (why.empty() ? std::string() : " (" + why + ")"));
   h.set = true;
@@ -212,16 +203,10 @@ std::string extent_driver(const std::string& path) {
   throw InputError("extent file '" + path + "': expected .gpkg or .geojson");
 }
 
-void publish(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
-}
-
 }  // namespace
 
 void write_cog(const std::string& path, const Raster& r) {
-  const std::string tmp = temp_name(path);
+  const std::string tmp = temp_path(path);
   try {
     write_cog_to(tmp, r);
     publish(tmp, path);
@@ -233,7 +218,7 @@ void write_cog(const std::string& path, const Raster& r) {
 }
 
 std::pair<double, double> write_extent(const std::string& path, const Raster& r, double threshold) {
-  const std::string drv = extent_driver(path), tmp = temp_name(path);
+  const std::string drv = extent_driver(path), tmp = temp_path(path);
   try {
     const auto res = write_extent_to(tmp, drv, r, threshold);
     publish(tmp, path);
@@ -289,9 +274,10 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   VolumeOptions vol_opt;
   Table volumes;
   volumes.name = "volumes";
-  for (size_t k = 0; k < snaps.size(); ++k) {
-    SnapshotMeta meta;
-    const ParticleSet p = read_run_snapshot(snaps[k], &meta);
+  // One pass over the snapshots: the rasters and volumes here, the scene's gauges and the
+  // level sets' snapshots as stages beside them.
+  std::optional<GaugeSeries> gauge_series;
+  FunctionStage products([&](size_t k, const std::string&, const SnapshotMeta& meta, const ParticleSet& p) {
     if (k == 0) {
       // Scene gauges are checked (parsed, inside the domain) before any snapshot is binned,
       // with the first snapshot (read once, here).
@@ -303,7 +289,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
           });
           if (asked) throw InputError("gauges: the run's scene file '" + meta.scene_file + "' is not there");
         } else {
-          gauges = !run_gauges(snaps[k], meta, p).set.empty();
+          const RunGauges g = run_gauges(snaps[k], meta, p);
+          gauges = !g.set.empty();
+          if (gauges) gauge_series.emplace(g.set, g.eos, GaugeOutput{true, true});
         }
       }
       // Pressure needs the run's EOS: the snapshot's run constants, the caller's, or (a snapshot
@@ -403,7 +391,22 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         }
     }
     log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");
-  }
+  });
+  FunctionStage gauge_stage([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+    if (gauge_series) gauge_series->add(k, snap, m, p);
+  });
+#ifdef SEKIRYU_HAVE_VDB
+  // The level sets' snapshots, kept from the pass (written with the other products below).
+  std::vector<std::pair<SnapshotMeta, ParticleSet>> level_set_state(level_set_at.size());
+  FunctionStage level_set_stage([&](size_t k, const std::string&, const SnapshotMeta& m, const ParticleSet& p) {
+    if (!wants("level-set")) return;
+    for (size_t q = 0; q < level_set_at.size(); ++q)
+      if (level_set_at[q] == k) level_set_state[q] = {m, p};
+  });
+  process_snapshots(snaps, {&products, &gauge_stage, &level_set_stage});
+#else
+  process_snapshots(snaps, {&products, &gauge_stage});
+#endif
   res.snapshots = int(snaps.size());
 
   // Every product goes to a temporary name first; only when all are written are they renamed.
@@ -416,7 +419,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     auto raster = [&](const char* name, const char* file, const Raster& r) {
       if (!wants(name)) return;
       const std::string path = (out / file).string();
-      staged.emplace_back(temp_name(path), path);
+      staged.emplace_back(temp_path(path), path);
       write_cog_to(staged.back().first, r);
     };
     raster("deposit", "deposit.tif", deposit);
@@ -428,16 +431,16 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     raster("erosion-depth", "erosion_depth.tif", erosion);
     if (wants("terrain")) {
       const std::string path = (out / "terrain.vtp").string();
-      staged.emplace_back(temp_name(path), path);
+      staged.emplace_back(temp_path(path), path);
       write_terrain_vtp(staged.back().first, terrain0);
     }
 #ifdef SEKIRYU_HAVE_VDB
     if (wants("level-set"))
-      for (const size_t k : level_set_at) {
-        SnapshotMeta m;
-        const ParticleSet p = read_run_snapshot(snaps[k], &m);
+      for (size_t q = 0; q < level_set_at.size(); ++q) {
+        const size_t k = level_set_at[q];
+        const auto& [m, p] = level_set_state[q];
         const std::string path = (out / ("flow_" + fs::path(snaps[k]).stem().string().substr(5) + ".vdb")).string();
-        staged.emplace_back(temp_name(path), path);
+        staged.emplace_back(temp_path(path), path);
         const LevelSetInfo li = write_flow_level_set(staged.back().first, p, m);
         log("level set " + path + ": " + std::to_string(li.active_voxels) + " active voxels of " +
             std::to_string(li.voxel) + " m from " + std::to_string(li.particles) + " particles");
@@ -446,7 +449,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (wants("volumes")) {
       for (const char* file : {"volumes.csv", "volumes.h5"}) {
         const std::string path = (out / file).string();
-        staged.emplace_back(temp_name(path), path);
+        staged.emplace_back(temp_path(path), path);
         if (std::string(file).ends_with(".csv")) write_csv(staged.back().first, volumes);
         else write_h5(staged.back().first, {volumes});
       }
@@ -454,7 +457,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (wants("extent")) {
       for (const char* file : {"extent.gpkg", "extent.geojson"}) {
         const std::string path = (out / file).string();
-        staged.emplace_back(temp_name(path), path);
+        staged.emplace_back(temp_path(path), path);
         const auto [a, per] = write_extent_to(staged.back().first, extent_driver(path), max_depth, opt.threshold);
         res.extent_area = a;
         res.extent_perimeter = per;
@@ -466,7 +469,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       res.files.push_back(path);
     }
     if (gauges)
-      for (const auto& f : write_scene_gauges(run_dir, out.string())) res.files.push_back(f);
+      for (const auto& f : gauge_series->write(out.string())) res.files.push_back(f);
   } catch (...) {
     for (const auto& [tmp, path] : staged) fs::remove(tmp, ec);
     throw;
