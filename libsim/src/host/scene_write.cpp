@@ -1,5 +1,4 @@
-// Scenes written from the schema (scene_schema.h): the YAML writer, the docs tables, and the
-// materials reader that prepared scenes share with the solver.
+// Scenes written from the schema (scene_schema.h): the YAML writer and the docs tables.
 #include <map>
 #include <sstream>
 #include <string>
@@ -165,14 +164,6 @@ std::string update_scene_docs(const std::string& md, const std::string& name) {
     at = c;
   }
   return out + md.substr(at);
-}
-
-std::vector<Material> parse_materials(const std::string& yaml_text, const std::string& file) {
-  // The scene reader with the file's text first, so that its line numbers are the file's.
-  const SceneConfig s = parse_scene(yaml_text + (yaml_text.empty() || yaml_text.back() == '\n' ? "" : "\n") +
-                                        "dp: 1\ntime: {end: 1}\nparticles: unused.h5\n",
-                                    file);
-  return s.materials;
 }
 
 }  // namespace sekiryu

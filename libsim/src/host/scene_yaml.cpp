@@ -230,7 +230,8 @@ SceneConfig build(const Field& top) {
 
 }  // namespace
 
-SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_for_messages) {
+namespace {
+YAML::Node load_yaml(const std::string& yaml_text, const std::string& name_for_messages) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -245,9 +246,23 @@ SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_fo
     if (in) msg += ", at: " + src;
     throw InputError(msg);
   }
+  return root;
+}
+}  // namespace
+
+SceneConfig parse_scene(const std::string& yaml_text, const std::string& name_for_messages) {
+  const YAML::Node root = load_yaml(yaml_text, name_for_messages);
   SceneConfig s = build(Field{name_for_messages, "", root, line_of(root, 1)});
   s.text = yaml_text;
   return s;
+}
+
+std::vector<Material> parse_materials(const std::string& yaml_text, const std::string& file) {
+  const YAML::Node root = load_yaml(yaml_text, file);
+  const Map top(Field{file, "", root, line_of(root, 1)}, {"materials"});
+  SceneConfig s;  // the scene's own material reader; materials hold no vector, so no dimension
+  read_materials(top["materials"], s);
+  return s.materials;
 }
 
 const char* name_of(KernelKind k) { return scene_io::name_in(scene_io::kKernels, k); }

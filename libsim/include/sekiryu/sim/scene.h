@@ -236,7 +236,8 @@ std::string scene_key_table(const std::string& section);
 // `markdown` (docs/scene.md, named `name` in messages) with every generated table, between
 // "<!-- keys: SECTION -->" and "<!-- /keys -->", brought up to date.
 std::string update_scene_docs(const std::string& markdown, const std::string& name);
-// A `materials:` list read by the scene reader (same checks, messages with the file's lines).
+// A file holding only a `materials:` list, read by the scene's material reader (same checks,
+// messages with the file's lines).
 std::vector<Material> parse_materials(const std::string& yaml_text, const std::string& file);
 
 // The scene's names of a kernel and of a rheology.
