@@ -112,21 +112,42 @@ TEST(SectionGauge, DischargeOfADenseMaterialIsItsVolume) {
   EXPECT_NEAR(r.mass_flux, rho_f * 0.3, 1e-6);
 }
 
+// A run folder with a 3-D scene (dp 0.05, c0 20, a fixed domain) whose other keys are `more`.
+struct RunFolder {
+  TempDir tmp;
+  fs::path dir = tmp.path / "run";
+  std::string scene_path = (dir / "scene.yaml").string();
+  std::string text;
+  SceneConfig scene;
+  RunFolder(const std::string& name, const std::string& more)
+      : tmp(name),
+        text("dimension: 3\ndp: 0.05\ntime: {end: 1}\nparticles: snapshots/snap_0000.h5\n"
+             "eos: {c0: 20}\ndomain: {min: [-0.5, -0.5, -0.5], max: [2.5, 1, 1]}\n" + more) {
+    fs::create_directories(dir / "snapshots");
+    std::ofstream(scene_path) << text;
+    scene = parse_scene(text, scene_path);
+  }
+  // Snapshot k at time t with the run constants of the scene.
+  void write(int k, double t, const ParticleSet& p) const {
+    SnapshotMeta m = meta_for(0.05, t, scene_path);
+    m.run = run_constants(scene, derive(scene, p));
+    write_snapshot((dir / ("snapshots/snap_000" + std::to_string(k) + ".h5")).string(), p, m);
+  }
+};
+
+std::string read_file(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 // A run folder whose scene file is gone (copied to another machine): its snapshots' run
 // constants give the products the gauges, c0 and materials. The section reads the exact
 // discharge, and the series equal those exported while the scene was still there.
 TEST(RunConstants, ARunFolderExportsItsGaugesWithoutItsScene) {
-  TempDir tmp("constants");
-  const fs::path dir = tmp.path / "run";
-  fs::create_directories(dir / "snapshots");
-  const std::string scene_path = (dir / "scene.yaml").string();
-  const std::string text =
-      "dimension: 3\ndp: 0.05\ntime: {end: 1}\nparticles: snapshots/snap_0000.h5\n"
-      "eos: {c0: 20}\ndomain: {min: [-0.5, -0.5, -0.5], max: [2.5, 1, 1]}\n"
-      "materials:\n  - {name: mud, rho0: 2000}\n"
-      "gauges:\n  - {name: xs, type: section, point: [0.5125, 0, 0], normal: [1, 0, 0]}\n";
-  std::ofstream(scene_path) << text;
-  const SceneConfig scene = parse_scene(text, scene_path);
+  const RunFolder run("constants", "materials:\n  - {name: mud, rho0: 2000}\n"
+                                   "gauges:\n  - {name: xs, type: section, point: [0.5125, 0, 0], normal: [1, 0, 0]}\n");
   auto stream = [](double shift) {
     ParticleSet p;
     for (int k = 0; k < 6; ++k)
@@ -139,31 +160,21 @@ TEST(RunConstants, ARunFolderExportsItsGaugesWithoutItsScene) {
       for (int i = 0; i < 40; ++i) add(p, {(i + 0.5) * 0.05, (j + 0.5) * 0.05, -0.025}, Kind::boundary_fixed);
     return p;
   };
-  const ParticleSet p0 = stream(0), p1 = stream(0.15);
-  const RunConstants rc = run_constants(scene, derive(scene, p0));
-  for (int k = 0; k < 2; ++k) {
-    SnapshotMeta m = meta_for(0.05, 0.075 * k, scene_path);
-    m.run = rc;
-    write_snapshot((dir / ("snapshots/snap_000" + std::to_string(k) + ".h5")).string(), k ? p1 : p0, m);
-  }
-  auto read = [](const fs::path& f) {
-    std::ifstream in(f);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  write_scene_gauges(dir.string(), (tmp.path / "with").string());
-  fs::remove(scene_path);
-  write_scene_gauges(dir.string(), (tmp.path / "without").string());
-  const std::string with = read(tmp.path / "with/gauges_xs.csv"), without = read(tmp.path / "without/gauges_xs.csv");
+  run.write(0, 0, stream(0));
+  run.write(1, 0.075, stream(0.15));
+  write_scene_gauges(run.dir.string(), (run.tmp.path / "with").string());
+  fs::remove(run.scene_path);
+  write_scene_gauges(run.dir.string(), (run.tmp.path / "without").string());
+  const std::string with = read_file(run.tmp.path / "with/gauges_xs.csv"),
+                    without = read_file(run.tmp.path / "without/gauges_xs.csv");
   EXPECT_EQ(with, without);
   // time, flux, crossing, mass flux, in slab, crossed: 0.3 m3/s of mud at 2000 kg/m3.
   EXPECT_NE(without.find("\n0.075,0.3,0.3,600,60,180\n"), std::string::npos) << without;
 
   SnapshotMeta m;
-  read_snapshot((dir / "snapshots/snap_0001.h5").string(), &m);
+  read_snapshot((run.dir / "snapshots/snap_0001.h5").string(), &m);
   ASSERT_TRUE(m.run.present);
-  EXPECT_EQ(m.run.scene_text, text);
+  EXPECT_EQ(m.run.scene_text, run.text);
   EXPECT_DOUBLE_EQ(m.run.c0, 20.0);
   ASSERT_EQ(m.run.materials.size(), 1u);
   EXPECT_EQ(m.run.materials[0].name, "mud");
@@ -174,18 +185,9 @@ TEST(RunConstants, ARunFolderExportsItsGaugesWithoutItsScene) {
 // The whole export of a georeferenced two-material run, with its scene file and after it is gone:
 // byte-identical products, in the scene's CRS, with max-pressure (c0) and the erodible flags.
 TEST(RunConstants, AMovedRunFolderExportsTheSameProducts) {
-  TempDir tmp("moved");
-  const fs::path dir = tmp.path / "run";
-  fs::create_directories(dir / "snapshots");
-  const std::string scene_path = (dir / "scene.yaml").string();
-  const std::string text =
-      "dimension: 3\ndp: 0.05\ntime: {end: 1}\nparticles: snapshots/snap_0000.h5\n"
-      "eos: {c0: 20}\ndomain: {min: [-0.5, -0.5, -0.5], max: [2.5, 1, 1]}\n"
-      "georef: {crs: 'EPSG:32633', geotransform: [0, 0.05, 0, 0.5, 0, -0.05]}\n"
-      "materials:\n  - {name: mud, rho0: 2000}\n"
-      "  - {name: bed, rho0: 1900, rheology: bingham, tau_y: 100, erodible: true}\n";
-  std::ofstream(scene_path) << text;
-  const SceneConfig scene = parse_scene(text, scene_path);
+  const RunFolder run("moved", "georef: {crs: 'EPSG:32633', geotransform: [0, 0.05, 0, 0.5, 0, -0.05]}\n"
+                               "materials:\n  - {name: mud, rho0: 2000}\n"
+                               "  - {name: bed, rho0: 1900, rheology: bingham, tau_y: 100, erodible: true}\n");
   ParticleSet p;
   for (int k = 0; k < 6; ++k)
     for (int j = 0; j < 10; ++j)
@@ -193,36 +195,26 @@ TEST(RunConstants, AMovedRunFolderExportsTheSameProducts) {
   for (int j = 0; j < 10; ++j)
     for (int i = 0; i < 40; ++i) add(p, {(i + 0.5) * 0.05, (j + 0.5) * 0.05, -0.025}, Kind::boundary_fixed);
   make_hydrostatic(p, [](double, double) { return 0.3; }, 20, 2000);
-  const RunConstants rc = run_constants(scene, derive(scene, p));
-  for (int k = 0; k < 2; ++k) {
-    SnapshotMeta m = meta_for(0.05, 0.1 * k, scene_path);
-    m.run = rc;
-    write_snapshot((dir / ("snapshots/snap_000" + std::to_string(k) + ".h5")).string(), p, m);
-  }
+  run.write(0, 0, p);
+  run.write(1, 0.1, p);
   auto exported = [&](const std::string& out) {
     ExportOptions o;
     o.what = {"deposit,max-pressure,volumes"};
-    o.out_dir = (tmp.path / out).string();
-    return export_run(dir.string(), o);
-  };
-  auto read = [](const fs::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+    o.out_dir = (run.tmp.path / out).string();
+    return export_run(run.dir.string(), o);
   };
   const ExportResult with = exported("with");
-  fs::remove(scene_path);
+  fs::remove(run.scene_path);
   const ExportResult without = exported("without");
   ASSERT_EQ(with.files.size(), without.files.size());
   EXPECT_TRUE(without.warnings.empty()) << without.warnings.front();
   EXPECT_DOUBLE_EQ(without.grid.geotransform[3], 0.5);  // on the scene's DTM grid
   for (const char* f : {"deposit.tif", "max_pressure.tif", "volumes.csv"}) {
-    const std::string a = read(tmp.path / "with" / f), b = read(tmp.path / "without" / f);
+    const std::string a = read_file(run.tmp.path / "with" / f), b = read_file(run.tmp.path / "without" / f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, b) << f;
   }
-  EXPECT_NE(read(tmp.path / "without/volumes.csv").find("fluid_mud_m3"), std::string::npos);
+  EXPECT_NE(read_file(run.tmp.path / "without/volumes.csv").find("fluid_mud_m3"), std::string::npos);
 }
 
 }  // namespace
