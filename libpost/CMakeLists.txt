@@ -3,7 +3,7 @@
 file(GLOB SEKIRYU_POST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sekiryu_post ${SEKIRYU_POST_SOURCES})
 target_include_directories(sekiryu_post PUBLIC include PRIVATE ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(sekiryu_post PUBLIC sekiryu_sim sekiryu_warnings PRIVATE sekiryu_physics nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} yaml-cpp)
+target_link_libraries(sekiryu_post PUBLIC sekiryu_sim sekiryu_warnings PRIVATE sekiryu_physics nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
 if(SEKIRYU_GEO)
   file(GLOB SEKIRYU_POST_GEO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/geo/*.cpp)
   if(SEKIRYU_POST_GEO_SOURCES)

@@ -5,6 +5,7 @@ target_include_directories(sekiryu_physics INTERFACE physics include)
 
 add_library(sekiryu_sim
   src/host/scene_yaml.cpp
+  src/host/scene_gauges.cpp
   src/host/scene_schema.cpp
   src/host/scene_write.cpp
   src/host/geometry.cpp

@@ -30,22 +30,10 @@ std::function<int()> add_gauges(CLI::App& app) {
     post::VolumeOptions vo;
     vo.rest_speed = a->rest_speed;
     std::vector<std::string> warnings;
-    // Both are read and checked before anything is written.
-    const post::Table volumes = post::volume_series(a->run, vo, &warnings);
+    const std::vector<std::string> files = post::write_run_series(a->run, out, vo, &warnings);
     for (const auto& w : warnings) std::fprintf(stderr, "sekiryu gauges: warning: %s\n", w.c_str());
-    std::vector<std::string> files = post::write_scene_gauges(a->run, out);
-    const std::vector<std::string> vf = {out + "/volumes.csv", out + "/volumes.h5"};
-    try {
-      post::write_csv(post::temp_path(vf[0]), volumes);
-      post::write_h5(post::temp_path(vf[1]), {volumes});
-      post::publish(vf);
-    } catch (...) {
-      post::discard(vf);
-      throw;
-    }
-    files.insert(files.end(), vf.begin(), vf.end());
     if (!a->quiet) {
-      std::printf("%zu snapshots -> %zu files:\n", volumes.rows.size(), files.size());
+      std::printf("%zu files:\n", files.size());
       for (const auto& f : files) std::printf("  %s\n", f.c_str());
     }
     return 0;

@@ -7,11 +7,13 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "gauges_internal.h"
 #include "sekiryu/post/run_files.h"
 #include "sekiryu/post/table.h"
+#include "sekiryu/post/volumes.h"
 #include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/sim/scene.h"   // InputError
 #include "sekiryu/sim/snapshot_io.h"
@@ -183,6 +185,41 @@ std::vector<std::string> write_scene_gauges(const std::string& run_dir, const st
   const RunGauges g = run_gauges(snaps.front(), m, p);
   if (g.set.empty()) return {};
   return write_gauges(run_dir, out_dir, g.set, g.eos, GaugeOutput{true, true});
+}
+
+std::vector<std::string> write_run_series(const std::string& run_dir, const std::string& out_dir,
+                                          const VolumeOptions& volume_options, std::vector<std::string>* warnings) {
+  const std::vector<std::string> snaps = snapshots_of(run_dir);
+  VolumeSeries volumes(volume_options, warnings);
+  std::optional<GaugeSeries> gauges;
+  FunctionStage first([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+    if (k != 0) return;  // the gauges are read and checked on the first snapshot, before any row
+    const RunGauges g = run_gauges(snap, m, p);
+    if (!g.set.empty()) gauges.emplace(g.set, g.eos, GaugeOutput{true, true});
+  });
+  FunctionStage series([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+    if (gauges) gauges->add(k, snap, m, p);
+  });
+  process_snapshots(snaps, {&first, &series, &volumes});
+  // The volumes are staged first and published after the gauges (which publish themselves): a
+  // failure leaves neither.
+  const fs::path out(out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw InputError("cannot create the output folder '" + out.string() + "': " + ec.message());
+  const std::vector<std::string> vf = {(out / "volumes.csv").string(), (out / "volumes.h5").string()};
+  std::vector<std::string> files;
+  try {
+    write_csv(temp_path(vf[0]), volumes.table());
+    write_h5(temp_path(vf[1]), {volumes.table()});
+    if (gauges) files = gauges->write(out_dir);
+    publish(vf);
+  } catch (...) {
+    discard(vf);
+    throw;
+  }
+  files.insert(files.end(), vf.begin(), vf.end());
+  return files;
 }
 
 }  // namespace sekiryu::post

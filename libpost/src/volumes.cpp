@@ -75,29 +75,25 @@ bool materials_from_scene(const std::string& scene_file, VolumeOptions& o, std::
   }
 }
 
-Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std::string>* warnings) {
-  if (!(o.rest_speed >= 0)) throw InputError("rest speed " + std::to_string(o.rest_speed) + " m/s: expected >= 0");
-  const auto snaps = list_snapshots(run_dir);
-  Table t;
-  t.name = "volumes";
-  for (size_t k = 0; k < snaps.size(); ++k) {
-    SnapshotMeta m;
-    ParticleSet p;
-    try {
-      p = read_run_snapshot(snaps[k], &m);
-    } catch (const InputError& e) {
-      const std::string msg = e.what();
-      throw InputError(msg.find(snaps[k]) != std::string::npos ? msg : snaps[k] + ": " + msg);
-    }
-    if (k == 0) {
-      std::string why;
-      if (o.names.empty() && !materials_from_meta(m, o) && !materials_from_scene(m.scene_file, o, &why) && warnings)
-        warnings->push_back("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
-      t.columns = volume_columns(o);
-    }
-    t.rows.push_back(volume_row(p, m, o));
+VolumeSeries::VolumeSeries(VolumeOptions o, std::vector<std::string>* warnings) : o_(std::move(o)), warnings_(warnings) {
+  if (!(o_.rest_speed >= 0)) throw InputError("rest speed " + std::to_string(o_.rest_speed) + " m/s: expected >= 0");
+  table_.name = "volumes";
+}
+
+void VolumeSeries::add(size_t k, const std::string&, const SnapshotMeta& m, const ParticleSet& p) {
+  if (k == 0) {
+    std::string why;
+    if (o_.names.empty() && !materials_from_meta(m, o_) && !materials_from_scene(m.scene_file, o_, &why) && warnings_)
+      warnings_->push_back("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
+    table_.columns = volume_columns(o_);
   }
-  return t;
+  table_.rows.push_back(volume_row(p, m, o_));
+}
+
+Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std::string>* warnings) {
+  VolumeSeries v(std::move(o), warnings);
+  process_run(run_dir, {&v});
+  return v.table();
 }
 
 }  // namespace sekiryu::post

@@ -121,13 +121,46 @@ TEST(SceneGauges, BadGaugesAreClearErrorsAndWriteNothing) {
   };
   expect_error("gauges:\n  - {name: far, type: point, position: [5, 0, 0]}\n", "'far': position [5, 0, 0] lies outside");
   expect_error("gauges:\n  - {name: q, type: section, point: [0.5, 0, 3], normal: [1, 0, 0]}\n", "'q': point");
-  expect_error("gauges:\n  - {name: a, type: probe, position: [0, 0, 0]}\n", "type: 'probe'; valid: point, wall, section");
-  expect_error("gauges:\n  - {name: a, type: point, position: [0, 0]}\n", "position: expected [x, y, z]");
-  expect_error("gauges:\n  - {name: a, type: point, positon: [0, 0, 0]}\n", "'position' is required");
+  // Read by the scene's own gauge reader: messages are file:line: gauges[i].key: problem.
+  expect_error("gauges:\n  - {name: a, type: probe, position: [0, 0, 0]}\n",
+               "gauges[0].type: unknown name 'probe'; valid names: point, wall, section");
+  expect_error("gauges:\n  - {name: a, type: point, position: [0, 0]}\n",
+               "gauges[0].position: expected a list of 3 numbers [x, y, z]");
+  expect_error("gauges:\n  - {name: a, type: point}\n", "gauges[0].position: required for a point gauge");
+  expect_error("gauges:\n  - {name: a, type: point, positon: [0, 0, 0]}\n", "unknown key 'positon'");
   expect_error("gauges:\n  - {name: a, type: point, position: [0, 0, 0], colour: red}\n", "unknown key 'colour'");
+  expect_error("gauges:\n  - {name: a, type: point, position: [0, 0, 0], normal: [1, 0, 0]}\n",
+               "gauges[0].normal: is for wall and section gauges, not for a point gauge");
   expect_error("gauges:\n  - {name: a, type: point, position: [0, 0, 0]}\n  - {name: a, type: point, position: [0, 0, 0]}\n",
-               "two gauges are named 'a'");
-  expect_error("gauges:\n  - {name: w, type: wall, min: [0, 0, 0], max: [1, 1, 1], normal: [0, 0, 0]}\n", "zero normal");
+               "gauges[1].name: duplicate gauge name 'a', already used by gauges[0]");
+  expect_error("gauges:\n  - {name: a/b, type: point, position: [0, 0, 0]}\n", "holds a path separator");
+  expect_error("gauges:\n  - {name: w, type: wall, min: [0, 0, 0], max: [1, 1, 1], normal: [0, 0, 0]}\n",
+               "gauges[0].normal: a zero normal");
+  expect_error("gauges:\n  - {name: w, type: wall, min: [0, 0, 1], max: [1, 1, 0], normal: [1, 0, 0]}\n",
+               "gauges[0].max: z = 0 is below min z = 1");
+  expect_error("gauges:\n  - {name: s, type: section, point: [0.5, 0, 0]}\n", "gauges[0].normal: required for a section gauge");
+}
+
+// `sekiryu gauges`: gauges and volumes from one pass; a bad gauge leaves no file at all.
+TEST(SceneGauges, RunSeriesWritesGaugesAndVolumesTogether) {
+  {
+    const StreamRun run("gauges:\n  - {name: xs, type: section, point: [0.5125, 0, 0], normal: [1, 0, 0]}\n");
+    const fs::path out = run.tmp.path / "out";
+    const std::vector<std::string> files = write_run_series(run.dir.string(), out.string(), VolumeOptions{});
+    EXPECT_EQ(files.size(), 4u);  // gauges_xs.csv, gauges.h5, volumes.csv, volumes.h5
+    std::ifstream v(out / "volumes.csv");
+    std::string header, r0;
+    std::getline(v, header);
+    std::getline(v, r0);
+    EXPECT_EQ(header.substr(0, 17), "time_s,fluid_m3,s") << header;
+    // 1,200 fluid particles of dp^3 = 1.25e-4 m3: 0.15 m3 of fluid.
+    EXPECT_NEAR(std::stod(r0.substr(r0.find(',') + 1)), 0.15, 1e-12) << r0;
+    EXPECT_TRUE(fs::exists(out / "gauges_xs.csv"));
+  }
+  const StreamRun run("gauges:\n  - {name: far, type: point, position: [5, 0, 0]}\n");
+  const fs::path out = run.tmp.path / "out";
+  EXPECT_THROW(write_run_series(run.dir.string(), out.string(), VolumeOptions{}), InputError);
+  EXPECT_FALSE(fs::exists(out / "volumes.csv"));
 }
 
 TEST(SceneGauges, ExportWritesThemAndRefusesOneOutsideTheDomain) {

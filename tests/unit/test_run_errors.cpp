@@ -79,6 +79,32 @@ TEST(RunErrors, ThinExtrapolatedWallIsRefusedNamingTheBox) {
   EXPECT_NO_THROW(make_engine(s, p, Device::cpu));
 }
 
+// A gauge outside the domain stops the run before its first step (the products would refuse it
+// after hours of running), naming the gauge's line; one inside, at the domain's edge, is taken.
+TEST(RunErrors, GaugeOutsideTheDomainIsRefusedBeforeTheRun) {
+  const std::string gauges =
+      "gauges:\n"
+      "  - {name: edge, type: point, position: [0.2, 0.4]}\n"
+      "  - {name: high, type: section, point: [0.05, 0.5], normal: [1, 0]}\n";
+  const std::string text = "dimension: 2\ndp: 0.02\ntime: {end: 2}\neos: {c0: 20}\n"
+                           "domain: {min: [-0.1, 0], max: [0.2, 0.4]}\n"
+                           "fluid: [{min: [0, 0.2], max: [0.1, 0.3]}]\n" + gauges;
+  const SceneConfig s = parse_scene(text, "gauged.yaml");
+  ASSERT_EQ(s.gauges.size(), 2u);
+  const ParticleSet p = build_particles(s);
+  try {
+    make_engine(s, p, Device::cpu);
+    ADD_FAILURE() << "a section point above the domain was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("gauged.yaml:9: gauges[1] 'high': point [0.05, 0, 0.5] lies outside the domain"),
+              std::string::npos) << m;
+  }
+  SceneConfig inside = s;
+  inside.gauges.pop_back();
+  EXPECT_NO_THROW(make_engine(inside, p, Device::cpu));
+}
+
 TEST(RunErrors, ParticleLeavingDomainStopsAndKeepsLastGoodSnapshot) {
   RunOptions opt;
   opt.out_dir = fresh_dir("sekiryu_test_leaving");

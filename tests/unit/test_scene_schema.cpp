@@ -66,6 +66,19 @@ void expect_round_trip(const SceneConfig& s, const std::string& what) {
   }
   EXPECT_EQ(back.motions.size(), s.motions.size()) << what;
   EXPECT_EQ(back.domain.periodic, s.domain.periodic) << what;
+  ASSERT_EQ(back.gauges.size(), s.gauges.size()) << what;
+  for (size_t k = 0; k < s.gauges.size(); ++k) {
+    EXPECT_EQ(back.gauges[k].name, s.gauges[k].name) << what;
+    EXPECT_EQ(back.gauges[k].type, s.gauges[k].type) << what;
+    EXPECT_EQ(back.gauges[k].position.z, s.gauges[k].position.z) << what;
+    EXPECT_EQ(back.gauges[k].point.x, s.gauges[k].point.x) << what;
+    EXPECT_EQ(back.gauges[k].normal.x, s.gauges[k].normal.x) << what;
+    EXPECT_EQ(back.gauges[k].min.has_value(), s.gauges[k].min.has_value()) << what;
+    EXPECT_EQ(back.gauges[k].max.has_value(), s.gauges[k].max.has_value()) << what;
+    if (s.gauges[k].max) {
+      EXPECT_EQ(back.gauges[k].max->z, s.gauges[k].max->z) << what;
+    }
+  }
 }
 
 TEST(SceneSchema, WrittenScenesReadBackTheSame) {
@@ -80,7 +93,11 @@ TEST(SceneSchema, WrittenScenesReadBackTheSame) {
       "georef: {crs: 'EPSG:32633', geotransform: [500000, 5, 0, 5200000, 0, -5]}\n"
       "motions: [{name: 'gate''s', velocity: [0, 1], start: 0.1, end: 0.2}]\n"
       "fluid: [{min: [0, 0], max: [0.2, 0.4]}]\n"
-      "boundaries: [{min: [0, -0.1], max: [1, 0], faces: [zmin], layers: 3, motion: \"gate's\"}]\n",
+      "boundaries: [{min: [0, -0.1], max: [1, 0], faces: [zmin], layers: 3, motion: \"gate's\"}]\n"
+      "gauges:\n"
+      "  - {name: mid, type: point, position: [0.1, 0.05]}\n"
+      "  - {name: gate, type: wall, min: [0.9, -0.1], max: [1, 0.5], normal: [1, 0]}\n"
+      "  - {name: q, type: section, point: [0.5, 0], normal: [1, 0], max: [0.6, 0.25]}\n",
       "periodic.yaml");
   expect_round_trip(p, "2-D periodic scene with a georef and a motion");
   const SceneConfig back = parse_scene(write_scene(p), "written");
@@ -88,6 +105,11 @@ TEST(SceneSchema, WrittenScenesReadBackTheSame) {
   EXPECT_EQ(back.georef.crs, "EPSG:32633");
   EXPECT_EQ(back.georef.geotransform[5], -5.0);
   EXPECT_EQ(back.motions[0].name, "gate's");
+  ASSERT_EQ(back.gauges.size(), 3u);
+  EXPECT_EQ(back.gauges[1].type, GaugeKind::wall);
+  EXPECT_EQ(back.gauges[1].max->z, 0.5);
+  EXPECT_FALSE(back.gauges[2].min.has_value());  // a section's box is optional: unbounded below
+  EXPECT_EQ(back.gauges[2].max->x, 0.6);
 }
 
 // Defaults come from scene.h's initializers alone: the writer and the docs read them off a

@@ -271,9 +271,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   // Erosion: the cell each held bed particle of the first snapshot started in, by id.
   std::vector<long> bed_cell;
   Raster terrain0;
-  VolumeOptions vol_opt;
-  Table volumes;
-  volumes.name = "volumes";
+  std::vector<std::string> volume_warnings;
+  std::optional<VolumeSeries> volumes;
+  if (wants("volumes")) volumes.emplace(VolumeOptions{}, &volume_warnings);
   // One pass over the snapshots: the rasters and volumes here, the scene's gauges and the
   // level sets' snapshots as stages beside them.
   std::optional<GaugeSeries> gauge_series;
@@ -353,12 +353,6 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
           if (p.id[i] >= bed_cell.size()) bed_cell.resize(size_t(p.id[i]) + 1, -1);
           bed_cell[p.id[i]] = grid.index(p.pos[i].x, p.pos[i].y);
         }
-      if (wants("volumes")) {
-        std::string why;
-        if (!materials_from_meta(meta, vol_opt) && !materials_from_scene(meta.scene_file, vol_opt, &why))
-          warn("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
-        volumes.columns = volume_columns(vol_opt);
-      }
       log("grid: " + std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " +
           std::to_string(std::abs(grid.geotransform[1])) + " m");
     }
@@ -378,7 +372,6 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (k == 0) terrain0 = s.terrain;
     if (k == 0 && wants("erosion-depth"))
       for (size_t c = 0; c < grid.size(); ++c) erosion.v[c] = s.depth.v[c] == kNodata ? kNodata : 0.0f;
-    if (wants("volumes")) volumes.rows.push_back(volume_row(p, meta, vol_opt));
     if (k + 1 == snaps.size()) {
       deposit = s.depth;
       // A bed particle that yielded is fluid for good: the last snapshot holds all erosion.
@@ -392,8 +385,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     }
     log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");
   });
-  FunctionStage gauge_stage([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+  FunctionStage series_stage([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
     if (gauge_series) gauge_series->add(k, snap, m, p);
+    if (volumes) volumes->add(k, snap, m, p);
   });
 #ifdef SEKIRYU_HAVE_VDB
   // The level sets' snapshots, kept from the pass (written with the other products below).
@@ -403,10 +397,11 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     for (size_t q = 0; q < level_set_at.size(); ++q)
       if (level_set_at[q] == k) level_set_state[q] = {m, p};
   });
-  process_snapshots(snaps, {&products, &gauge_stage, &level_set_stage});
+  process_snapshots(snaps, {&products, &series_stage, &level_set_stage});
 #else
-  process_snapshots(snaps, {&products, &gauge_stage});
+  process_snapshots(snaps, {&products, &series_stage});
 #endif
+  for (const std::string& w : volume_warnings) warn(w);
   res.snapshots = int(snaps.size());
 
   // Every product goes to a temporary name first; only when all are written are they renamed.
@@ -450,8 +445,8 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       for (const char* file : {"volumes.csv", "volumes.h5"}) {
         const std::string path = (out / file).string();
         staged.emplace_back(temp_path(path), path);
-        if (std::string(file).ends_with(".csv")) write_csv(staged.back().first, volumes);
-        else write_h5(staged.back().first, {volumes});
+        if (std::string(file).ends_with(".csv")) write_csv(staged.back().first, volumes->table());
+        else write_h5(staged.back().first, {volumes->table()});
       }
     }
     if (wants("extent")) {

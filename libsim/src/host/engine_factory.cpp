@@ -134,6 +134,7 @@ Derived derive(const SceneConfig& s, const ParticleSet& p) {
     os << s.file << ": the domain needs " << cells << " cells of 2h; reduce the domain or raise dp";
     throw InputError(os.str());
   }
+  check_gauges_in_domain(s.gauges, d.domain_min, d.domain_max, s.dimension, s.file);
   return d;
 }
 

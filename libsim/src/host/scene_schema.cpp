@@ -116,6 +116,10 @@ Key<SceneConfig> section_key(std::string_view name, std::string_view type, std::
   return custom_key<SceneConfig>(name, type, "", "", "", false, nullptr, meaning);
 }
 
+template <const auto& N, class S> Key<S> with_names(Key<S> k) {
+  k.names = &names_text<N>;
+  return k;
+}
 template <class S> Key<S> when(bool (*applies)(const S&), Key<S> k) {
   k.applies = applies;
   return k;
@@ -152,6 +156,16 @@ std::string faces_text(const BoundaryBox& b) {
 }
 std::string boundary_motion_text(const BoundaryBox& b) { return b.motion.empty() ? std::string() : yaml_quote(b.motion); }
 std::string motion_name_text(const Motion& m) { return yaml_quote(m.name); }
+std::string gauge_name_text(const GaugeConfig& g) { return yaml_quote(g.name); }
+std::string gauge_type_text(const GaugeConfig& g) { return name_in(kGaugeKinds, g.type); }
+std::string gauge_position_text(const GaugeConfig& g) { return vec_text(g.position); }
+std::string gauge_point_text(const GaugeConfig& g) { return vec_text(g.point); }
+std::string gauge_normal_text(const GaugeConfig& g) { return vec_text(g.normal); }
+std::string gauge_min_text(const GaugeConfig& g) { return opt_vec(g.min); }
+std::string gauge_max_text(const GaugeConfig& g) { return opt_vec(g.max); }
+bool point_gauge(const GaugeConfig& g) { return g.type == GaugeKind::point; }
+bool section_gauge(const GaugeConfig& g) { return g.type == GaugeKind::section; }
+bool not_point_gauge(const GaugeConfig& g) { return g.type != GaugeKind::point; }
 std::string material_name_text(const Material& m) { return yaml_quote(m.name); }
 std::string particles_text(const SceneConfig& s) { return s.particles_file.empty() ? std::string() : yaml_quote(s.particles_file); }
 
@@ -198,7 +212,7 @@ const std::vector<Key<SceneConfig>>& top_keys() {
               "Prepared particles (snapshot format, e.g. from `sekiryu prepare`) instead of `fluid`/`boundaries` boxes; relative paths are relative to the scene file; its `dp` must equal the scene's"),
       custom_key<SceneConfig>("georef", "mapping", "", "", "absent", false, nullptr, "Where x, y sit on the Earth; see `georef` below"),
       custom_key<SceneConfig>("gauges", "list", "", "", "empty", false, nullptr,
-              "Measuring points, walls and sections, read by the products (libpost), not by the solver; see `gauges` below"),
+              "Measuring points, walls and sections, checked with the scene and evaluated by the products (`sekiryu export`, `sekiryu gauges`), never by the solver; `gauges[i]` below"),
   };
   return keys;
 }
@@ -381,6 +395,27 @@ const std::vector<Key<Motion>>& motion_keys() {
               "Start time"),
       num_key<&Motion::t_end>("end", "s", {}, "> start", "", false, false,
               "End time"),
+  };
+  return keys;
+}
+
+// Read by read_gauges (scene_yaml.cpp): which keys a gauge takes depends on its type.
+const std::vector<Key<GaugeConfig>>& gauge_keys() {
+  static const std::vector<Key<GaugeConfig>> keys = {
+      custom_key<GaugeConfig>("name", "string", "—", "non-empty, unique, no `/` or `\\`", "", true, &gauge_name_text,
+              "File name part: `gauges_<name>.csv`"),
+      with_names<kGaugeKinds>(custom_key<GaugeConfig>("type", "name", "—", "", "", true, &gauge_type_text,
+              "`point`: pressure, pore pressure, velocity and flow depth at a point; `wall`: force of the flow on the boundary particles in a box (N; N/m in 2-D); `section`: discharge through a plane (m³/s; m²/s in 2-D)")),
+      when(&point_gauge, custom_key<GaugeConfig>("position", "vector", "m", "`point` only; inside the domain", "**required**", false,
+              &gauge_position_text, "The point ([x, z] allowed in 2-D)")),
+      when(&section_gauge, custom_key<GaugeConfig>("point", "vector", "m", "`section` only; inside the domain", "**required**", false,
+              &gauge_point_text, "A point of the plane")),
+      when(&not_point_gauge, custom_key<GaugeConfig>("normal", "vector", "—", "`wall`, `section`; non-zero; y = 0 in 2-D", "**required**", false,
+              &gauge_normal_text, "Wall: the direction of the force reported, from the flow into the wall; section: the plane's normal, positive discharge along it")),
+      when(&not_point_gauge, custom_key<GaugeConfig>("min", "vector", "m", "`wall`, `section`; ≤ `max`; overlapping the domain", "wall: **required**; section: unbounded", false,
+              &gauge_min_text, "Lower corner of the box: a wall gauge's particles (put it around the fluid-facing layer), a section's extent (e.g. a channel's cross-section)")),
+      when(&not_point_gauge, custom_key<GaugeConfig>("max", "vector", "m", "`wall`, `section`; ≥ `min`", "wall: **required**; section: unbounded", false,
+              &gauge_max_text, "Upper corner of the box (as `min`)")),
   };
   return keys;
 }

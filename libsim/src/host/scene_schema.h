@@ -48,6 +48,7 @@ const std::vector<Key<FluidBox>>& fluid_keys();
 const std::vector<Key<BoundaryBox>>& boundary_keys();
 const std::vector<Key<Motion>>& motion_keys();
 const std::vector<Key<Material>>& material_keys();
+const std::vector<Key<GaugeConfig>>& gauge_keys();
 
 template <class S>
 std::vector<std::string_view> key_names(const std::vector<Key<S>>& keys) {

@@ -109,6 +109,7 @@ std::string table_of(const std::string& id) {
   if (id == "boundaries[i]") return table(boundary_keys(), BoundaryBox{});
   if (id == "motions[i]") return table(motion_keys(), Motion{});
   if (id == "materials[i]") return table(material_keys(), Material{});
+  if (id == "gauges[i]") return table(gauge_keys(), GaugeConfig{});
   return {};
 }
 
@@ -133,6 +134,7 @@ std::string write_scene(const SceneConfig& s, const SceneWriteOptions& o) {
   w.list("motions", motion_keys(), s.motions);
   w.list("fluid", fluid_keys(), s.fluid);
   w.list("boundaries", boundary_keys(), s.boundaries);
+  w.list("gauges", gauge_keys(), s.gauges);
   return w.str();
 }
 

@@ -90,6 +90,61 @@ void read_materials(const Field& list, SceneConfig& s) {
   }
 }
 
+void read_gauges(const Field& list, int dim, std::vector<GaugeConfig>& out) {
+  for (const Field& item : items(list)) {
+    const Map m(item, key_names(gauge_keys()));
+    GaugeConfig& g = out.emplace_back();
+    g.line = item.where();
+    const Field name = m.need("name");
+    read(name, g.name);
+    if (g.name.empty()) name.fail("a gauge needs a non-empty name (it names the file gauges_<name>.csv)");
+    if (g.name.find_first_of("/\\") != std::string::npos)
+      name.fail(show(name.node) + " holds a path separator (the name is a file name part: gauges_<name>.csv)");
+    for (std::size_t j = 0; j + 1 < out.size(); ++j)
+      if (out[j].name == g.name)
+        name.fail("duplicate gauge name " + show(name.node) + ", already used by gauges[" + std::to_string(j) + "]");
+    read(m.need("type"), g.type, kGaugeKinds);
+    const std::string type = name_in(kGaugeKinds, g.type);
+    auto refuse = [&](std::string_view k, const char* types) {
+      if (const Field f = m[k]; f.present()) f.fail("is for " + std::string(types) + " gauges, not for a " + type + " gauge");
+    };
+    auto need = [&](std::string_view k) {
+      const Field f = m[k];
+      if (!f.present()) f.fail("required for a " + type + " gauge");
+      return f;
+    };
+    auto read_normal = [&] {
+      const Field f = need("normal");
+      read(f, g.normal, dim, Y::must_be_zero);
+      if (!(norm2(g.normal) > 0)) f.fail("a zero normal has no direction, got " + show(f.node));
+    };
+    if (g.type == GaugeKind::point) {
+      refuse("point", "section");
+      for (const char* k : {"normal", "min", "max"}) refuse(k, "wall and section");
+      read(need("position"), g.position, dim, Y::ignored);
+      continue;
+    }
+    refuse("position", "point");
+    if (g.type == GaugeKind::wall) {
+      refuse("point", "section");
+      g.min.emplace();
+      g.max.emplace();
+      read(need("min"), *g.min, dim, Y::ignored);
+      read(need("max"), *g.max, dim, Y::ignored);
+    } else {
+      read(need("point"), g.point, dim, Y::ignored);
+      if (const Field f = m["min"]; f.present()) read(f, g.min.emplace(), dim, Y::ignored);
+      if (const Field f = m["max"]; f.present()) read(f, g.max.emplace(), dim, Y::ignored);
+    }
+    read_normal();
+    if (g.min && g.max)
+      for (int k = 0; k < 3; ++k)
+        if (!(dim == 2 && k == 1) && component(*g.min, k) > component(*g.max, k))
+          m["max"].fail(std::string(1, "xyz"[k]) + " = " + num(component(*g.max, k)) + " is below min " + "xyz"[k] +
+                        " = " + num(component(*g.min, k)));
+  }
+}
+
 // A box's material by name; without materials the key is refused, with them it defaults to
 // the first.
 int material_index(const Field& f, const SceneConfig& s, std::string& name) {
@@ -225,6 +280,7 @@ SceneConfig build(const Field& top) {
                   (known.empty() ? "(none)" : known));
     }
   }
+  read_gauges(root["gauges"], dim, s.gauges);
   return s;
 }
 
@@ -263,6 +319,16 @@ std::vector<Material> parse_materials(const std::string& yaml_text, const std::s
   SceneConfig s;  // the scene's own material reader; materials hold no vector, so no dimension
   read_materials(top["materials"], s);
   return s.materials;
+}
+
+std::vector<GaugeConfig> parse_scene_gauges(const std::string& yaml_text, const std::string& file) {
+  const YAML::Node root = load_yaml(yaml_text, file);
+  const Map top(Field{file, "", root, line_of(root, 1)}, key_names(top_keys()));
+  int dim = 3;  // vectors by the scene's rules: [x, z] in 2-D
+  read(top["dimension"], dim, {.lo = 2, .hi = 3});
+  std::vector<GaugeConfig> gauges;
+  read_gauges(top["gauges"], dim, gauges);
+  return gauges;
 }
 
 const char* name_of(KernelKind k) { return scene_io::name_in(scene_io::kKernels, k); }

@@ -219,6 +219,9 @@ inline constexpr Name<RheologyKind> kRheologies[] = {{"newtonian", RheologyKind:
 inline constexpr Name<YieldKind> kYields[] = {{"constant", YieldKind::constant},
                                        {"mohr_coulomb", YieldKind::mohr_coulomb},
                                        {"drucker_prager", YieldKind::drucker_prager}};
+inline constexpr Name<GaugeKind> kGaugeKinds[] = {{"point", GaugeKind::point},
+                                              {"wall", GaugeKind::wall},
+                                              {"section", GaugeKind::section}};
 inline constexpr Name<int> kAxes[] = {{"x", 0}, {"y", 1}, {"z", 2}};
 
 template <class T, std::size_t N>

@@ -10,7 +10,9 @@
 #include "sekiryu/post/eos.h"  // GaugeEos: c0, gamma, materials
 #include "sekiryu/post/process.h"
 #include "sekiryu/post/table.h"
+#include "sekiryu/post/volumes.h"
 #include "sekiryu/sim/particles.h"
+#include "sekiryu/sim/scene.h"  // GaugeConfig
 #include "sekiryu/sim/vec.h"
 
 namespace sekiryu::post {
@@ -108,16 +110,13 @@ struct GaugeSet {
   bool empty() const { return points.empty() && walls.empty() && sections.empty(); }
 };
 
-// The scene file's top-level `gauges:` list (docs/scene.md, "gauges"); an empty set when the
-// scene has none. Throws InputError naming file, line, key and value.
+// The gauges of a scene (SceneConfig::gauges, read and checked by the scene reader).
+GaugeSet gauge_set(const std::vector<GaugeConfig>& gauges);
+// The scene file's top-level `gauges:` list (docs/scene.md, "gauges"), read by the scene's gauge
+// reader; an empty set when the scene has none. Throws InputError naming file, line, key and value.
 GaugeSet load_gauges(const std::string& scene_file);
 // The same from a scene's text (a snapshot's RunConstants::scene_text); `file` names it in messages.
 GaugeSet parse_gauges(const std::string& yaml_text, const std::string& file);
-// Throws InputError naming the gauge when a point, a wall box or a section point lies outside
-// the domain [lo, hi] (2-D ignores y).
-void check_in_domain(const GaugeSet& g, const Vec3d& lo, const Vec3d& hi, int dimension,
-                     const std::string& scene_file);
-
 // A run's gauges, checked against its domain, and its EOS: from the first snapshot's run
 // constants (SnapshotMeta::run), or for a snapshot written without them from the run's scene
 // file. Throws InputError naming the snapshot where neither is there.
@@ -173,5 +172,11 @@ std::vector<std::string> write_gauges(const std::string& run_dir, const std::str
 // snapshot (SnapshotMeta::scene_file), derives c0 and the domain as the solver does and checks
 // every gauge lies inside. Returns the files (none when the scene declares no gauges).
 std::vector<std::string> write_scene_gauges(const std::string& run_dir, const std::string& out_dir);
+
+// `sekiryu gauges`: the scene's gauges (as write_scene_gauges) and the volume series
+// (OUT/volumes.csv, volumes.h5) from one pass over the run's snapshots. Nothing is written
+// until every snapshot was read; the files are renamed into place together. Returns the files.
+std::vector<std::string> write_run_series(const std::string& run_dir, const std::string& out_dir,
+                                          const VolumeOptions& volumes, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace sekiryu::post

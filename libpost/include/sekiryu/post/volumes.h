@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sekiryu/post/process.h"
 #include "sekiryu/post/table.h"
 #include "sekiryu/sim/particles.h"
 
@@ -23,8 +24,22 @@ struct VolumeOptions {
 std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o);
 std::vector<std::string> volume_columns(const VolumeOptions& o);
 
-// Every snapshot of a run folder; fills names/erodible from the scene when empty (a warning
-// goes to `warnings` when the scene cannot be read). Throws InputError on no or bad snapshots.
+// The volume series as a stage of one pass over a run (process.h): a row per snapshot. With no
+// names given, the materials come from the first snapshot's run constants, else from the run's
+// scene; a warning goes to `warnings` when neither is there (every fluid particle is source).
+class VolumeSeries : public Stage {
+ public:
+  explicit VolumeSeries(VolumeOptions o, std::vector<std::string>* warnings = nullptr);
+  void add(size_t k, const std::string& snapshot, const SnapshotMeta& m, const ParticleSet& p) override;
+  const Table& table() const { return table_; }
+
+ private:
+  VolumeOptions o_;
+  std::vector<std::string>* warnings_;
+  Table table_;
+};
+
+// VolumeSeries over every snapshot of a run folder. Throws InputError on no or bad snapshots.
 Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std::string>* warnings = nullptr);
 
 // Reads the materials (name, erodible) of a scene file into o; false (and a message) if it fails.

@@ -177,6 +177,19 @@ struct Georef {
   std::array<double, 6> geotransform{};  // GDAL order: x0, dx, rx, y0, ry, dy
 };
 
+// A measuring point, wall or section (docs/scene.md, "gauges"): read and checked with the scene,
+// evaluated by the products (libpost), never by the solver, so gauges cost a run nothing.
+enum class GaugeKind { point, wall, section };
+struct GaugeConfig {
+  std::string name;
+  GaugeKind type = GaugeKind::point;
+  Vec3d position{};                 // m; point
+  Vec3d point{};                    // m; section: a point of the plane
+  Vec3d normal{1.0, 0.0, 0.0};      // wall: force direction, fluid into wall; section: plane normal
+  std::optional<Vec3d> min, max;    // m; wall: required; section: optional (unbounded)
+  std::string line;                 // "file:line" of the entry, for messages
+};
+
 struct SceneConfig {
   std::string file;         // where it came from (for messages)
   std::string text;         // the YAML it was parsed from (snapshots carry it)
@@ -218,6 +231,7 @@ struct SceneConfig {
   }
   std::string particles_file;  // prepared particles (HDF5 snapshot format) instead of boxes
   Georef georef;
+  std::vector<GaugeConfig> gauges;
 };
 
 // Parses and validates a YAML scene. Throws InputError naming file, line, key and value.
@@ -239,6 +253,13 @@ std::string update_scene_docs(const std::string& markdown, const std::string& na
 // A file holding only a `materials:` list, read by the scene's material reader (same checks,
 // messages with the file's lines).
 std::vector<Material> parse_materials(const std::string& yaml_text, const std::string& file);
+// Only the `gauges` list of a scene's text (a snapshot's run/scene_text), read and checked by
+// the scene's own gauge reader; every other top-level key is accepted and not read.
+std::vector<GaugeConfig> parse_scene_gauges(const std::string& yaml_text, const std::string& file);
+// Throws InputError naming the gauge's line when a point, a section's point or a wall's box lies
+// outside the domain [lo, hi] (2-D ignores y); `file` names gauges without a line.
+void check_gauges_in_domain(const std::vector<GaugeConfig>& gauges, const Vec3d& lo, const Vec3d& hi, int dimension,
+                            const std::string& file);
 
 // The scene's names of a kernel and of a rheology.
 const char* name_of(KernelKind k);
