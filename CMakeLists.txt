@@ -101,6 +101,7 @@ if(SEKIRYU_SANITIZE)
   target_link_options(sekiryu_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
 add_subdirectory(libsim)
 add_subdirectory(libpost)
 if(SEKIRYU_GEO)

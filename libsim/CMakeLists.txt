@@ -16,6 +16,9 @@ add_library(sekiryu_sim
   src/host/bench.cpp
   src/cpu/engine_cpu.cpp)
 target_include_directories(sekiryu_sim PUBLIC include PRIVATE src)
+# The built-in cases' material sets (cases.cpp), as files under data/materials/.
+sekiryu_embed_text(sekiryu_sim sekiryu kErosionDambreakMaterials ${PROJECT_SOURCE_DIR}/data/materials/erosion-dambreak.yaml)
+sekiryu_embed_text(sekiryu_sim sekiryu kGranularDambreakMaterials ${PROJECT_SOURCE_DIR}/data/materials/granular-dambreak.yaml)
 target_link_libraries(sekiryu_sim
   PUBLIC sekiryu_warnings
   PRIVATE sekiryu_physics OpenMP::OpenMP_CXX yaml-cpp ${HDF5_C_LIBRARIES})

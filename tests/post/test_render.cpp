@@ -4,6 +4,8 @@
 #ifdef SEKIRYU_HAVE_RENDER
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -172,6 +174,21 @@ TEST(Render, SeriesGivesFramesAndMovieAndBadInputWritesNothing) {
   EXPECT_EQ(all.images.size(), 3u);
   for (const auto& e : fs::directory_iterator(tmp.path / "img"))
     EXPECT_EQ(e.path().string().find(".part."), std::string::npos) << e.path();
+  // A given range renders in one pass (each snapshot read once); a bad snapshot late in the
+  // series still leaves no frame behind.
+  RenderRunOptions given = o;
+  given.render.range_lo = 0;
+  given.render.range_hi = 1;
+  given.movie = false;
+  given.out_dir = (tmp.path / "img_range").string();
+  EXPECT_EQ(render_run(run.string(), given).images.size(), 3u);
+  std::ofstream(run / "snapshots" / "snap_0003.h5") << "not HDF5";
+  given.out_dir = (tmp.path / "img_bad").string();
+  EXPECT_THROW(render_run(run.string(), given), InputError);
+  if (fs::exists(given.out_dir)) {
+    EXPECT_TRUE(fs::is_empty(given.out_dir));
+  }
+  fs::remove(run / "snapshots" / "snap_0003.h5");
   if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
     ASSERT_FALSE(all.movie.empty());
     EXPECT_GT(fs::file_size(all.movie), 1000u);

@@ -15,6 +15,7 @@
 
 #include "render_internal.h"
 #include "sekiryu/post/files.h"
+#include "sekiryu/post/process.h"
 #include "sekiryu/post/run_files.h"
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/sim/snapshot_io.h"
@@ -119,18 +120,19 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
   RenderOptions o = ro.render;
   const Layout l = layout(o.width, o.height);
 
-  // Pass 1: read every chosen snapshot (a bad one fails before anything is written), fix the
-  // grid on the first and the colour range over all, so a series shares one colour bar.
-  auto t0 = clock::now();
+  // Two stages over the snapshots (process.h): `range` fixes the grid on the first snapshot and
+  // the colour range (and material count) over all; `frames` renders each once that is fixed.
+  // One snapshot, or a series with a given --range, takes one pass, the stages side by side
+  // (each snapshot read once); a series with an automatic range or material colours needs the
+  // whole series first, so two.
+  const bool given_range = o.range_hi > o.range_lo && o.colour != RenderColour::material;
+  const bool one_pass = chosen.size() == 1 || given_range;
   Grid grid;
   double hi = 0;
   int mats = 1;
   SnapshotMeta first;
-  ParticleSet kept;  // a single frame is read once
-  for (size_t k = 0; k < chosen.size(); ++k) {
-    SnapshotMeta m;
-    ParticleSet p = read_run_snapshot(chosen[k], &m);
-    check(m, o, chosen[k]);
+  FunctionStage range([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+    check(m, o, snap);
     if (k == 0) {
       grid = render_grid(p, m, l.map[2], l.map[3]);
       first = m;
@@ -138,53 +140,62 @@ RenderRunResult render_run(const std::string& run_dir, const RenderRunOptions& r
     }
     mats = std::max(mats, materials_in(p));
     if (o.range_hi <= o.range_lo && o.colour != RenderColour::material) hi = std::max(hi, bin(p, m, grid, o).max_value);
-    if (chosen.size() == 1) kept = std::move(p);
-  }
-  if (o.material_names.empty() && first.run.present) {
-    for (const MaterialConstants& mat : first.run.materials) o.material_names.push_back(mat.name);
-  } else if (o.material_names.empty() && !first.scene_file.empty() && fs::exists(first.scene_file)) {
-    try {
-      for (const auto& mat : load_scene(first.scene_file).materials) o.material_names.push_back(mat.name);
-    } catch (const std::exception& e) {
-      warn(std::string("material names: the run's scene does not load (") + e.what() + ")");
-    }
-  }
-  mats = std::max(mats, int(o.material_names.size()));
-  if (o.range_hi > o.range_lo) hi = o.range_hi;
-  else if (!(hi > o.range_lo)) hi = o.range_lo + (o.colour == RenderColour::depth ? std::max(first.dp, 1e-3) : 1.0);
-  res.seconds_read += secs(t0);
-  res.device = render_device();
-  log("rendering " + std::to_string(chosen.size()) + " snapshot(s) on " + res.device + ", grid " +
-      std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " + fmt(std::abs(grid.geotransform[1]), 4) +
-      " m, colour range " + fmt(o.range_lo) + " .. " + fmt(hi));
+  });
 
   const fs::path out = ro.out_dir.empty() ? fs::path(run_dir) / "images" : fs::path(ro.out_dir);
+  std::string tag;
   std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw InputError("cannot create the output folder '" + out.string() + "': " + ec.message());
-  const std::string tag = std::string(o.view == RenderView::map ? "map" : "oblique") + "_" +
-                          (o.colour == RenderColour::depth ? "depth" : o.colour == RenderColour::speed ? "speed" : "material");
-  std::vector<std::pair<std::string, std::string>> staged;  // tmp, final
-  try {
-    for (size_t k = 0; k < chosen.size(); ++k) {
-      auto tr = clock::now();
-      SnapshotMeta m = first;
-      ParticleSet p = chosen.size() == 1 ? std::move(kept) : read_run_snapshot(chosen[k], &m);
-      res.seconds_read += secs(tr);
-      auto tb = clock::now();
-      const Frame f = bin(p, m, grid, o);
-      const Image img = render_frame(f, m, o, hi, mats, nullptr);
-      res.seconds_render += secs(tb);
-      auto tw = clock::now();
-      const std::string name = fs::path(chosen[k]).stem().string() + "_" + tag;
-      const std::string final_path = (out / (name + ".png")).string();
-      // write_png renames at once; frames here are staged under .tmp until all are done.
-      const std::string tmp = (out / (name + ".part.png")).string();
-      write_png(tmp, img);
-      staged.emplace_back(tmp, final_path);
-      res.seconds_write += secs(tw);
-      log("  " + final_path + " (t = " + fmt(m.time, 4) + " s)");
+  // Once the range is known (before the first frame): material names, the colour range, the folder.
+  auto fix_range = [&] {
+    if (o.material_names.empty() && first.run.present) {
+      for (const MaterialConstants& mat : first.run.materials) o.material_names.push_back(mat.name);
+    } else if (o.material_names.empty() && !first.scene_file.empty() && fs::exists(first.scene_file)) {
+      try {
+        for (const auto& mat : load_scene(first.scene_file).materials) o.material_names.push_back(mat.name);
+      } catch (const std::exception& e) {
+        warn(std::string("material names: the run's scene does not load (") + e.what() + ")");
+      }
     }
+    mats = std::max(mats, int(o.material_names.size()));
+    if (o.range_hi > o.range_lo) hi = o.range_hi;
+    else if (!(hi > o.range_lo)) hi = o.range_lo + (o.colour == RenderColour::depth ? std::max(first.dp, 1e-3) : 1.0);
+    res.device = render_device();
+    log("rendering " + std::to_string(chosen.size()) + " snapshot(s) on " + res.device + ", grid " +
+        std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " + fmt(std::abs(grid.geotransform[1]), 4) +
+        " m, colour range " + fmt(o.range_lo) + " .. " + fmt(hi));
+    fs::create_directories(out, ec);
+    if (ec) throw InputError("cannot create the output folder '" + out.string() + "': " + ec.message());
+    tag = std::string(o.view == RenderView::map ? "map" : "oblique") + "_" +
+          (o.colour == RenderColour::depth ? "depth" : o.colour == RenderColour::speed ? "speed" : "material");
+  };
+  std::vector<std::pair<std::string, std::string>> staged;  // tmp, final
+  double in_frames = 0;
+  FunctionStage frames([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+    const auto tb = clock::now();
+    if (k == 0) fix_range();
+    const Frame f = bin(p, m, grid, o);
+    const Image img = render_frame(f, m, o, hi, mats, nullptr);
+    res.seconds_render += secs(tb);
+    const auto tw = clock::now();
+    const std::string name = fs::path(snap).stem().string() + "_" + tag;
+    const std::string final_path = (out / (name + ".png")).string();
+    // write_png renames at once; frames here are staged under .part until all are done.
+    const std::string tmp = (out / (name + ".part.png")).string();
+    write_png(tmp, img);
+    staged.emplace_back(tmp, final_path);
+    res.seconds_write += secs(tw);
+    log("  " + final_path + " (t = " + fmt(m.time, 4) + " s)");
+    in_frames += secs(tb);
+  });
+  const auto t0 = clock::now();
+  try {
+    if (one_pass) {
+      process_snapshots(chosen, {&range, &frames});
+    } else {
+      process_snapshots(chosen, {&range});  // a bad snapshot fails here, before anything is written
+      process_snapshots(chosen, {&frames});
+    }
+    res.seconds_read += secs(t0) - in_frames;
     for (const auto& [tmp, path] : staged) {
       publish(tmp, path);
       res.images.push_back(path);

@@ -4,6 +4,9 @@
 
 namespace sekiryu {
 
+extern const char* const kErosionDambreakMaterials;   // data/materials/erosion-dambreak.yaml
+extern const char* const kGranularDambreakMaterials;  // data/materials/granular-dambreak.yaml
+
 SceneConfig dambreak3d_scene(double dp, bool ds) {
   SceneConfig s;
   s.file = "<built-in dambreak-3d>";
@@ -51,26 +54,7 @@ SceneConfig erosion_dambreak3d_scene(double dp) {
   SceneConfig s = dambreak3d_scene(dp, false);
   s.file = "<built-in erosion-dambreak-3d>";
   s.name = "erosion-dambreak-3d";
-  Material debris;
-  debris.name = "debris";
-  debris.rho0 = 1800;
-  debris.rheology = RheologyKind::hbp;
-  debris.mu = 0.5;
-  debris.m = 100;
-  debris.yield = YieldKind::mohr_coulomb;
-  debris.phi = 15;
-  debris.cohesion = 20;
-  Material bed = debris;
-  bed.name = "bed";
-  bed.rho0 = 1900;
-  bed.yield = YieldKind::drucker_prager;
-  bed.phi = 30;
-  bed.cohesion = 10;
-  bed.erodible = true;
-  bed.porosity = 0.4;
-  bed.water_content = 0.3;
-  bed.saturated = true;
-  s.materials = {debris, bed};
+  s.materials = parse_materials(kErosionDambreakMaterials, "built-in data/materials/erosion-dambreak.yaml");
   s.fluid[0].material = "debris";
   FluidBox b;
   b.min = {0.4 + dp, 0, 0};
@@ -92,13 +76,7 @@ SceneConfig granular_dambreak3d_scene(double dp) {
   SceneConfig s = dambreak3d_scene(dp, false);
   s.file = "<built-in granular-dambreak-3d>";
   s.name = "granular-dambreak-3d";
-  Material sand;
-  sand.name = "sand";
-  sand.rho0 = 2600;
-  sand.rheology = RheologyKind::elastoplastic;
-  sand.yield = YieldKind::mohr_coulomb;
-  sand.phi = 30;
-  s.materials = {sand};
+  s.materials = parse_materials(kGranularDambreakMaterials, "built-in data/materials/granular-dambreak.yaml");
   s.walls.pressure = WallPressure::extrapolated;
   // Extrapolated walls push only by the pressure they copy from the flow, so they must fill the
   // kernel support below the fluid: one layer (the dam break's DBC tank) lets a particle that
