@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sekiryu/sim/scene.h"
+#include "sph/kernels.h"
 
 namespace sekiryu::post {
 
@@ -170,7 +171,59 @@ BedLattice bed_lattice(const ParticleSet& p, double dp) {
   return b;
 }
 
+// The flow fields of CellState: the binned volume, mass and momentum scattered from each cell
+// holding fluid over the cells within the smoothing radius (a cell's stencil, normalised).
+// Scattered from fluid cells only: a run's flow covers a small part of its terrain.
+void smooth_flow(const Grid& grid, const SnapshotMeta& meta, const std::vector<double>& vol,
+                 const std::vector<double>& mass, const std::vector<Vec3d>& mom, const std::vector<double>& top_b,
+                 double lowest, CellState& s) {
+  const double cx = std::abs(grid.geotransform[1]), cy = std::abs(grid.geotransform[5]);
+  const double h = meta.h > 0 ? meta.h : std::sqrt(3.0) * meta.dp;
+  const double radius = std::max(2.0 * h, 1.5 * std::max(cx, cy));
+  const auto kernel = sph::WendlandC2T<double>::make(radius / 2, 2);  // support 2 (radius / 2) = radius
+  const long rx = long(std::ceil(radius / cx)), ry = long(std::ceil(radius / cy));
+  std::vector<double> w;
+  double wsum = 0;
+  for (long dr = -ry; dr <= ry; ++dr)
+    for (long dc = -rx; dc <= rx; ++dc) {
+      const double wi = kernel.w(std::hypot(dc * cx, dr * cy));
+      w.push_back(wi);
+      wsum += wi;
+    }
+  for (double& wi : w) wi /= wsum;
+  const size_t n = grid.size();
+  std::vector<double> sv(n, 0), sm(n, 0);
+  std::vector<Vec3d> sp(n, Vec3d{0, 0, 0});
+  for (long r = 0; r < grid.ny; ++r)
+    for (long c = 0; c < grid.nx; ++c) {
+      const size_t k = size_t(r * grid.nx + c);
+      if (!(vol[k] > 0)) continue;
+      size_t q = 0;
+      for (long dr = -ry; dr <= ry; ++dr)
+        for (long dc = -rx; dc <= rx; ++dc, ++q) {
+          const long rr = r + dr, cc = c + dc;
+          if (w[q] <= 0 || rr < 0 || cc < 0 || rr >= grid.ny || cc >= grid.nx) continue;
+          const size_t t = size_t(rr * grid.nx + cc);
+          sv[t] += w[q] * vol[k];
+          sm[t] += w[q] * mass[k];
+          sp[t] += mom[k] * w[q];
+        }
+    }
+  s.flow_depth = s.flow_speed = s.flow_density = Raster(grid);
+  const double area = grid.cell_area();
+  for (size_t k = 0; k < n; ++k) {
+    if (top_b[k] == lowest) continue;
+    s.flow_depth.v[k] = float(sv[k] / area);
+    s.flow_speed.v[k] = sv[k] > 0 ? float(std::sqrt(norm2(sp[k])) / sv[k]) : 0.0f;
+    s.flow_density.v[k] = sv[k] > 0 ? float(sm[k] / sv[k]) : 0.0f;
+  }
+  s.smoothing_radius = radius;
+  s.one_particle_depth = meta.dp * meta.dp * meta.dp * w[size_t(ry * (2 * rx + 1) + rx)] / area;
+}
+
 }  // namespace
+
+double automatic_flow_threshold(const CellState& s) { return std::max(0.1, 2.0 * s.one_particle_depth); }
 
 CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method,
                         const GaugeEos* eos) {
@@ -215,7 +268,8 @@ CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Gr
         if (w > 0 && cc >= 0 && rr >= 0 && cc < grid.nx && rr < grid.ny) deposit(rr * grid.nx + cc, w);
       }
   }
-  CellState s{Raster(grid), Raster(grid), Raster(grid), Raster(grid), Raster()};
+  CellState s;
+  s.terrain = s.depth = s.speed = s.density = Raster(grid);
   // Basal pressure: the bottom layer of fluid over the bed, extrapolated hydrostatically to it.
   std::vector<double> pb_sum, pb_vol;
   if (eos) {
@@ -240,6 +294,7 @@ CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Gr
     s.pressure = Raster(grid);
   }
   const double area = grid.cell_area();
+  smooth_flow(grid, meta, vol, mass, mom, top_b, lowest, s);
   for (size_t c = 0; c < n; ++c) {
     if (top_b[c] == lowest) continue;  // outside the terrain: nodata
     const double terrain = top_b[c] + dp / 2;

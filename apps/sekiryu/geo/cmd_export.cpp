@@ -2,6 +2,7 @@
 // from a run's snapshots. A thin layer over post::export_run (docs/products.md).
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -13,7 +14,8 @@ std::function<int()> add_export(CLI::App& app) {
   struct Args {
     std::string run, what, out, crs, method = "column";
     std::vector<int> level_sets;
-    double cell = 0, threshold = 0.1;
+    double cell = 0;
+    std::optional<double> threshold;
     bool quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -25,8 +27,9 @@ std::function<int()> add_export(CLI::App& app) {
   cmd->add_option("--what", a->what, "Products, comma-separated (default: all): " + names);
   cmd->add_option("--out", a->out, "Output folder (default: RUN/products)");
   cmd->add_option("--cell", a->cell, "Cell size in m (default: the scene's georef grid, else dp)");
-  cmd->add_option("--threshold", a->threshold, "Flow depth in m that counts for arrival, extent, speed and impact")
-      ->capture_default_str();
+  cmd->add_option("--threshold", a->threshold,
+                  "Smoothed flow depth in m above which a cell counts as flow (arrival, extent, maxima); default: "
+                  "automatic, 0.1 m or two particles' worth of smoothed depth where that is more");
   cmd->add_option("--crs", a->crs, "CRS of the products (WKT or EPSG:NNNN), replacing the scene's; assigned, not reprojected");
   cmd->add_option("--depth-method", a->method, "Flow depth from particles: column or surface (docs/products.md)")
       ->capture_default_str();

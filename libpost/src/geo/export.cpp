@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../format.h"
 #include "gdal_setup.h"
 #include "sekiryu/post/files.h"
 #include "sekiryu/post/gauges.h"
@@ -33,13 +34,13 @@ namespace fs = std::filesystem;
 const std::vector<ProductInfo>& products() {
   static const std::vector<ProductInfo> list = {
       {"deposit", "deposit.tif", "m", "flow depth in the last snapshot"},
-      {"max-depth", "max_depth.tif", "m", "maximum flow depth over all snapshots"},
-      {"max-speed", "max_speed.tif", "m/s", "maximum depth-averaged speed where depth > threshold"},
-      {"max-impact", "max_impact.tif", "Pa", "maximum rho v^2 where depth > threshold"},
+      {"max-depth", "max_depth.tif", "m", "maximum flow depth over all snapshots where the cell counts as flow"},
+      {"max-speed", "max_speed.tif", "m/s", "maximum smoothed depth-averaged speed where the cell counts as flow"},
+      {"max-impact", "max_impact.tif", "Pa", "maximum smoothed rho v^2 where the cell counts as flow"},
       {"max-pressure", "max_pressure.tif", "Pa",
-       "maximum basal (bed-level) flow pressure where depth > threshold: bottom fluid layer, extrapolated to the bed"},
-      {"arrival", "arrival.tif", "s", "first snapshot time with depth > threshold (nodata: never)"},
-      {"extent", "extent.gpkg, extent.geojson", "m2, m", "cells with maximum depth > threshold as polygons"},
+       "maximum basal (bed-level) flow pressure where the cell counts as flow: bottom fluid layer, extrapolated to the bed"},
+      {"arrival", "arrival.tif", "s", "first snapshot time at which the cell counts as flow (nodata: never)"},
+      {"extent", "extent.gpkg, extent.geojson", "m2, m", "cells whose depth, while flow, exceeded the threshold, as polygons"},
       {"erosion-depth", "erosion_depth.tif", "m",
        "bed lowering: entrained bed particles by the cell they started in, x dp^3 / cell area"},
       {"volumes", "volumes.csv, volumes.h5", "m3", "fluid, source, entrained, held bed, moving, deposited, by material"},
@@ -114,6 +115,7 @@ void write_cog_to(const std::string& file, const Raster& r) {
   src->SetGeoTransform(gt.data());
   const SrsHolder h = make_srs(r.grid.crs);
   if (h.set) src->SetSpatialRef(&h.srs);
+  for (const auto& [key, value] : r.tags) src->SetMetadataItem(key.c_str(), value.c_str());
   GDALRasterBand* band = src->GetRasterBand(1);
   band->SetNoDataValue(kNodata);
   if (band->RasterIO(GF_Write, 0, 0, r.grid.nx, r.grid.ny, const_cast<float*>(r.v.data()), r.grid.nx, r.grid.ny,
@@ -244,8 +246,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   }
   if (what.empty()) what = parse_products("");
   auto wants = [&](const char* name) { return std::find(what.begin(), what.end(), name) != what.end(); };
-  if (!(opt.threshold >= 0) || !std::isfinite(opt.threshold))
-    throw InputError("threshold " + std::to_string(opt.threshold) + " m: expected >= 0");
+  if (opt.threshold && (!(*opt.threshold >= 0) || !std::isfinite(*opt.threshold)))
+    throw InputError("threshold " + std::to_string(*opt.threshold) + " m: expected >= 0");
+  double threshold = opt.threshold.value_or(0.0);  // fixed on the first snapshot
   if (opt.cell < 0 || !std::isfinite(opt.cell)) throw InputError("cell " + std::to_string(opt.cell) + " m: expected > 0");
   if (!opt.crs.empty()) make_srs(opt.crs);  // an unreadable CRS fails before any work
 
@@ -357,13 +360,26 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
           std::to_string(std::abs(grid.geotransform[1])) + " m");
     }
     const CellState s = bin_particles(p, meta, grid, opt.method, wants("max-pressure") ? &*eos : nullptr);
+    if (k == 0) {
+      threshold = opt.threshold.value_or(automatic_flow_threshold(s));
+      res.threshold = threshold;
+      res.smoothing_radius = s.smoothing_radius;
+      if (opt.threshold && *opt.threshold < 2 * s.one_particle_depth)
+        warn("threshold " + std::to_string(*opt.threshold) + " m is below two particles' worth of smoothed depth (" +
+             std::to_string(2 * s.one_particle_depth) + " m at dp " + std::to_string(dp) + " m and this cell): "
+             "single particles can count as flow and set the maxima");
+      log("flow: smoothed depth > " + std::to_string(threshold) + " m (" + (opt.threshold ? "given" : "automatic") +
+          "; 2-D Wendland smoothing over " + std::to_string(s.smoothing_radius) + " m)");
+    }
     for (size_t c = 0; c < grid.size(); ++c) {
       const float d = s.depth.v[c];
       if (d == kNodata) continue;
-      const bool flowing = d > opt.threshold;
-      const float u = flowing ? s.speed.v[c] : 0.0f;
-      const float q = flowing ? s.density.v[c] * u * u : 0.0f;
-      max_depth.v[c] = std::max(max_depth.v[c], d);  // kNodata is below every depth
+      // Flow by the smoothed depth, maxima from the smoothed fields: a lone particle (a splash,
+      // a runaway) neither counts as flow nor sets a maximum.
+      const bool flowing = s.flow_depth.v[c] > threshold;
+      const float u = flowing ? s.flow_speed.v[c] : 0.0f;
+      const float q = flowing ? s.flow_density.v[c] * u * u : 0.0f;
+      max_depth.v[c] = std::max(max_depth.v[c], flowing ? d : 0.0f);  // kNodata is below every depth
       max_speed.v[c] = std::max(max_speed.v[c], u);
       max_impact.v[c] = std::max(max_impact.v[c], q);
       if (!s.pressure.v.empty()) max_pressure.v[c] = std::max(max_pressure.v[c], flowing ? std::max(0.0f, s.pressure.v[c]) : 0.0f);
@@ -411,8 +427,15 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   if (ec) throw InputError("cannot create the output folder '" + out.string() + "': " + ec.message());
   std::vector<std::pair<std::string, std::string>> staged;  // tmp, final
   try {
-    auto raster = [&](const char* name, const char* file, const Raster& r) {
+    // Each raster states how it was made (GDAL metadata, `gdalinfo` shows it).
+    auto raster = [&](const char* name, const char* file, Raster r) {
       if (!wants(name)) return;
+      r.tags = {{"SEKIRYU_PRODUCT", name},
+                {"SEKIRYU_DEPTH_METHOD", opt.method == DepthMethod::column ? "column" : "surface"},
+                {"SEKIRYU_FLOW_THRESHOLD_M", detail::num(threshold)},
+                {"SEKIRYU_FLOW_THRESHOLD", opt.threshold ? "given" : "automatic (max of 0.1 m and two particles' worth)"},
+                {"SEKIRYU_FLOW_CRITERION", "fluid volume smoothed with a 2-D Wendland C2 kernel, depth > threshold"},
+                {"SEKIRYU_SMOOTHING_RADIUS_M", detail::num(res.smoothing_radius)}};
       const std::string path = (out / file).string();
       staged.emplace_back(temp_path(path), path);
       write_cog_to(staged.back().first, r);
@@ -453,11 +476,11 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       for (const char* file : {"extent.gpkg", "extent.geojson"}) {
         const std::string path = (out / file).string();
         staged.emplace_back(temp_path(path), path);
-        const auto [a, per] = write_extent_to(staged.back().first, extent_driver(path), max_depth, opt.threshold);
+        const auto [a, per] = write_extent_to(staged.back().first, extent_driver(path), max_depth, threshold);
         res.extent_area = a;
         res.extent_perimeter = per;
       }
-      if (res.extent_area == 0) warn("no cell reached the threshold " + std::to_string(opt.threshold) + " m: the extent is empty");
+      if (res.extent_area == 0) warn("no cell reached the threshold " + std::to_string(threshold) + " m: the extent is empty");
     }
     for (const auto& [tmp, path] : staged) {
       publish(tmp, path);

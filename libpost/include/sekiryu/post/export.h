@@ -30,7 +30,9 @@ struct ExportOptions {
   std::vector<std::string> what;  // product names; empty: all but level-set
   std::string out_dir;            // empty: RUN/products
   double cell = 0;                // m; 0: the georef grid, or dp
-  double threshold = 0.1;         // m; flow depth that counts as "reached" (arrival, extent, speed)
+  // m: the smoothed flow depth above which a cell counts as flow (arrival, extent, maxima;
+  // CellState::flow_depth); empty: automatic_flow_threshold (0.1 m, or two particles' worth).
+  std::optional<double> threshold;
   std::string crs;                // overrides the scene's CRS (assigned, not reprojected)
   std::optional<Georef> georef;   // overrides the scene's georef (library callers, tests)
   std::optional<GaugeEos> eos;    // overrides the EOS derived from the scene (max-pressure)
@@ -47,6 +49,8 @@ struct ExportResult {
   int snapshots = 0;
   double extent_area = 0;       // m2, sum over the extent polygons
   double extent_perimeter = 0;  // m
+  double threshold = 0;         // m, the flow threshold used (given or automatic)
+  double smoothing_radius = 0;  // m, of the flow criterion
 };
 
 // Reads every snapshot (a missing or truncated one: InputError naming it), accumulates the

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sekiryu/post/eos.h"
@@ -33,6 +34,8 @@ struct Grid {
 struct Raster {
   Grid grid;
   std::vector<float> v;  // row-major, row 0 at y0; kNodata where undefined
+  // Written as the GeoTIFF's metadata (how the values were made: method, threshold, smoothing).
+  std::vector<std::pair<std::string, std::string>> tags;
 
   Raster() = default;
   explicit Raster(const Grid& g, float fill = kNodata) : grid(g), v(g.size(), fill) {}
@@ -66,7 +69,19 @@ struct CellState {
   // the particle on a dp lattice), volume-weighted mean of p_i + rho_i |g| (z_i - bed);
   // 0 without such particles (docs/products.md, "Maximum pressure").
   Raster pressure;
+  // What counts as flow, robust to single particles (docs/products.md, "What counts as flow"):
+  // the column's fluid volume, mass and momentum smoothed over the grid with a 2-D Wendland C2
+  // kernel of radius smoothing_radius (2h, at least 1.5 cells), weights normalised to 1 so that
+  // volume is conserved. flow_depth = smoothed volume / cell area; flow_speed and flow_density
+  // are the smoothed momentum and mass over the smoothed volume (0 without fluid).
+  Raster flow_depth, flow_speed, flow_density;
+  double smoothing_radius = 0;    // m
+  double one_particle_depth = 0;  // m: the largest flow_depth one isolated particle (dp^3) gives
 };
+
+// The flow threshold (m) when none is given: 0.1 m, or two isolated particles' worth of smoothed
+// depth (2 one_particle_depth) where that is more, so that no single particle counts as flow.
+double automatic_flow_threshold(const CellState& s);
 
 // Bins one snapshot; rho0 gives each particle's volume m/rho when mass is 0 (volume dp^3).
 // With `eos`, also the basal pressure.
