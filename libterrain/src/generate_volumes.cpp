@@ -1,13 +1,72 @@
 // Erosion beds and sources on the lattice: volume-matched particle counts per column (generate()).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "generate_stages.h"
+#include "rheology/yield.h"
 #include "sekiryu/sim/scene.h"
 #include "text_util.h"
 
 namespace sekiryu::terrain::detail {
+
+namespace {
+
+// The slope of the terrain surface at column c (central differences over the lattice columns,
+// one-sided at an edge or beside nodata), as tan(theta).
+double tan_slope(const Lattice& lat, size_t c) {
+  const int64_t i = int64_t(c) % lat.nxc, j = int64_t(c) / lat.nxc;
+  auto z = [&](int64_t a, int64_t b) {
+    if (a < 0 || b < 0 || a >= lat.nxc || b >= lat.nyc) return std::numeric_limits<double>::quiet_NaN();
+    return lat.zs[size_t(b * lat.nxc + a)];
+  };
+  auto derivative = [&](int64_t di, int64_t dj) {
+    const double zp = z(i + di, j + dj), zm = z(i - di, j - dj), z0 = z(i, j);
+    if (!std::isnan(zp) && !std::isnan(zm)) return (zp - zm) / (2 * lat.dp);
+    if (!std::isnan(zp)) return (zp - z0) / lat.dp;
+    if (!std::isnan(zm)) return (z0 - zm) / lat.dp;
+    return 0.0;
+  };
+  return std::hypot(derivative(1, 0), derivative(0, 1));
+}
+
+}  // namespace
+
+// A held bed fails by itself where the infinite-slope factor of safety of the solver's stability
+// test (3.15) is below 1 at the bed's base (p = rho0 g D, D the column's bed depth): cohesion
+// helps less with depth, so the base is the weakest point. Reported per zone, with a warning:
+// such a bed releases at t = 0, with no flow on it.
+void bed_stability(const Lattice& lat, const GenerateOptions& o, const ErosionZone& z,
+                   const std::vector<std::pair<size_t, double>>& cols, const std::vector<int32_t>& nbed, BedReport& rep,
+                   std::vector<std::string>& warnings) {
+  if (o.materials.empty() || o.materials[size_t(z.material)].strength.empty()) return;
+  const MaterialInfo& mat = o.materials[size_t(z.material)];
+  const rheo::YieldCriterion y{mat.yield_a, mat.yield_k, mat.p_eff};
+  rep.min_safety = std::numeric_limits<double>::infinity();
+  size_t unstable = 0;
+  double slope_unstable = 0;
+  for (const auto& [c, d] : cols) {
+    if (nbed[c] <= 0) continue;
+    const double t = tan_slope(lat, c);
+    const double fs = rheo::infinite_slope_safety(y, t, mat.rho0 * o.g * nbed[c] * lat.dp);
+    rep.max_slope_deg = std::max(rep.max_slope_deg, std::atan(t) * 180 / M_PI);
+    rep.min_safety = std::min(rep.min_safety, fs);
+    if (fs < 1) {
+      ++unstable;
+      slope_unstable = std::max(slope_unstable, std::atan(t) * 180 / M_PI);
+    }
+  }
+  rep.unstable_area = double(unstable) * lat.dp * lat.dp;
+  if (unstable == 0) return;
+  const double share = 100.0 * double(unstable) / double(std::max<size_t>(1, rep.columns));
+  warnings.push_back(rep.label + ": " + num(rep.unstable_area) + " m2 of the erosion zone (" + num(std::round(share)) +
+                     "% of its bed) is steeper than its material '" + mat.name + "' (" + mat.strength +
+                     ") holds: infinite-slope factor of safety down to " + num(std::round(rep.min_safety * 100) / 100) +
+                     " on slopes up to " + num(std::round(slope_unstable * 10) / 10) +
+                     " deg. That bed fails by itself at the start, with no flow on it, and the products count it as "
+                     "eroded; use a stronger material there or leave those slopes out of the zone");
+}
 
 void place_beds(const Lattice& lat, const std::vector<ErosionZone>& zones, const GenerateOptions& o,
                 const std::vector<int32_t>& st_n, Model& m, std::vector<int32_t>& nbed, std::vector<uint8_t>& bed_mat) {
@@ -70,6 +129,7 @@ void place_beds(const Lattice& lat, const std::vector<ErosionZone>& zones, const
     }
     rep.particles = n;
     rep.volume = double(n) * dp * dp * dp;
+    bed_stability(lat, o, z, cols, nbed, rep, m.warnings);
     m.bed += n;
     m.beds.push_back(rep);
   }

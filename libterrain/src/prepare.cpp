@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "rheology/yield.h"
 #include "scene_writer.h"
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/sim/snapshot_io.h"
@@ -279,9 +280,13 @@ nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, 
     beds.push_back({{"polygon", r.label}, {"material", r.material}, {"polygon_area_m2", r.polygon_area},
                     {"mean_depth_m", r.mean_depth}, {"target_volume_m3", r.target_volume}, {"volume_m3", r.volume},
                     {"particles", r.particles}, {"columns", r.columns}, {"structure_columns", r.structure_columns},
-                    {"max_depth_m", r.max_depth}});
+                    {"max_depth_m", r.max_depth}, {"unstable_area_m2", r.unstable_area},
+                    {"max_slope_deg", r.max_slope_deg},
+                    // null: no bed column can fail (flat, or nothing held)
+                    {"min_factor_of_safety", std::isfinite(r.min_safety) ? json(r.min_safety) : json(nullptr)}});
   }
   s["erosion_zones"] = beds;
+  s["warnings"] = m.warnings;
   s["bed_volume_m3"] = bvol;
   json st = json::array();
   for (const StructureReport& r : m.structures) {
@@ -378,7 +383,22 @@ PrepareResult prepare(const PrepareOptions& o) {
   g.max_particles = o.max_particles;
   g.bytes_per_particle = kBytesPerParticle;
   if (mp)
-    for (const Material& mt : mp->materials) g.materials.push_back({mt.name, mt.rho0, mt.erodible});
+    for (const Material& mt : mp->materials) {
+      MaterialInfo info;
+      info.name = mt.name;
+      info.rho0 = mt.rho0;
+      info.erodible = mt.erodible;
+      const rheo::YieldCriterion y = rheo::yield_criterion(mt, 3);  // prepared scenes are 3-D
+      info.yield_a = y.a;
+      info.yield_k = y.k;
+      info.p_eff = y.p_eff;
+      info.strength = mt.yield == YieldKind::constant
+                          ? cat("yield stress ", detail::num(mt.tau_y), " Pa")
+                          : cat(mt.yield == YieldKind::mohr_coulomb ? "Mohr-Coulomb" : "Drucker-Prager", " phi ",
+                                detail::num(mt.phi), " deg, cohesion ", detail::num(mt.cohesion), " Pa");
+      if (mt.saturated) info.strength += ", saturated";
+      g.materials.push_back(info);
+    }
   // Boundaries take the first source's density, so wall and flow particles weigh alike.
   g.rho0 = mp ? g.materials[size_t(sources.front().material)].rho0 : kRho0;
   const Model m = generate(dtm, area ? &*area : nullptr, sources, g, zones, structures, boulders);
@@ -420,6 +440,7 @@ PrepareResult prepare(const PrepareOptions& o) {
   r.boulder = m.boulder;
   for (const SourceReport& s : m.sources) r.source_volume += s.volume;
   for (const BedReport& s : m.beds) r.bed_volume += s.volume;
+  r.warnings = m.warnings;
   return r;
 }
 

@@ -2,6 +2,7 @@
 // file's materials with every key, read back by the solver), the summary, and the refusals.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -206,6 +207,60 @@ TEST(PrepareMaterials, BadMaterialsZonesAndStructuresAreRefused) {
     in.opt.buildings = {write_polygons(in.dir / "h.geojson", {{rect(in.spec, 18, 10, 22, 13), {}}})};
     expect_refused(in, "h.geojson feature 0", "height");
   }
+}
+
+}  // namespace
+}  // namespace sekiryu::terrain
+
+namespace sekiryu::terrain {
+namespace {
+using namespace test;
+
+// Infinite-slope stability of an erosion zone (docs/terrain.md, "Bed stability"), against the
+// textbook factor of safety of a cohesionless infinite slope, FS = tan(phi_eff) / tan(theta):
+// the 6 x 4 m zone of bed_case on planes of slope 1 (45 deg) and 0.5 (26.6 deg), a Mohr-Coulomb
+// soil of phi 30 without cohesion; and at slope 0.65 (33 deg) Drucker-Prager 3-D with the same
+// phi, whose friction on the solver's stress state is tan(phi_eff) = 2 sqrt 3 sin(phi) /
+// (3 - sin(phi)) = 0.693 (34.7 deg).
+PrepareResult on_slope(const std::string& name, double slope, const char* yield) {
+  PrepareCase in = small_prepare_case(name, {{"material", "debris"}});
+  in.spec.slope = slope;
+  in.opt.dtm = write_faux_dtm(in.spec, (in.dir / "dtm.tif").string());
+  std::ofstream(in.dir / "materials.yaml")
+      << "materials:\n"
+         "  - {name: debris, rho0: 1900, rheology: hbp, mu: 5, m: 100, yield: mohr_coulomb, phi: 30, cohesion: 50}\n"
+         "  - {name: soil, rho0: 2000, rheology: hbp, mu: 5, m: 100, yield: " << yield << ", phi: 30, erodible: true}\n";
+  in.opt.materials = (in.dir / "materials.yaml").string();
+  in.opt.erosion = {write_polygons(in.dir / "zone.geojson", {{rect(in.spec, 10, 5, 16, 9), {{"bed_depth", 0.8}}, {}}})};
+  return prepare(in.opt);
+}
+
+TEST(PrepareBedStability, ZoneSteeperThanItsFrictionIsReportedWithItsArea) {
+  const double tan30 = std::tan(30 * M_PI / 180);
+  const PrepareResult steep = on_slope("stab_45", 1.0, "mohr_coulomb");
+  ASSERT_EQ(steep.warnings.size(), 1u);
+  const std::string& w = steep.warnings[0];
+  EXPECT_NE(w.find("zone.geojson feature 0: 24 m2 of the erosion zone (100% of its bed)"), std::string::npos) << w;
+  EXPECT_NE(w.find("material 'soil' (Mohr-Coulomb phi 30 deg, cohesion 0 Pa)"), std::string::npos) << w;
+  nlohmann::json zone = nlohmann::json::parse(steep.summary_json)["erosion_zones"][0];
+  EXPECT_DOUBLE_EQ(zone["unstable_area_m2"].get<double>(), 24.0);
+  EXPECT_NEAR(zone["min_factor_of_safety"].get<double>(), tan30 / 1.0, 1e-3 * tan30);
+  EXPECT_NEAR(zone["max_slope_deg"].get<double>(), 45.0, 0.05);
+  EXPECT_EQ(nlohmann::json::parse(steep.summary_json)["warnings"].size(), 1u);
+
+  const PrepareResult gentle = on_slope("stab_27", 0.5, "mohr_coulomb");
+  EXPECT_TRUE(gentle.warnings.empty()) << gentle.warnings.front();
+  zone = nlohmann::json::parse(gentle.summary_json)["erosion_zones"][0];
+  EXPECT_EQ(zone["unstable_area_m2"].get<double>(), 0.0);
+  EXPECT_NEAR(zone["min_factor_of_safety"].get<double>(), tan30 / 0.5, 1e-3 * tan30 / 0.5);
+
+  const PrepareResult mc = on_slope("stab_33_mc", 0.65, "mohr_coulomb");
+  const PrepareResult dp = on_slope("stab_33_dp", 0.65, "drucker_prager");
+  EXPECT_EQ(mc.warnings.size(), 1u);
+  EXPECT_TRUE(dp.warnings.empty());
+  const double a_dp = 2 * std::sqrt(3.0) * 0.5 / (3 - 0.5);
+  EXPECT_NEAR(nlohmann::json::parse(dp.summary_json)["erosion_zones"][0]["min_factor_of_safety"].get<double>(), a_dp / 0.65,
+              1e-3);
 }
 
 }  // namespace

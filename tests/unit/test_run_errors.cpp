@@ -105,6 +105,44 @@ TEST(RunErrors, GaugeOutsideTheDomainIsRefusedBeforeTheRun) {
   EXPECT_NO_THROW(make_engine(inside, p, Device::cpu));
 }
 
+// The run log reports the viscosity cap's share of the moving yield-stress particles, and warns
+// once when it governs the motion. A Bingham block in free fall has no shear at all, so its
+// effective viscosity tau_y / gamma_dot exceeds any cap: every particle sits at the cap (100%).
+// A Newtonian block has no cap to report.
+TEST(RunLog, ViscosityCapShareIsReportedAndWarnedWhenItGoverns) {
+  auto logged = [](RheologyKind law) {
+    SceneConfig s = falling_block();
+    s.t_end = 0.04;
+    s.output.every = 0.02;
+    s.output.vtk = false;
+    Material m;
+    m.name = "mud";
+    m.rho0 = 2000;
+    m.rheology = law;
+    m.mu = 1;
+    m.tau_y = law == RheologyKind::bingham ? 1e4 : 0;
+    s.materials = {m};
+    s.fluid[0].material = "mud";
+    RunOptions o;
+    o.out_dir = fresh_dir(law == RheologyKind::bingham ? "sekiryu_cap_bingham" : "sekiryu_cap_newtonian");
+    o.device = Device::cpu;
+    std::vector<std::string> lines;
+    RunHooks h;
+    h.log = [&](const std::string& l) { lines.push_back(l); };
+    EXPECT_TRUE(run_scene(s, o, h).ok);
+    return lines;
+  };
+  const std::vector<std::string> bingham = logged(RheologyKind::bingham);
+  const auto count = [](const std::vector<std::string>& v, const std::string& needle) {
+    return std::count_if(v.begin(), v.end(), [&](const std::string& l) { return l.find(needle) != std::string::npos; });
+  };
+  EXPECT_EQ(count(bingham, "36 of 36 moving yield-stress particles (100%) at the viscosity cap"), 2) << bingham.back();
+  EXPECT_EQ(count(bingham, "warning: the viscosity cap governs the motion"), 1);
+  EXPECT_EQ(count(bingham, "mud "), 1);  // the warning names the material and its cap
+  const std::vector<std::string> newtonian = logged(RheologyKind::newtonian);
+  EXPECT_EQ(count(newtonian, "viscosity cap"), 0);
+}
+
 TEST(RunErrors, ParticleLeavingDomainStopsAndKeepsLastGoodSnapshot) {
   RunOptions opt;
   opt.out_dir = fresh_dir("sekiryu_test_leaving");

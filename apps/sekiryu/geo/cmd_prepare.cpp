@@ -115,6 +115,7 @@ std::function<int()> add_prepare(CLI::App& app) {
                  "prepared %zu boundary (%zu of dams and buildings, %zu of boulders) + %zu bed (%.6g m3) + %zu fluid "
                  "particles (%.6g m3 of source) -> %s\n",
                  r.boundary, r.structure, r.boulder, r.bed, r.bed_volume, r.fluid, r.source_volume, r.scene_file.c_str());
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "sekiryu prepare: warning: %s\n", w.c_str());
     return 0;
   };
 }

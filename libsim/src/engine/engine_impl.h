@@ -10,6 +10,7 @@
 
 #include "sekiryu/sim/engine.h"
 #include "passes.h"
+#include "rheology/yield.h"
 
 namespace sekiryu::detail {
 
@@ -80,35 +81,15 @@ inline rheo::MaterialParams material_params(const SceneConfig& s, const Derived&
   mp.m = float(m.m);
   // Automatic cap: the viscous limit coef h^2 / nu equals the acoustic limit cfl h / c0, so a
   // yield-stress material never makes the step smaller than the fluid already needs.
-  const auto& ic = s.integrator;
-  const double cap = m.mu_max > 0 ? m.mu_max : m.rho0 * ic.viscous_dt_coef * d.h * d.c0 / ic.cfl;
+  const double cap = viscosity_cap(s, d, m);
   mp.mu_max = float(m.rheology == RheologyKind::newtonian ? std::max(cap, m.mu) : cap);
-  const auto friction = [&](double phi_deg) {  // yield_a for a friction angle, in the scene's criterion
-    const double phi = phi_deg * M_PI / 180.0;
-    switch (m.yield) {
-      case YieldKind::constant: return 0.0;
-      case YieldKind::mohr_coulomb: return std::tan(phi);
-      case YieldKind::drucker_prager:
-        // 3-D, else plane strain
-        return s.dimension == 3 ? 2.0 * std::sqrt(3.0) * std::sin(phi) / (3.0 - std::sin(phi))
-                                : 3.0 * std::tan(phi) / std::sqrt(9.0 + 12.0 * std::tan(phi) * std::tan(phi));
-    }
-    return 0.0;
-  };
-  const double phi = m.phi * M_PI / 180.0, c = m.cohesion;
-  mp.yield_a = float(friction(m.phi));
-  switch (m.yield) {
-    case YieldKind::constant: mp.yield_k = float(m.tau_y); break;
-    case YieldKind::mohr_coulomb: mp.yield_k = float(c); break;
-    case YieldKind::drucker_prager:
-      mp.yield_k = float(s.dimension == 3 ? 2.0 * std::sqrt(3.0) * c * std::cos(phi) / (3.0 - std::sin(phi))
-                                          : 3.0 * c / std::sqrt(9.0 + 12.0 * std::tan(phi) * std::tan(phi)));
-      break;
-  }
-  mp.yield_a2 = m.phi_2 > 0 ? float(friction(m.phi_2)) : mp.yield_a;
+  const rheo::YieldCriterion yc = rheo::yield_criterion(m, s.dimension);
+  mp.yield_a = float(yc.a);
+  mp.yield_k = float(yc.k);
+  mp.yield_a2 = m.phi_2 > 0 ? float(rheo::yield_friction(m, m.phi_2, s.dimension)) : mp.yield_a;
   mp.grain_dq = float(m.grain_diameter * std::sqrt(m.grain_density > 0 ? m.grain_density : m.rho0));
   mp.i0 = float(m.i0);
-  mp.p_eff = float(m.saturated ? 1.0 - m.pore_fluid_rho0 / m.rho0 : 1.0);
+  mp.p_eff = float(yc.p_eff);
   mp.deposit_speed2 = float(m.deposit_speed * m.deposit_speed);
   mp.two_g = float(2.0 * elastic_shear_modulus(d, m));
   // Only the elastoplastic branch reads the flag; the parser refuses the key on other rheologies.
@@ -431,6 +412,21 @@ class EngineT final : public Engine {
       this->template forces_impl<typename decltype(k)::type, decltype(v)::value, decltype(d)::value,
                                  decltype(r)::value>();
     });
+  }
+
+  CapShare viscosity_cap() override {
+    if (mu_.empty() || material_.empty()) return {};
+    CapCountOf f{mu_.data(), kind_.data(), material_.data(), deposit_.empty() ? nullptr : deposit_.data(), {}, {}};
+    bool any = false;
+    for (size_t m = 0; m < scene_.materials.size(); ++m) {
+      const RheologyKind law = scene_.materials[m].rheology;
+      f.mu_max[m] = rv_.mat[m].mu_max;
+      f.counted[m] = law != RheologyKind::newtonian && law != RheologyKind::elastoplastic;
+      any = any || f.counted[m];
+    }
+    if (!any) return {};
+    const CapCount c = backend_.reduce(n_, CapCount{0u, 0u}, f, CapCountSum{});
+    return {c.moving, c.capped};
   }
 
   double next_dt() {

@@ -138,6 +138,11 @@ Derived derive(const SceneConfig& s, const ParticleSet& p) {
   return d;
 }
 
+double viscosity_cap(const SceneConfig& s, const Derived& d, const Material& m) {
+  const auto& ic = s.integrator;
+  return m.mu_max > 0 ? m.mu_max : m.rho0 * ic.viscous_dt_coef * d.h * d.c0 / ic.cfl;
+}
+
 RunConstants run_constants(const SceneConfig& s, const Derived& d) {
   RunConstants r;
   r.present = true;

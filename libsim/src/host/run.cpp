@@ -84,8 +84,37 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
                   moved, double(moved) * pvol, held);
     log(line);
   };
+  // The viscosity cap's share of the motion (yield-stress materials): below yield a capped
+  // particle creeps as a fluid of viscosity mu_max, so where most moving particles sit at the
+  // cap the run-out is set by a numerical parameter, and the run says so (issue 33).
+  bool cap_warned = false;
+  auto cap_share = [&](double t) {
+    const Engine::CapShare c = engine->viscosity_cap();
+    if (c.moving == 0 || t <= 0) return;
+    const double share = double(c.capped) / double(c.moving);
+    char line[200];
+    std::snprintf(line, sizeof line, "t = %.4g s: %zu of %zu moving yield-stress particles (%.0f%%) at the viscosity cap",
+                  t, c.capped, c.moving, 100 * share);
+    log(line);
+    if (share > 0.5 && !cap_warned) {
+      cap_warned = true;
+      std::string caps;
+      for (const Material& mt : scene.materials)
+        if (mt.rheology != RheologyKind::newtonian && mt.rheology != RheologyKind::elastoplastic) {
+          char c1[96];
+          std::snprintf(c1, sizeof c1, "%s%s %.3g Pa s%s", caps.empty() ? "" : ", ", mt.name.c_str(),
+                        viscosity_cap(scene, d, mt), mt.mu_max > 0 ? "" : " (automatic)");
+          caps += c1;
+        }
+      log("warning: the viscosity cap governs the motion: most moving particles flow at mu_max (" + caps +
+          "), creeping as a viscous fluid where the material should stand or slide; the run-out then depends "
+          "on dp (the automatic cap grows with h). Use a finer dp, a lower materials[].mu_max (smaller time "
+          "steps), or an elastoplastic material (docs/rheology.md)");
+    }
+  };
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
     entrainment(p, m.time);
+    cap_share(m.time);
     std::snprintf(buf, sizeof buf, "snap_%04d.h5", index);
     const std::string path = (snapdir / buf).string();
     write_snapshot(path, p, m);

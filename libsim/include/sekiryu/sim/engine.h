@@ -36,6 +36,9 @@ struct Derived {
   int ncell[3] = {1, 1, 1};
 };
 Derived derive(const SceneConfig& s, const ParticleSet& p);
+// A material's viscosity cap mu_max (Pa s): its own, or the automatic rho0 viscous_dt_coef h c0 /
+// cfl that makes the viscous time-step limit equal the acoustic one (docs/rheology.md).
+double viscosity_cap(const SceneConfig& s, const Derived& d, const Material& m);
 // The constants a snapshot carries for the products (particles.h RunConstants).
 RunConstants run_constants(const SceneConfig& s, const Derived& d);
 
@@ -59,6 +62,13 @@ class Engine {
   virtual void set_profiling(bool on) = 0;       // per-phase timing (synchronises phases)
   virtual PhaseTimes phase_times() const = 0;
   virtual void reset_phase_times() = 0;
+  // The moving particles of yield-stress materials (bingham, cross, herschel_bulkley, hbp; fluid,
+  // not deposited) and how many of them flow at their material's viscosity cap mu_max
+  // (docs/rheology.md, "Time step and the viscosity cap"); {0, 0} without such materials.
+  struct CapShare {
+    size_t moving = 0, capped = 0;
+  };
+  virtual CapShare viscosity_cap() = 0;
 };
 
 // Particles must be in id order (id[i] == i). Throws InputError on an inconsistent scene.

@@ -201,4 +201,29 @@ struct RestartDepositPass {
   }
 };
 
+// Moving particles of yield-stress materials, and those at their material's cap: a particle is
+// at the cap when its effective viscosity is within 0.1% of mu_max (the laws clamp to it).
+struct CapCount {
+  uint32_t moving, capped;
+};
+struct CapCountOf {
+  const float* mu;
+  const uint8_t* kind;
+  const uint8_t* material;
+  const uint8_t* deposit;  // null without deposition
+  float mu_max[kMaxMaterials];
+  bool counted[kMaxMaterials];  // yield-stress laws only
+  SK_HD CapCount operator()(uint32_t i) const {
+    if (kind[i] != uint8_t(Kind::fluid) || (deposit && deposit[i] == 2)) return {0u, 0u};
+    const uint8_t m = material[i];
+    if (!counted[m]) return {0u, 0u};
+    return {1u, mu[i] >= 0.999f * mu_max[m] ? 1u : 0u};
+  }
+};
+struct CapCountSum {
+  SK_HD CapCount operator()(const CapCount& a, const CapCount& b) const {
+    return {a.moving + b.moving, a.capped + b.capped};
+  }
+};
+
 }  // namespace sekiryu::detail

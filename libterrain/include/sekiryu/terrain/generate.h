@@ -4,8 +4,10 @@
 // the top of the terrain under erosion zones, check dams and buildings standing on the
 // surface, and source fluid columns above it.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sekiryu/sim/particles.h"
@@ -55,9 +57,15 @@ struct Boulder {
 };
 
 struct MaterialInfo {
+  MaterialInfo() = default;
+  MaterialInfo(std::string n, double r, bool e) : name(std::move(n)), rho0(r), erodible(e) {}
   std::string name;
   double rho0 = 1000;            // kg/m3
   bool erodible = false;
+  // The yield criterion tau_y = yield_a p' + yield_k, p' = p_eff p, as the solver applies it
+  // (rheo::yield_criterion), for the erosion zones' infinite-slope stability; `strength` names it.
+  double yield_a = 0, yield_k = 0, p_eff = 1;
+  std::string strength;
 };
 
 struct GenerateOptions {
@@ -93,6 +101,12 @@ struct BedReport {
   size_t particles = 0;
   double volume = 0;            // m3: particles x dp^3
   double max_depth = 0;         // m: deepest column
+  // Infinite-slope stability under the solver's own test (docs/terrain.md, "Bed stability"):
+  // the bed area whose factor of safety is below 1 (it fails by itself, with no flow on it),
+  // the steepest bed column and the lowest factor of safety (infinity: nothing to fail).
+  double unstable_area = 0;     // m2
+  double max_slope_deg = 0;
+  double min_safety = std::numeric_limits<double>::quiet_NaN();  // NaN: not checked
 };
 
 struct StructureReport {
@@ -131,6 +145,7 @@ struct Model {
   double fluid_zmax = 0;
   double xmin = 0, ymin = 0, xmax = 0, ymax = 0;  // all particles
   double max_depth = 0;         // m, deepest source + bed column (sets c0)
+  std::vector<std::string> warnings;  // e.g. an erosion zone steeper than its material holds
 };
 
 // Throws InputError: no source, a negative or missing depth, a source or zone that leaves the

@@ -73,6 +73,7 @@ struct PrepareResult {
   size_t boundary = 0, fluid = 0, bed = 0, moving = 0, structure = 0, boulder = 0;
   double source_volume = 0;            // m3
   double bed_volume = 0;               // m3
+  std::vector<std::string> warnings;   // also in summary.json: e.g. an erosion zone that fails by itself
 };
 
 // Throws InputError (file, field and value in the message); on any error no output folder
