@@ -299,6 +299,57 @@ Slide sliding_layer(int rows, WallVelocity wall_velocity, double H, const Knobs&
   return {x, v0 * v0 / (2 * g * std::tan(phi * M_PI / 180)), u_prev};
 }
 
+SlopeAcceleration accelerating_layer(int rows, double theta_deg, CoulombLaw law, const Knobs& knobs) {
+  const double phi = 30, g = 9.81, H = 0.02, th = theta_deg * M_PI / 180;
+  Material m;
+  if (law == CoulombLaw::elastoplastic) {
+    m = glass_bead_mu_i(phi);
+    m.phi_2 = 0;  // rate-independent: Coulomb's answer
+  } else {
+    m.name = "sand";  // as collapse(): mu_eff = mu + tau_y / gamma_dot, tau_y = p' tan(phi)
+    m.rho0 = 1470;
+    m.rheology = RheologyKind::bingham;
+    m.mu = 0.01;
+    m.yield = YieldKind::mohr_coulomb;
+    m.phi = phi;
+  }
+  SceneConfig s = slope_scene(theta_deg, H, rows, m);
+  if (law == CoulombLaw::elastoplastic) {  // as sliding_layer
+    s.viscosity.kind = ViscosityKind::artificial;
+    s.viscosity.alpha = 0.1;
+    s.walls.pressure = WallPressure::extrapolated;
+  }
+  s.t_end = 0.25;
+  auto e = make_engine(s, build_particles(s), knobs.device);
+  double st = 0, su = 0, stt = 0, stu = 0, u = 0;
+  int n = 0;
+  for (double t = 0.01; t <= s.t_end + 1e-9; t += 0.01) {
+    test::run_until(*e, t);
+    const ParticleSet p = test::snapshot(*e);
+    double sum = 0;
+    int k = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == uint8_t(Kind::fluid)) {
+        sum += p.vel[i].x;
+        ++k;
+      }
+    u = sum / k;
+    if (e->time() < 0.05 - 1e-9) continue;
+    st += e->time();
+    su += u;
+    stt += e->time() * e->time();
+    stu += e->time() * u;
+    ++n;
+  }
+  SlopeAcceleration r{};
+  r.accel = (n * stu - st * su) / (n * stt - st * st);
+  r.exact = g * (std::sin(th) - std::cos(th) * std::tan(phi * M_PI / 180));
+  r.speed_end = u;
+  const Engine::CapShare c = e->viscosity_cap();
+  r.capped_share = c.moving > 0 ? double(c.capped) / double(c.moving) : 0.0;
+  return r;
+}
+
 // Dry granular column (Mohr-Coulomb, phi 30, no water) of height H0 and aspect ratio a against
 // a wall at x = 0 on a rigid floor, released at t = 0; measured at the published stop time
 // 2.5 sqrt(H0/g) and again at `late` sqrt(H0/g) (the capped viscosity lets the deposit creep). The

@@ -79,6 +79,18 @@ struct Slide {
 };
 Slide sliding_layer(int rows, WallVelocity wall_velocity, double H = 0.02, const Knobs& knobs = {});
 
+// A Coulomb layer (phi 30, H = 0.02 m = rows dp) released from rest on a slope of theta > phi,
+// periodic along x: its centre of mass accelerates at g (sin theta - cos theta tan phi). `law`:
+// the elastoplastic Mohr-Coulomb material of sliding_layer, or the viscoplastic Mohr-Coulomb of
+// collapse() (Bingham, mu 0.01 Pa s, tau_y = p' tan(phi), the automatic viscosity cap). accel:
+// least-squares slope of the mean speed over [0.05, 0.25] s.
+enum class CoulombLaw { elastoplastic, viscoplastic };
+struct SlopeAcceleration {
+  double accel, exact, speed_end;  // m/s2, m/s2, m/s at 0.25 s
+  double capped_share;             // viscoplastic: moving particles at the cap at 0.25 s
+};
+SlopeAcceleration accelerating_layer(int rows, double theta_deg, CoulombLaw law, const Knobs& knobs = {});
+
 // ---- Granular column collapse --------------------------------------------------------------
 struct Collapse {
   double runout;   // (L_inf - L0) / L0 at the published stop time 2.5 sqrt(H0/g)

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -270,6 +271,36 @@ TEST_P(GranularSliding, LayerStopsAtCoulombDistance) {
     std::printf("  sliding layer 0.04 m, 32 rows: stops after %.4f m (%+.1f%%)\n", thick.distance,
                 100 * (thick.distance - thick.exact) / thick.exact);
     EXPECT_NEAR(thick.distance, thick.exact, 0.03 * thick.exact);
+  }
+}
+
+// A Coulomb layer on a 35-degree slope, phi 30 (issue 33): the centre of mass must accelerate at
+// g (sin theta - cos theta tan phi) = 0.987 m/s2, the target within 10% at H/dp = 5, 10 and 20.
+// The periodic layer has no front and does not spread: the centre of mass is the whole answer.
+// Met by the elastoplastic law at H/dp 20 only; expected misses (docs/validation.md, "Coulomb
+// layer on a slope"), each asserted within 1 point of its documented figure so that the test
+// fails when a miss grows or closes: elastoplastic +35.7% at 5, +14.7% at 10; viscoplastic
+// Mohr-Coulomb (collapse()'s Bingham law, automatic cap) -20.0, -17.3, -13.4%. Both errors must
+// fall with dp.
+TEST_P(GranularSliding, CoulombLayerAcceleratesAtItsFrictionLimit) {
+  const std::map<int, std::pair<double, double>> documented = {{5, {35.7, -20.0}}, {10, {14.7, -17.3}}, {20, {4.6, -13.4}}};
+  double prev_ep = 1e9, prev_vp = 1e9;
+  for (const auto& [rows, miss] : documented) {
+    const SlopeAcceleration ep = accelerating_layer(rows, 35, CoulombLaw::elastoplastic, Knobs{.device = device()});
+    const SlopeAcceleration vp = accelerating_layer(rows, 35, CoulombLaw::viscoplastic, Knobs{.device = device()});
+    const double eep = 100 * (ep.accel - ep.exact) / ep.exact, evp = 100 * (vp.accel - vp.exact) / vp.exact;
+    std::printf("  35-degree slope, phi 30, H/dp %d: exact %.4f m/s2; elastoplastic %.4f (%+.1f%%); viscoplastic "
+                "Mohr-Coulomb %.4f (%+.1f%%, %.0f%% of its moving particles at the cap at 0.25 s)\n",
+                rows, ep.exact, ep.accel, eep, vp.accel, evp, 100 * vp.capped_share);
+    if (rows == 20) {
+      EXPECT_NEAR(ep.accel, ep.exact, 0.10 * ep.exact) << "elastoplastic at H/dp 20";
+    }
+    EXPECT_NEAR(eep, miss.first, 1.0) << "elastoplastic at H/dp " << rows << ": the documented figure";
+    EXPECT_NEAR(evp, miss.second, 1.0) << "viscoplastic at H/dp " << rows << ": the documented figure";
+    EXPECT_LT(std::abs(eep), prev_ep) << "elastoplastic: the error must fall with dp";
+    EXPECT_LT(std::abs(evp), prev_vp) << "viscoplastic: the error must fall with dp";
+    prev_ep = std::abs(eep);
+    prev_vp = std::abs(evp);
   }
 }
 
