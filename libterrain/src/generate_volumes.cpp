@@ -33,10 +33,11 @@ double tan_slope(const Lattice& lat, size_t c) {
 
 }  // namespace
 
-// A held bed fails by itself where the infinite-slope factor of safety of the solver's stability
-// test (3.15) is below 1 at the bed's base (p = rho0 g D, D the column's bed depth): cohesion
-// helps less with depth, so the base is the weakest point. Reported per zone, with a warning:
-// such a bed releases at t = 0, with no flow on it.
+// A bed cannot stand where the infinite-slope factor of safety under the solver's yield criterion
+// (the infinite-slope form of its stability test, 3.15) is below 1 at the bed's base (p = rho0 g
+// D, D the column's bed depth): cohesion helps less with depth, so the base is the weakest point.
+// Reported per zone, with a warning (the solver's local test at a coarse dp need not agree:
+// docs/terrain.md, "Bed stability").
 void bed_stability(const Lattice& lat, const GenerateOptions& o, const ErosionZone& z,
                    const std::vector<std::pair<size_t, double>>& cols, const std::vector<int32_t>& nbed, BedReport& rep,
                    std::vector<std::string>& warnings) {
@@ -62,10 +63,11 @@ void bed_stability(const Lattice& lat, const GenerateOptions& o, const ErosionZo
   const double share = 100.0 * double(unstable) / double(std::max<size_t>(1, rep.columns));
   warnings.push_back(rep.label + ": " + num(rep.unstable_area) + " m2 of the erosion zone (" + num(std::round(share)) +
                      "% of its bed) is steeper than its material '" + mat.name + "' (" + mat.strength +
-                     ") holds: infinite-slope factor of safety down to " + num(std::round(rep.min_safety * 100) / 100) +
+                     ") can hold: infinite-slope factor of safety down to " + num(std::round(rep.min_safety * 100) / 100) +
                      " on slopes up to " + num(std::round(slope_unstable * 10) / 10) +
-                     " deg. That bed fails by itself at the start, with no flow on it, and the products count it as "
-                     "eroded; use a stronger material there or leave those slopes out of the zone");
+                     " deg. Such a bed should fail with no flow on it; the solver's local stability test may hold "
+                     "it at a coarse dp or release it by itself, so what the products count as erosion there is not "
+                     "set by the flow. Use a stronger material there or leave those slopes out of the zone");
 }
 
 void place_beds(const Lattice& lat, const std::vector<ErosionZone>& zones, const GenerateOptions& o,

@@ -241,7 +241,7 @@ TEST(PrepareBedStability, ZoneSteeperThanItsFrictionIsReportedWithItsArea) {
   ASSERT_EQ(steep.warnings.size(), 1u);
   const std::string& w = steep.warnings[0];
   EXPECT_NE(w.find("zone.geojson feature 0: 24 m2 of the erosion zone (100% of its bed)"), std::string::npos) << w;
-  EXPECT_NE(w.find("material 'soil' (Mohr-Coulomb phi 30 deg, cohesion 0 Pa)"), std::string::npos) << w;
+  EXPECT_NE(w.find("material 'soil' (Mohr-Coulomb phi 30 deg, cohesion 0 Pa) can hold"), std::string::npos) << w;
   nlohmann::json zone = nlohmann::json::parse(steep.summary_json)["erosion_zones"][0];
   EXPECT_DOUBLE_EQ(zone["unstable_area_m2"].get<double>(), 24.0);
   EXPECT_NEAR(zone["min_factor_of_safety"].get<double>(), tan30 / 1.0, 1e-3 * tan30);
