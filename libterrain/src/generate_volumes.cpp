@@ -60,6 +60,7 @@ void bed_stability(const Lattice& lat, const GenerateOptions& o, const ErosionZo
   }
   rep.unstable_area = double(unstable) * lat.dp * lat.dp;
   if (unstable == 0) return;
+  const long rows = std::lround(rep.max_depth / lat.dp);
   const double share = 100.0 * double(unstable) / double(std::max<size_t>(1, rep.columns));
   warnings.push_back(rep.label + ": " + num(rep.unstable_area) + " m2 of the erosion zone (" + num(std::round(share)) +
                      "% of its bed) is steeper than its material '" + mat.name + "' (" + mat.strength +
@@ -67,7 +68,12 @@ void bed_stability(const Lattice& lat, const GenerateOptions& o, const ErosionZo
                      " on slopes up to " + num(std::round(slope_unstable * 10) / 10) +
                      " deg. Such a bed should fail with no flow on it; the solver's local stability test may hold "
                      "it at a coarse dp or release it by itself, so what the products count as erosion there is not "
-                     "set by the flow. Use a stronger material there or leave those slopes out of the zone");
+                     "set by the flow" +
+                     (rows < 4 ? " (this bed is at most " + std::to_string(rows) + " particle row" + (rows == 1 ? "" : "s") +
+                                     " deep: on an infinite slope the solver's test releases a bed that cannot stand "
+                                     "only from about 4 rows, and holds a 1-row bed whatever its friction)"
+                               : std::string()) +
+                     ". Use a stronger material there or leave those slopes out of the zone");
 }
 
 void place_beds(const Lattice& lat, const std::vector<ErosionZone>& zones, const GenerateOptions& o,
