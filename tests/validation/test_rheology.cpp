@@ -353,6 +353,45 @@ TEST_P(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
   }
 }
 
+// The stability test against the infinite slope, by the bed's depth in particle rows (issue 33;
+// docs/terrain.md, "Bed stability"): a 0.1 m bed on 30 degrees with phi 25, c 5 Pa has FS 0.81
+// and must fail with nothing on it. Asserted: from 4 rows every bed particle is released within
+// 1 s, as the infinite slope says. Expected miss, asserted as measured so that the test fails
+// when it is fixed: a 1-row bed is held whatever its friction, a 2-row bed half released (8 of 16).
+TEST_P(BedStability, BedBelowItsFrictionFailsFromFourRowsDeep) {
+  const std::map<int, size_t> released_documented = {{1, 0}, {2, 8}, {4, 32}, {10, 80}};
+  for (const auto& [rows, want] : released_documented) {
+    Material m;
+    m.name = "bed";
+    m.rho0 = 1900;
+    m.rheology = RheologyKind::hbp;
+    m.mu = 1.0;
+    m.m = 100;
+    m.yield = YieldKind::mohr_coulomb;
+    m.phi = 25;
+    m.cohesion = 5;
+    m.erodible = true;
+    SceneConfig s = slope_scene(30, 0.1, rows, m);
+    s.t_end = 1.0;
+    const ParticleSet p0 = build_particles(s);
+    auto e = make_engine(s, p0, device());
+    test::run_until(*e, s.t_end);
+    const ParticleSet p = test::snapshot(*e);
+    size_t beds = 0, released = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p0.kind[i] == uint8_t(Kind::bed)) {
+        ++beds;
+        released += p.kind[i] != uint8_t(Kind::bed);
+      }
+    std::printf("  30-degree slope, phi 25 (infinite-slope FS 0.81), %d row%s: %zu of %zu bed particles released in 1 s\n",
+                rows, rows == 1 ? "" : "s", released, beds);
+    EXPECT_EQ(released, want) << rows << " rows" << (rows >= 4 ? "" : ": the documented miss");
+    if (rows >= 4) {
+      EXPECT_EQ(released, beds) << rows << " rows: FS < 1, every particle must fail";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sekiryu
 
