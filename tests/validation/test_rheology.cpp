@@ -304,24 +304,29 @@ TEST_P(GranularSliding, CoulombLayerAcceleratesAtItsFrictionLimit) {
   }
 }
 
+// The erodible bed of the stability tests: HBP, Mohr-Coulomb of friction angle phi, c 5 Pa. Mohr-
+// Coulomb: on the solver's fluid-like stress state (isotropic pressure + shear), plane-strain
+// Drucker-Prager is Mohr-Coulomb with tan(phi_eff) = 3 tan(phi) / sqrt(9 + 12 tan^2(phi)), i.e.
+// phi_eff = 28.6 degrees for phi = 35: such a bed would fail at 30.
+Material slope_bed(double phi) {
+  Material m;
+  m.name = "bed";
+  m.rho0 = 1900;
+  m.rheology = RheologyKind::hbp;
+  m.mu = 1.0;
+  m.m = 100;
+  m.yield = YieldKind::mohr_coulomb;
+  m.phi = phi;
+  m.cohesion = 5;
+  m.erodible = true;
+  return m;
+}
+
 // An erodible bed on a 30 degree slope, nothing flowing on it: with phi 35 no particle moves
 // more than 0.1 dp in 5 s; with phi 10 the bed fails (held particles yield and slide).
 TEST_P(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
   for (double phi : {35.0, 10.0}) {
-    Material m;
-    m.name = "bed";
-    m.rho0 = 1900;
-    m.rheology = RheologyKind::hbp;
-    m.mu = 1.0;
-    m.m = 100;
-    // Mohr-Coulomb: on the solver's fluid-like stress state (isotropic pressure + shear),
-    // plane-strain Drucker-Prager is Mohr-Coulomb with tan(phi_eff) = 3 tan(phi) /
-    // sqrt(9 + 12 tan^2(phi)), i.e. phi_eff = 28.6 degrees for phi = 35: such a bed fails at 30.
-    m.yield = YieldKind::mohr_coulomb;
-    m.phi = phi;
-    m.cohesion = 5;
-    m.erodible = true;
-    SceneConfig s = slope_scene(30, 0.1, 10, m);
+    SceneConfig s = slope_scene(30, 0.1, 10, slope_bed(phi));
     const double t_end = phi > 30 ? 5.0 : 0.5;
     s.t_end = t_end;
     const ParticleSet p0 = build_particles(s);
@@ -361,17 +366,7 @@ TEST_P(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
 TEST_P(BedStability, BedBelowItsFrictionFailsFromFourRowsDeep) {
   const std::map<int, size_t> released_documented = {{1, 0}, {2, 8}, {4, 32}, {10, 80}};
   for (const auto& [rows, want] : released_documented) {
-    Material m;
-    m.name = "bed";
-    m.rho0 = 1900;
-    m.rheology = RheologyKind::hbp;
-    m.mu = 1.0;
-    m.m = 100;
-    m.yield = YieldKind::mohr_coulomb;
-    m.phi = 25;
-    m.cohesion = 5;
-    m.erodible = true;
-    SceneConfig s = slope_scene(30, 0.1, rows, m);
+    SceneConfig s = slope_scene(30, 0.1, rows, slope_bed(25));
     s.t_end = 1.0;
     const ParticleSet p0 = build_particles(s);
     auto e = make_engine(s, p0, device());
