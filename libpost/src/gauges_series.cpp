@@ -192,15 +192,14 @@ std::vector<std::string> write_run_series(const std::string& run_dir, const std:
   const std::vector<std::string> snaps = snapshots_of(run_dir);
   VolumeSeries volumes(volume_options, warnings);
   std::optional<GaugeSeries> gauges;
-  FunctionStage first([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
-    if (k != 0) return;  // the gauges are read and checked on the first snapshot, before any row
-    const RunGauges g = run_gauges(snap, m, p);
-    if (!g.set.empty()) gauges.emplace(g.set, g.eos, GaugeOutput{true, true});
-  });
   FunctionStage series([&](size_t k, const std::string& snap, const SnapshotMeta& m, const ParticleSet& p) {
+    if (k == 0) {  // the gauges are read and checked on the first snapshot, before any row
+      const RunGauges g = run_gauges(snap, m, p);
+      if (!g.set.empty()) gauges.emplace(g.set, g.eos, GaugeOutput{true, true});
+    }
     if (gauges) gauges->add(k, snap, m, p);
   });
-  process_snapshots(snaps, {&first, &series, &volumes});
+  process_snapshots(snaps, {&series, &volumes});
   // The volumes are staged first and published after the gauges (which publish themselves): a
   // failure leaves neither.
   const fs::path out(out_dir);

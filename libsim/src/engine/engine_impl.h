@@ -419,9 +419,8 @@ class EngineT final : public Engine {
     CapCountOf f{mu_.data(), kind_.data(), material_.data(), deposit_.empty() ? nullptr : deposit_.data(), {}, {}};
     bool any = false;
     for (size_t m = 0; m < scene_.materials.size(); ++m) {
-      const RheologyKind law = scene_.materials[m].rheology;
       f.mu_max[m] = rv_.mat[m].mu_max;
-      f.counted[m] = law != RheologyKind::newtonian && law != RheologyKind::elastoplastic;
+      f.counted[m] = scene_.materials[m].viscoplastic();
       any = any || f.counted[m];
     }
     if (!any) return {};

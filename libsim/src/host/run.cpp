@@ -100,7 +100,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
       cap_warned = true;
       std::string caps;
       for (const Material& mt : scene.materials)
-        if (mt.rheology != RheologyKind::newtonian && mt.rheology != RheologyKind::elastoplastic) {
+        if (mt.viscoplastic()) {
           char c1[96];
           std::snprintf(c1, sizeof c1, "%s%s %.3g Pa s%s", caps.empty() ? "" : ", ", mt.name.c_str(),
                         viscosity_cap(scene, d, mt), mt.mu_max > 0 ? "" : " (automatic)");

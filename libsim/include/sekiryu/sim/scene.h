@@ -124,6 +124,11 @@ struct Material {
   double grain_density = 0.0;  // kg/m3, rho_s of the grains; 0: rho0
   VelocityGradient velocity_gradient = VelocityGradient::kernel;  // elastoplastic only
   std::string line;          // "file:line" where it was defined
+  // A yield-stress viscosity law (bingham, cross, herschel_bulkley, hbp): the laws whose
+  // effective viscosity diverges at rest and is held at the cap mu_max.
+  bool viscoplastic() const {
+    return rheology != RheologyKind::newtonian && rheology != RheologyKind::elastoplastic;
+  }
 };
 constexpr int kMaxMaterials = 8;
 
