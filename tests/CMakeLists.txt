@@ -38,7 +38,7 @@ target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES})
 sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_rheology_laws.cpp)
 sekiryu_test(validation_tests validation/test_hydrostatic.cpp validation/test_dambreak2d.cpp
                               validation/test_poiseuille.cpp validation/test_precision.cpp
-                              validation/test_rheology.cpp)
+                              validation/test_rheology.cpp validation/test_implicit_viscosity.cpp)
 target_link_libraries(validation_tests PRIVATE sekiryu_test_cases)
 sekiryu_test(gpu_tests gpu/test_cpu_vs_cuda.cpp FLAGS_MAIN)
 

@@ -48,6 +48,7 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   s.viscosity.pair_mean = c.mean;
   s.viscosity.wall_velocity = c.walls;
   s.viscosity.renormalise = c.renormalise;
+  s.viscosity.implicit = knobs.implicit_viscosity;
   s.density_diffusion.kind = DensityDiffusionKind::none;
   Material m;
   m.name = "slurry";
@@ -458,6 +459,78 @@ Collapse collapse(double a, double H0, int rows, double deposit_speed, double la
 }
 
 // Published band (reference README: Lajeunesse 2005, Lube 2005): a = 0.5 -> dL/L0 0.6 to 0.8 with
+
+Slump bingham_slump(int rows, const std::vector<double>& times, double mu_p, const Knobs& knobs) {
+  const double rho = 1000, g = 9.81, tau_y = 98.1, a = 0.1, H0 = 1.0 / 3.0;
+  const double k = 2 * tau_y / (rho * g);  // h^2 = k (L - |x|)
+  Slump out;
+  out.exact_half_length = std::pow(3 * (2 * a * H0) / (4 * std::sqrt(k)), 2.0 / 3.0);
+  out.exact_height = std::sqrt(k * out.exact_half_length);
+  SceneConfig s;
+  s.file = "<bingham-slump>";
+  s.dimension = 2;
+  s.dp = out.exact_height / rows;
+  s.gravity = {0, 0, -g};
+  s.eos.c0 = 10 * std::sqrt(g * H0);
+  s.viscosity.kind = ViscosityKind::laminar;
+  s.viscosity.implicit = knobs.implicit_viscosity;
+  s.density_diffusion.kind = DensityDiffusionKind::fourtakas;
+  if (knobs.cfl > 0) s.integrator.cfl = knobs.cfl;
+  Material m;
+  m.name = "slurry";
+  m.rho0 = rho;
+  m.rheology = RheologyKind::bingham;
+  m.mu = mu_p;
+  m.tau_y = tau_y;
+  s.materials.push_back(m);
+  const double half_floor = 2.5 * out.exact_half_length;
+  s.domain.min = Vec3d{-half_floor - 4 * s.dp, 0, -4 * s.dp};
+  s.domain.max = Vec3d{half_floor + 4 * s.dp, 0, 1.5 * H0};
+  FluidBox f;
+  f.min = {-a + 0.5 * s.dp, 0, 0};
+  f.max = {a - 0.5 * s.dp, 0, H0 - 0.5 * s.dp};
+  s.fluid.push_back(f);
+  BoundaryBox b;
+  b.min = {-half_floor, 0, -3 * s.dp};
+  b.max = {half_floor, 0, -s.dp};
+  b.fill = BoxFill::solid;
+  s.boundaries.push_back(b);
+  s.t_end = times.empty() ? 0 : times.back();
+  auto e = make_engine(s, build_particles(s), knobs.device);
+  const auto w0 = std::chrono::steady_clock::now();
+  out.peak_speed = 0;
+  for (const double t : times) {
+    test::run_until(*e, t);
+    const ParticleSet p = test::snapshot(*e);
+    double right = 0, left = 0, top = 0, vmax = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != uint8_t(Kind::fluid)) continue;
+      right = std::max(right, p.pos[i].x);
+      left = std::max(left, -p.pos[i].x);
+      top = std::max(top, p.pos[i].z);
+      vmax = std::max(vmax, double(std::sqrt(norm2(p.vel[i]))));
+    }
+    // The outermost particle's centre is half a spacing inside the material's edge; the top one's
+    // half a spacing below the surface.
+    SlumpState st{e->time(), 0.5 * (left + right) + 0.5 * s.dp, top + 0.5 * s.dp, vmax};
+    out.peak_speed = std::max(out.peak_speed, vmax);
+    std::printf("    slump rows %d t %.3f s: half-length %.4f m, height %.4f m, max speed %.3e m/s\n", rows, st.t,
+                st.half_length, st.height, st.max_speed);
+    out.at.push_back(st);
+    if (knobs.profile && t == times.back()) {  // surface height over x, for diagnosis
+      for (double x0 = -half_floor; x0 < half_floor; x0 += 2 * s.dp) {
+        double zt = -1;
+        for (size_t i = 0; i < p.size(); ++i)
+          if (p.kind[i] == uint8_t(Kind::fluid) && p.pos[i].x >= x0 && p.pos[i].x < x0 + 2 * s.dp) zt = std::max(zt, p.pos[i].z);
+        const double xm = std::abs(x0 + s.dp), he = xm < out.exact_half_length ? std::sqrt(k * (out.exact_half_length - xm)) : 0;
+        if (zt >= 0 || he > 0) std::printf("    slump profile x %+.3f top %.4f exact %.4f\n", x0 + s.dp, zt + 0.5 * s.dp, he);
+      }
+    }
+  }
+  out.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  out.steps = e->steps();
+  return out;
+}
 
 double bed_area_moved(const ParticleSet& p0, const ParticleSet& p, uint8_t material, double reach, double dp) {
   size_t moved = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "sekiryu/sim/engine.h"
 
@@ -20,6 +21,7 @@ struct Knobs {
   std::optional<double> alpha = std::nullopt;  // the elastoplastic collapse's artificial viscosity (default 0.1)
   std::optional<WallVelocity> wall_velocity = std::nullopt;  // the elastoplastic collapse's floor (default: by material)
   bool glass_beads = false;  // the mu(I) collapse with Jop et al.'s beads whole (phi 20.9, not 30)
+  bool implicit_viscosity = false;  // scene key viscosity.implicit (the channel, the slump)
 };
 
 // ---- Plane Poiseuille flow of a yield-stress fluid ----------------------------------------
@@ -106,6 +108,24 @@ struct Collapse {
 // 2.5 sqrt(H0/g) and again at late sqrt(H0/g). Details at the definition.
 Collapse collapse(double a, double H0, int rows, double deposit_speed = 0, double late = 3, bool elastoplastic = false,
                   bool mu_i = false, const Knobs& knobs = {});
+
+// ---- Yield-stress slump to rest ------------------------------------------------------------
+// A Bingham column (rho 1000, tau_y 98.1 Pa, plastic viscosity mu_p) of half-width 0.1 m and height 1/3 m
+// released in the middle of a no-slip floor. At rest its shallow-layer profile is
+// h(x) = sqrt(2 tau_y (L - |x|) / (rho g)) (Liu & Mei 1989; Nye's perfectly plastic heap): for its
+// area, half-length L = 0.5 m and height H = 0.1 m. `rows`: particles over H. Measured at each of
+// `times` (s): the half-length (outermost particle beyond the centre, mean of both sides), height
+// and the largest speed; peak: the largest speed seen at any of them.
+struct SlumpState {
+  double t, half_length, height, max_speed;
+};
+struct Slump {
+  double exact_half_length, exact_height, peak_speed;
+  std::vector<SlumpState> at;
+  long steps;
+  double wall;
+};
+Slump bingham_slump(int rows, const std::vector<double>& times, double mu_p = 1000, const Knobs& knobs = {});
 
 // ---- Erodible beds ---------------------------------------------------------------------------
 // Bed area (m2 per metre of width, 2-D) of one material's initially held particles that moved

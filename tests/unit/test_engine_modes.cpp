@@ -101,6 +101,10 @@ TEST(EngineMemory, DisabledModulesHoldNoField) {
   const double rheo = double(make_engine(rb, p, Device::cpu)->device_bytes()) / n;
   rb.materials[0].rheology = RheologyKind::elastoplastic;
   EXPECT_DOUBLE_EQ(double(make_engine(rb, p, Device::cpu)->device_bytes()) / n - rheo, 24.0);
+  // The implicit viscous step: three Vec3f and a float (40 bytes), only when asked for.
+  rb.materials[0].rheology = RheologyKind::bingham;
+  rb.viscosity.implicit = true;
+  EXPECT_DOUBLE_EQ(double(make_engine(rb, p, Device::cpu)->device_bytes()) / n - rheo, 40.0);
   EXPECT_LT(base, 150.0);  // the memory goal, on this small case where the grid weighs most
 }
 

@@ -447,6 +447,29 @@ TEST(Scene, ElastoplasticBadInput) {
   expect_error(base + "walls: {friction: 0.3}\n" + box, {"walls", "friction"});
 }
 
+// viscosity.implicit: the keys parse, and the combinations the solve cannot take are refused
+// naming the key and why.
+TEST(Scene, ImplicitViscosityKeysAndRefusals) {
+  const std::string mat = "materials:\n  - {name: a, rheology: bingham, tau_y: 1}\n";
+  const std::string box = "fluid:\n  - {min: [0, 0, 0], max: [1, 1, 1]}\n";
+  const std::string base = "dp: 0.01\ntime: {end: 1}\n";
+  const SceneConfig s = parse_scene(base + mat + box +
+                                        "viscosity: {model: laminar, implicit: true, implicit_cap_coef: 20, "
+                                        "implicit_tolerance: 1e-6, implicit_max_iterations: 50}\n",
+                                    "i.yaml");
+  EXPECT_TRUE(s.viscosity.implicit);
+  EXPECT_DOUBLE_EQ(s.viscosity.implicit_cap_coef, 20.0);
+  EXPECT_DOUBLE_EQ(s.viscosity.implicit_tolerance, 1e-6);
+  EXPECT_EQ(s.viscosity.implicit_max_iterations, 50);
+  expect_error(base + box + "viscosity: {implicit: true}\n", {"viscosity.implicit", "needs materials"});
+  expect_error(base + mat + box + "viscosity: {implicit: true}\nintegrator: {scheme: verlet}\n",
+               {"viscosity.implicit", "symplectic"});
+  expect_error(base + mat + box + "viscosity: {implicit: true, renormalise: true}\n",
+               {"viscosity.implicit", "renormalise"});
+  expect_error(base + mat + box + "viscosity: {implicit: true, implicit_max_iterations: 0}\n",
+               {"viscosity.implicit_max_iterations", "0"});
+}
+
 TEST(Scene, WallVelocityParses) {
   const SceneConfig s = parse_scene(kMinimal + "viscosity: {model: laminar, wall_velocity: extrapolated, renormalise: true}\n", "w.yaml");
   EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::extrapolated);

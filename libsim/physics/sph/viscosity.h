@@ -27,9 +27,14 @@ SK_HD Vec3f laminar_viscosity(const Vec3f& vij, float r2, float fac,
 
 // Morris et al. 1997 viscous term with a pair viscosity mu_ij (rheology.h's pair mean of the two
 // effective viscosities): m_j mu_ij r^2 fac / (rho_i rho_j (r^2 + eta^2)) v_ij.
+// The factor itself (negative: fac < 0) is what the implicit viscous step (viscosity.implicit)
+// assembles its system from, so both read one expression.
+SK_HD float morris_coefficient(float mj, float mu_ij, float r2, float fac, float rhoi, float rhoj, float eta2) {
+  return mj * mu_ij * r2 * fac / (rhoi * rhoj * (r2 + eta2));
+}
 SK_HD Vec3f morris_viscosity(const Vec3f& vij, float mj, float mu_ij, float r2, float fac, float rhoi,
                              float rhoj, float eta2) {
-  return vij * (mj * mu_ij * r2 * fac / (rhoi * rhoj * (r2 + eta2)));
+  return vij * morris_coefficient(mj, mu_ij, r2, fac, rhoi, rhoj, eta2);
 }
 
 // Symmetric tensor stored as xx, xy, xz, yy, yz, zz.

@@ -136,7 +136,11 @@ class EngineT final : public Engine {
       compute_forces();
       auto t5 = lap(t4, times_.forces);
       B::for_each(n_, SymplecticCorrectPass{pv, fout(), vel0_.data(), rho0_.data(), sp});
-      lap(t5, times_.integrate);
+      auto t6 = lap(t5, times_.integrate);
+      if (scene_.viscosity.implicit) {
+        solve_viscous(dt);
+        lap(t6, times_.forces);  // the viscous force, solved
+      }
     }
     if (!yield_.empty())
       B::for_each(n_, BedYieldPass{kind_.data(), yield_.data(), deposit_.empty() ? nullptr : deposit_.data()});
@@ -181,7 +185,8 @@ class EngineT final : public Engine {
                kind_.bytes() + group_.bytes() + material_.bytes() + mu_.bytes() + yield_.bytes() + deposit_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
                key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
                rho_m1_.bytes() + vel0_.bytes() +
-               rho0_.bytes() + tau_.bytes() + wall_vel_.bytes() + stress_.bytes();
+               rho0_.bytes() + tau_.bytes() + wall_vel_.bytes() + stress_.bytes() + imp_r_.bytes() +
+               imp_d_.bytes() + imp_q_.bytes() + imp_diag_.bytes();
     return b + backend_.scratch_bytes();
   }
 
@@ -217,8 +222,48 @@ class EngineT final : public Engine {
     }
   }
 
+  ImplicitReport implicit_viscosity() override {
+    const ImplicitReport r = implicit_;
+    implicit_ = ImplicitReport{};
+    return r;
+  }
+
   // Public so that CUDA can instantiate the device code it launches (nvcc restriction on
   // private member templates that launch kernels).
+  // Backward-Euler viscous step over dt (implicit_viscosity.h), with the effective viscosities of
+  // the corrector's evaluation: preconditioned conjugate gradients from v*.
+  template <class K>
+  void solve_viscous_impl(double dt) {
+    const K k = K::make(float(d_.h), scene_.dimension);
+    const ParticlesView pv = pview();
+    const GridView g = gview();
+    const RheoView rv = rheo_view();
+    const ImplicitView iv = implicit_view();
+    const float fdt = float(dt);
+    const CgSums s0 = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitStartPass<K>{pv, g, fp_, k, rv, iv, fdt}, CgSumsAdd{});
+    const double tol = scene_.viscosity.implicit_tolerance;
+    // Stop at tol of the RMS velocity, or of 1 um/s where everything is (nearly) at rest.
+    const double stop = tol * tol * (s0.b + s0.c * 1e-12);
+    double rz = s0.a;
+    long it = 0;
+    const long max_it = scene_.viscosity.implicit_max_iterations;
+    while (rz > stop && it < max_it) {
+      const CgSums dq = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitProductPass<K>{pv, g, fp_, k, rv, iv, fdt}, CgSumsAdd{});
+      if (!(dq.a > 0)) break;  // d = 0 to rounding: converged
+      const double alpha = rz / dq.a;
+      const CgSums r1 = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitUpdatePass{vel_.data(), iv, float(alpha)}, CgSumsAdd{});
+      ++it;
+      if (r1.a <= stop) { rz = r1.a; break; }
+      B::for_each(n_, ImplicitDirectionPass{iv, float(r1.a / rz)});
+      rz = r1.a;
+    }
+    B::for_each(n_, ImplicitPositionPass{pv, iv, rv, g, 0.5 * dt});
+    ++implicit_.solves;
+    implicit_.iterations += it;
+    implicit_.max_iterations = std::max(implicit_.max_iterations, it);
+    if (rz > stop) ++implicit_.unconverged;
+  }
+
   template <class K, ViscosityKind V, DensityDiffusionKind D, bool R>
   void forces_impl() {
     const K k = K::make(float(d_.h), scene_.dimension);
@@ -273,6 +318,9 @@ class EngineT final : public Engine {
       mu_.resize(n_);
       if (scene_.has_erodible() || scene_.has_deposition()) yield_.resize(n_);
       if (scene_.has_elastoplastic()) stress_.resize(n_);  // filled by upload()
+      if (scene_.viscosity.implicit) {
+        imp_r_.resize(n_); imp_d_.resize(n_); imp_q_.resize(n_); imp_diag_.resize(n_);
+      }
       if (scene_.has_deposition()) {
         deposit_.resize(n_);
         B::for_each(n_, FillPass<uint8_t>{deposit_.data(), 0});
@@ -329,6 +377,7 @@ class EngineT final : public Engine {
                   uint8_t(PairMean::arithmetic) == rheo::pair_arithmetic);
     fp_.pair_mean = uint8_t(s.viscosity.pair_mean);
     fp_.visc_renorm = s.viscosity.renormalise ? float(s.dimension) : 0.0f;
+    fp_.visc_implicit = s.viscosity.implicit;
     fp_.eos = sph::Tait::make(float(s.eos.rho0), float(d_.c0), float(s.eos.gamma));
     rv_ = RheoView{};
     for (size_t m = 0; m < s.materials.size(); ++m) rv_.mat[m] = material_params(s, d_, s.materials[m]);
@@ -348,6 +397,18 @@ class EngineT final : public Engine {
     v.stress_dt = stress_dt_;
     v.wall_pressure = scene_.walls.pressure == WallPressure::extrapolated;
     return v;
+  }
+
+  // v* lives in the acceleration buffer: nothing reads it between the corrector and the next
+  // force evaluation.
+  ImplicitView implicit_view() {
+    return {acc_.data(), imp_r_.data(), imp_d_.data(), imp_q_.data(), imp_diag_.data()};
+  }
+  void solve_viscous(double dt) {
+    switch (scene_.kernel.kind) {
+      case KernelKind::wendland: return solve_viscous_impl<sph::WendlandC2>(dt);
+      case KernelKind::cubic: return solve_viscous_impl<sph::CubicSpline>(dt);
+    }
   }
 
   ParticlesView pview() {
@@ -440,7 +501,8 @@ class EngineT final : public Engine {
     double dt = ic.cfl * std::min(dt_f, dt_cv);
     const bool viscous = scene_.viscosity.kind != ViscosityKind::artificial && scene_.viscosity.nu > 0;
     if (scene_.rheology_enabled()) {
-      if (sig.numax > 0) dt = std::min(dt, ic.viscous_dt_coef * h * h / sig.numax);
+      // Implicit viscosity: no viscous limit (backward Euler is stable at any dt).
+      if (sig.numax > 0 && !scene_.viscosity.implicit) dt = std::min(dt, ic.viscous_dt_coef * h * h / sig.numax);
     } else if (viscous) {
       dt = std::min(dt, ic.viscous_dt_coef * h * h / scene_.viscosity.nu);
     }
@@ -533,6 +595,9 @@ class EngineT final : public Engine {
   Buf<Vec3f> wall_vel_;  // viscosity.wall_velocity extrapolated: the walls' viscous velocity
   Buf<sph::Sym3> stress_;  // elastoplastic materials: deviatoric stress (persistent, reordered)
   float stress_dt_ = 0.0f;
+  Buf<Vec3f> imp_r_, imp_d_, imp_q_;  // viscosity.implicit: CG residual, direction, product
+  Buf<float> imp_diag_;               // and the preconditioner
+  ImplicitReport implicit_;
   double c_signal_ = 0.0;  // the acoustic limit's wave speed
 };
 

@@ -8,3 +8,4 @@
 #include "passes/rheology.h"     // velocity gradient, SPS and rheology pre-passes, yield, deposition
 #include "passes/force.h"        // continuity, momentum, density diffusion; dt signal
 #include "passes/integrate.h"    // Verlet, Symplectic, periodic wrap
+#include "passes/implicit_viscosity.h"  // viscosity.implicit: the backward-Euler viscous solve

@@ -106,6 +106,7 @@ struct ForceParams {
   bool visc_boundary;
   uint8_t pair_mean;  // rheo::PairMean as a byte
   float visc_renorm;  // viscosity.renormalise: the dimension; 0: off
+  bool visc_implicit;  // viscosity.implicit: the Morris term of moving particles is left to the solve
   sph::Tait eos;
 };
 static_assert(std::is_trivially_copyable_v<ForceParams>);

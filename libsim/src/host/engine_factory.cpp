@@ -140,7 +140,9 @@ Derived derive(const SceneConfig& s, const ParticleSet& p) {
 
 double viscosity_cap(const SceneConfig& s, const Derived& d, const Material& m) {
   const auto& ic = s.integrator;
-  return m.mu_max > 0 ? m.mu_max : m.rho0 * ic.viscous_dt_coef * d.h * d.c0 / ic.cfl;
+  // Implicit: no viscous step limit to match, so the cap is a chosen stiffness dt mu / (rho h^2).
+  const double coef = s.viscosity.implicit ? s.viscosity.implicit_cap_coef : ic.viscous_dt_coef;
+  return m.mu_max > 0 ? m.mu_max : m.rho0 * coef * d.h * d.c0 / ic.cfl;
 }
 
 RunConstants run_constants(const SceneConfig& s, const Derived& d) {

@@ -108,13 +108,36 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
         }
       log("warning: the viscosity cap governs the motion: most moving particles flow at mu_max (" + caps +
           "), creeping as a viscous fluid where the material should stand or slide; the run-out then depends "
-          "on dp (the automatic cap grows with h). Use a finer dp, a lower materials[].mu_max (smaller time "
-          "steps), or an elastoplastic material (docs/rheology.md)");
+          "on dp (the automatic cap grows with h). " +
+          std::string(scene.viscosity.implicit
+                          ? "Raise viscosity.implicit_cap_coef or materials[].mu_max (more iterations), use a finer dp, "
+                            "or an elastoplastic material (docs/rheology.md)"
+                          : "Use viscosity.implicit: true (a cap far above the explicit one at no time-step cost), a "
+                            "finer dp, a higher materials[].mu_max (smaller time steps), or an elastoplastic material "
+                            "(docs/rheology.md)"));
+    }
+  };
+  // The implicit viscous step's cost and whether it converged, since the last snapshot.
+  bool implicit_warned = false;
+  auto implicit_solves = [&](double t) {
+    const Engine::ImplicitReport r = engine->implicit_viscosity();
+    if (r.solves == 0) return;
+    char line[200];
+    std::snprintf(line, sizeof line, "t = %.4g s: implicit viscosity: %ld solves, %.1f iterations each (at most %ld), %ld unconverged",
+                  t, r.solves, double(r.iterations) / double(r.solves), r.max_iterations, r.unconverged);
+    log(line);
+    if (r.unconverged > 0 && !implicit_warned) {
+      implicit_warned = true;
+      log("warning: implicit viscosity: " + std::to_string(r.unconverged) + " of " + std::to_string(r.solves) +
+          " solves stopped at viscosity.implicit_max_iterations = " +
+          std::to_string(scene.viscosity.implicit_max_iterations) +
+          " before viscosity.implicit_tolerance; raise the iterations or lower viscosity.implicit_cap_coef");
     }
   };
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
     entrainment(p, m.time);
     cap_share(m.time);
+    implicit_solves(m.time);
     std::snprintf(buf, sizeof buf, "snap_%04d.h5", index);
     const std::string path = (snapdir / buf).string();
     write_snapshot(path, p, m);

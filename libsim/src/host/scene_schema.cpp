@@ -271,6 +271,14 @@ const std::vector<Key<ViscosityConfig>>& viscosity_keys() {
               "The velocity wall particles show the viscous terms (and the shear rate of the rheology). `own`: their own (DBC; no-slip sits on the first wall row's centres, and the first fluid rows slip a little). `extrapolated`: 2 v_wall minus the kernel-weighted mean velocity of the fluid around the wall particle (Adami, Hu & Adams 2012), which puts no-slip on the wall surface half a spacing beyond the fluid; costs one more neighbour sweep over the wall particles per force evaluation and 12 bytes per particle. Pressure and continuity still see the wall's own velocity"),
       bool_key<&ViscosityConfig::renormalise>("renormalise", "",
               "Scale each fluid particle's laminar / rheology viscous acceleration by d / sum_j V_j r_ij . (-grad W_ij) (the kernel's second moment over its actual neighbours, walls included; at most 2x where the support is truncated), so that the Morris Laplacian is exact for quadratic fields on the particles' own arrangement (on a square 2-D lattice at h = sqrt(2) dp the sum is 0.992 d: without it the viscosity acts ~1% low). No field; a few operations per pair. Artificial viscosity is not scaled"),
+      bool_key<&ViscosityConfig::implicit>("implicit", "",
+              "With materials: the viscous (Morris) term by backward Euler after the explicit update, solved by conjugate gradients over the neighbours ([rheology.md](rheology.md#implicit-viscosity)). No viscous time-step limit, so a yield-stress material keeps a cap far above the explicit one (`implicit_cap_coef`) at any dp; costs 40 bytes a particle and one neighbour sweep per iteration (the run log reports the iterations). Needs `integrator.scheme: symplectic`; not with `renormalise`"),
+      num_key<&ViscosityConfig::implicit_cap_coef>("implicit_cap_coef", "—", kPositive, "", "", false, false,
+              "With `implicit: true`: the automatic `materials[].mu_max` is `rho0 · implicit_cap_coef · h · c0 / integrator.cfl`, i.e. dt · mu_max / (rho0 h²) = this coefficient at the acoustic step (the explicit cap's is `integrator.viscous_dt_coef`, 0.125). The iterations grow as its square root"),
+      num_key<&ViscosityConfig::implicit_tolerance>("implicit_tolerance", "—", {.lo = 1e-12, .hi = 0.1}, "", "", false, false,
+              "With `implicit: true`: the solve stops when the mass-weighted residual velocity is this fraction of the moving particles' RMS velocity"),
+      int_key<&ViscosityConfig::implicit_max_iterations>("implicit_max_iterations", "—", {.lo = 1, .hi = 100000}, "", "", false, false,
+              "With `implicit: true`: iterations per step at most; a step that stops here keeps its last iterate, and the run log counts it"),
   };
   return keys;
 }
@@ -437,7 +445,7 @@ const std::vector<Key<Material>>& material_keys() {
       num_key<&Material::m>("m", "s", kPositive, "", "", false, false,
               "Papanastasiou exponent (HBP)"),
       num_key<&Material::mu_max>("mu_max", "Pa s", kNonNegative, "", "(automatic)", false, false,
-              "Effective-viscosity cap. Automatic: `rho0 integrator.viscous_dt_coef h c0 / integrator.cfl`, where the viscous time-step limit equals the acoustic one. Newtonian materials are never capped below `mu`"),
+              "Effective-viscosity cap. Automatic: `rho0 integrator.viscous_dt_coef h c0 / integrator.cfl`, where the viscous time-step limit equals the acoustic one; with `viscosity.implicit: true`, `viscosity.implicit_cap_coef` in place of `viscous_dt_coef`. Newtonian materials are never capped below `mu`"),
       name_key<&Material::yield, kYields>("yield", "", "",
               "Yield stress: `tau_y`, or from the effective pressure p' (3-D or plane-strain Drucker-Prager by `dimension`)"),
       num_key<&Material::tau_y>("tau_y", "Pa", kNonNegative, "", "", false, false,

@@ -224,6 +224,18 @@ SceneConfig build(const Field& top) {
   }
 
   read_materials(root["materials"], s);
+  if (s.viscosity.implicit) {
+    const Field imp = visc["implicit"];
+    if (s.materials.empty())
+      imp.fail("needs materials: the implicit step solves the rheology's viscous term (a scene without "
+               "materials has its viscous dt limit from viscosity.nu)");
+    if (s.integrator.kind != IntegratorKind::symplectic)
+      imp.fail("needs integrator.scheme: symplectic (the solve follows the corrector's full step; Verlet's "
+               "two-level update has none)");
+    if (s.viscosity.renormalise)
+      imp.fail("cannot be combined with viscosity.renormalise: its per-particle scaling would make the "
+               "system the solve needs unsymmetric");
+  }
   if (!s.materials.empty() && s.viscosity.kind == ViscosityKind::laminar_sps)
     visc["model"].fail("laminar_sps cannot be combined with materials (the rheology sets the "
                        "viscous stress); use laminar (rheology only) or artificial (rheology plus "

@@ -37,7 +37,8 @@ struct Derived {
 };
 Derived derive(const SceneConfig& s, const ParticleSet& p);
 // A material's viscosity cap mu_max (Pa s): its own, or the automatic rho0 viscous_dt_coef h c0 /
-// cfl that makes the viscous time-step limit equal the acoustic one (docs/rheology.md).
+// cfl that makes the viscous time-step limit equal the acoustic one (docs/rheology.md); under
+// viscosity.implicit, implicit_cap_coef in place of viscous_dt_coef.
 double viscosity_cap(const SceneConfig& s, const Derived& d, const Material& m);
 // The constants a snapshot carries for the products (particles.h RunConstants).
 RunConstants run_constants(const SceneConfig& s, const Derived& d);
@@ -69,6 +70,13 @@ class Engine {
     size_t moving = 0, capped = 0;
   };
   virtual CapShare viscosity_cap() = 0;
+  // The implicit viscous solves (viscosity.implicit) since the last call: how many, their
+  // iterations (total and largest) and how many stopped at implicit_max_iterations; zero without
+  // the implicit step. Resets the counts.
+  struct ImplicitReport {
+    long solves = 0, iterations = 0, max_iterations = 0, unconverged = 0;
+  };
+  virtual ImplicitReport implicit_viscosity() = 0;
 };
 
 // Particles must be in id order (id[i] == i). Throws InputError on an inconsistent scene.

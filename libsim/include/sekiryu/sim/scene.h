@@ -57,6 +57,11 @@ struct ViscosityConfig {
   PairMean pair_mean = PairMean::harmonic;  // materials: mu_i + mu_j replaced by twice this mean
   WallVelocity wall_velocity = WallVelocity::own;
   bool renormalise = false;  // viscous term scaled by d / its kernel's second moment per particle
+  // Materials: the Morris term by backward Euler after the explicit update (no viscous dt limit).
+  bool implicit = false;
+  double implicit_cap_coef = 50.0;     // automatic mu_max = rho0 coef h c0 / cfl under implicit
+  double implicit_tolerance = 1.0e-4;  // CG: residual velocity relative to the RMS velocity
+  int implicit_max_iterations = 200;
 };
 
 struct DensityDiffusionConfig {

@@ -117,14 +117,17 @@ struct ForcePass {
           acc += rheo::sym_dot(ss, gw) * (mj / (rhoi * rhoj));
         }
         if (!is_boundary(kind_j) || f.visc_boundary) {
-          const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
-          // Each branch keeps its own product, pair viscosity included: the off path then compiles
-          // (fused multiply-adds included) as before the option existed, bit for bit (the pair
-          // viscosity hoisted above the branch changes the rounding of a granular collapse).
-          if (f.visc_renorm > 0.0f)
-            vsum += sph::morris_viscosity(vij_visc, mj, rheo::pair_viscosity(mui, muj, f.pair_mean), r2, fac, rhoi, rhoj, f.eta2);
-          else
-            acc += sph::morris_viscosity(vij_visc, mj, rheo::pair_viscosity(mui, muj, f.pair_mean), r2, fac, rhoi, rhoj, f.eta2);
+          // viscosity.implicit: the Morris term is the solve's, after the step (implicit_viscosity.h).
+          if (!f.visc_implicit) {
+            const float muj = is_boundary(kind_j) ? mui : rv.mu[j];
+            // Each branch keeps its own product, pair viscosity included: the off path then compiles
+            // (fused multiply-adds included) as before the option existed, bit for bit (the pair
+            // viscosity hoisted above the branch changes the rounding of a granular collapse).
+            if (f.visc_renorm > 0.0f)
+              vsum += sph::morris_viscosity(vij_visc, mj, rheo::pair_viscosity(mui, muj, f.pair_mean), r2, fac, rhoi, rhoj, f.eta2);
+            else
+              acc += sph::morris_viscosity(vij_visc, mj, rheo::pair_viscosity(mui, muj, f.pair_mean), r2, fac, rhoi, rhoj, f.eta2);
+          }
           if constexpr (V == ViscosityKind::artificial)
             acc += sph::artificial_viscosity(rij, vij, r2, fac, mj, 0.5f * (rhoi + rhoj), f.alpha, f.c0,
                                              f.h, f.eta2);
