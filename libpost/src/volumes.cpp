@@ -12,8 +12,8 @@ namespace sekiryu::post {
 namespace fs = std::filesystem;
 
 std::vector<std::string> volume_columns(const VolumeOptions& o) {
-  std::vector<std::string> c = {"time_s", "fluid_m3", "source_m3", "entrained_m3", "bed_held_m3", "moving_m3",
-                                "deposited_m3"};
+  std::vector<std::string> c = {"time_s",      "fluid_m3",  "source_m3",   "entrained_m3", "bed_failure_m3",
+                                "bed_held_m3", "moving_m3", "deposited_m3"};
   const size_t n = std::max<size_t>(o.names.size(), 1);
   for (size_t k = 0; k < n; ++k)
     c.push_back("fluid_" + (k < o.names.size() && !o.names[k].empty() ? o.names[k] : "material" + std::to_string(k)) +
@@ -24,7 +24,7 @@ std::vector<std::string> volume_columns(const VolumeOptions& o) {
 std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o) {
   const double v = std::pow(m.dp, m.dimension);
   const size_t nmat = std::max<size_t>(o.names.size(), 1);
-  double fluid = 0, entrained = 0, bed = 0, moving = 0;
+  double fluid = 0, entrained = 0, failed = 0, bed = 0, moving = 0;
   std::vector<double> by(nmat, 0.0);
   const double rest2 = o.rest_speed * o.rest_speed;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -35,11 +35,12 @@ std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, cons
     }
     if (k != uint8_t(Kind::fluid)) continue;
     fluid += v;
-    if (mat < o.erodible.size() && o.erodible[mat]) entrained += v;
+    // An erodible material's fluid left the bed; its group says how (BedRelease).
+    if (mat < o.erodible.size() && o.erodible[mat]) (p.group[i] == uint8_t(BedRelease::failed) ? failed : entrained) += v;
     if (mat < nmat) by[mat] += v;
     if (norm2(to_double(p.vel[i])) >= rest2) moving += v;
   }
-  std::vector<double> row = {m.time, fluid, fluid - entrained, entrained, bed, moving, fluid - moving};
+  std::vector<double> row = {m.time, fluid, fluid - entrained - failed, entrained, failed, bed, moving, fluid - moving};
   row.insert(row.end(), by.begin(), by.end());
   return row;
 }

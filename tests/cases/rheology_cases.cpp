@@ -539,7 +539,18 @@ double bed_area_moved(const ParticleSet& p0, const ParticleSet& p, uint8_t mater
   return double(moved) * dp * dp;
 }
 
-double step_collapse_bed_moved(double phi_bed, int rows, double* t_out, const Knobs& knobs) {
+BedReleaseCount bed_release(const ParticleSet& p0, const ParticleSet& p, uint8_t material) {
+  BedReleaseCount c;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p0.kind[i] != uint8_t(Kind::bed) || p0.material[i] != material) continue;
+    if (p.kind[i] == uint8_t(Kind::bed)) ++c.held;
+    else if (p.group[i] == uint8_t(BedRelease::failed)) ++c.failed;
+    else ++c.entrained;
+  }
+  return c;
+}
+
+double step_collapse_bed_moved(double phi_bed, int rows, double* t_out, const Knobs& knobs, BedReleaseCount* release) {
   const double H0 = 0.1, L0 = 0.1, hb = 0.02, dp = H0 / rows, g = 9.81;
   SceneConfig s;
   s.file = "<granular-step-collapse>";
@@ -590,6 +601,7 @@ double step_collapse_bed_moved(double phi_bed, int rows, double* t_out, const Kn
   test::run_until(*e, s.t_end);
   *t_out = e->time();
   const ParticleSet p = test::snapshot(*e);
+  if (release) *release = bed_release(p0, p, 1);
   return bed_area_moved(p0, p, 1, dp, dp);
 }
 // Louvain erosional dam break (thesis 3.4.1, Table 3.1; Spinewine & Zech 2007), 2-D: 0.1 m of

@@ -132,9 +132,18 @@ Slump bingham_slump(int rows, const std::vector<double>& times, double mu_p = 10
 // farther than `reach` from where they started; p and p0 are in id order.
 double bed_area_moved(const ParticleSet& p0, const ParticleSet& p, uint8_t material, double reach, double dp);
 
+// One material's initially held particles by how they stand at the end: still held, released by
+// the flow (entrained), released by bed failure (BedRelease, the particle's group).
+struct BedReleaseCount {
+  size_t held = 0, entrained = 0, failed = 0;
+};
+BedReleaseCount bed_release(const ParticleSet& p0, const ParticleSet& p, uint8_t material);
+
 // Granular step collapse onto an erodible bed of friction angle phi_bed: the bed area moved
-// more than dp at 3 sqrt(H0/g) (the time reached in *t_out).
-double step_collapse_bed_moved(double phi_bed, int rows, double* t_out, const Knobs& knobs = {});
+// more than dp at 3 sqrt(H0/g) (the time reached in *t_out); `release`, if given, gets the bed's
+// (material 1) release count.
+double step_collapse_bed_moved(double phi_bed, int rows, double* t_out, const Knobs& knobs = {},
+                               BedReleaseCount* release = nullptr);
 
 // The Louvain erosional dam break (Spinewine & Zech 2007), `rows` bed rows; prints the surface and
 // interface profiles at 0.25 .. 1.0 s. Throws std::runtime_error on a non-finite state.

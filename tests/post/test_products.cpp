@@ -304,7 +304,7 @@ TEST(Export, GeoreferencedRunGivesEveryProduct) {
   EXPECT_EQ(r.grid.geotransform, gt);
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   // Every product but the level set (asked for by name).
-  const std::vector<std::string> every = {"arrival.tif", "deposit.tif", "erosion_depth.tif", "extent.geojson", "extent.gpkg",
+  const std::vector<std::string> every = {"arrival.tif", "bed_failure_depth.tif", "deposit.tif", "erosion_depth.tif", "extent.geojson", "extent.gpkg",
                                     "max_depth.tif", "max_impact.tif", "max_pressure.tif", "max_speed.tif", "terrain.vtp", "volumes.csv",
                                     "volumes.h5"};
   EXPECT_EQ(files_in(out), every);

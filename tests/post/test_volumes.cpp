@@ -45,13 +45,19 @@ ParticleSet make_run(bool eroded) {
 struct ErodedRun {
   TempDir tmp{"volumes"};
   fs::path dir = tmp.path / "run";
-  ErodedRun() {
+  // failed_south: the eroded particles that started at y < 1 left by bed failure (group 2).
+  explicit ErodedRun(bool failed_south = false) {
     fs::create_directories(dir / "snapshots");
     const std::string scene = (dir / "scene.yaml").string();
     std::ofstream(scene) << "dimension: 3\ndp: 0.05\ntime: {end: 2}\nparticles: snapshots/snap_0000.h5\n"
                             "materials:\n  - name: debris\n  - name: bed\n    rheology: bingham\n    tau_y: 50\n    erodible: true\n";
     write_snapshot((dir / "snapshots/snap_0000.h5").string(), make_run(false), meta_for(kDp, 0, scene));
-    write_snapshot((dir / "snapshots/snap_0001.h5").string(), make_run(true), meta_for(kDp, 1, scene));
+    ParticleSet last = make_run(true);
+    if (failed_south)
+      for (size_t i = 0; i < last.size(); ++i)
+        if (last.kind[i] == uint8_t(Kind::fluid) && last.material[i] == 1 && last.pos[i].y < 1.0)
+          last.group[i] = uint8_t(BedRelease::failed);
+    write_snapshot((dir / "snapshots/snap_0001.h5").string(), last, meta_for(kDp, 1, scene));
   }
 };
 
@@ -60,12 +66,12 @@ TEST(Volumes, SourceEntrainedBedAndDeposit) {
   std::vector<std::string> warnings;
   const Table t = volume_series(run.dir.string(), {}, &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
-  const std::vector<std::string> cols = {"time_s", "fluid_m3", "source_m3", "entrained_m3", "bed_held_m3",
-                                         "moving_m3", "deposited_m3", "fluid_debris_m3", "fluid_bed_m3"};
+  const std::vector<std::string> cols = {"time_s",    "fluid_m3",     "source_m3",       "entrained_m3", "bed_failure_m3",
+                                         "bed_held_m3", "moving_m3", "deposited_m3", "fluid_debris_m3", "fluid_bed_m3"};
   EXPECT_EQ(t.columns, cols);
   ASSERT_EQ(t.rows.size(), 2u);
-  const std::vector<double> r0 = {0, 800 * kV, 800 * kV, 0, 1600 * kV, 800 * kV, 0, 800 * kV, 0};
-  const std::vector<double> r1 = {1, 1200 * kV, 800 * kV, 400 * kV, 1200 * kV, 400 * kV, 800 * kV, 800 * kV, 400 * kV};
+  const std::vector<double> r0 = {0, 800 * kV, 800 * kV, 0, 0, 1600 * kV, 800 * kV, 0, 800 * kV, 0};
+  const std::vector<double> r1 = {1, 1200 * kV, 800 * kV, 400 * kV, 0, 1200 * kV, 400 * kV, 800 * kV, 800 * kV, 400 * kV};
   for (size_t c = 0; c < cols.size(); ++c) {
     EXPECT_NEAR(t.rows[0][c], r0[c], 1e-12) << cols[c];
     EXPECT_NEAR(t.rows[1][c], r1[c], 1e-12) << cols[c];
@@ -113,7 +119,8 @@ TEST(Volumes, ErosionDepthRasterAndFilesFromExport) {
   std::getline(csv, header);
   std::getline(csv, row0);
   std::getline(csv, row1);
-  EXPECT_EQ(header, "time_s,fluid_m3,source_m3,entrained_m3,bed_held_m3,moving_m3,deposited_m3,fluid_debris_m3,fluid_bed_m3");
+  EXPECT_EQ(header,
+            "time_s,fluid_m3,source_m3,entrained_m3,bed_failure_m3,bed_held_m3,moving_m3,deposited_m3,fluid_debris_m3,fluid_bed_m3");
   EXPECT_EQ(row1.substr(0, 2), "1,");
   std::ifstream h5(run.tmp.path / "out/volumes.h5", std::ios::binary);
   char sig[4] = {};
@@ -121,6 +128,46 @@ TEST(Volumes, ErosionDepthRasterAndFilesFromExport) {
   EXPECT_EQ(std::string(sig + 1, 3), "HDF");
   for (const auto& e : fs::directory_iterator(run.tmp.path / "out"))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// Bed failure apart from entrainment (issue 33): half the eroded bed (the 200 particles that
+// started at y < 1) left by bed failure. volumes.csv splits the 400 into 200 entrained and 200 bed
+// failure (source unchanged), and the two depth rasters hold 2 dp each on their own half of the
+// eroded area, 0 on the other, each integrating to its 0.025 m3.
+TEST(Volumes, BedFailureIsReportedApartFromEntrainment) {
+  const ErodedRun run(true);
+  const Table t = volume_series(run.dir.string(), {});
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_NEAR(t.rows[1][2], 800 * kV, 1e-12);  // source
+  EXPECT_NEAR(t.rows[1][3], 200 * kV, 1e-12);  // entrained
+  EXPECT_NEAR(t.rows[1][4], 200 * kV, 1e-12);  // bed failure
+  ExportOptions o;
+  o.what = {"erosion-depth,bed-failure-depth"};
+  o.out_dir = (run.tmp.path / "out").string();
+  const ExportResult r = export_run(run.dir.string(), o);
+  ASSERT_EQ(r.files.size(), 2u);
+  GDALAllRegister();
+  for (const bool failure : {false, true}) {
+    const fs::path f = run.tmp.path / "out" / (failure ? "bed_failure_depth.tif" : "erosion_depth.tif");
+    std::unique_ptr<GDALDataset> ds(GDALDataset::Open(f.c_str(), GDAL_OF_RASTER));
+    ASSERT_TRUE(ds) << f;
+    const int nx = ds->GetRasterXSize(), ny = ds->GetRasterYSize();
+    std::vector<float> v(size_t(nx) * ny);
+    ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nx, ny, v.data(), nx, ny, GDT_Float32, 0, 0), CE_None);
+    double gt[6];
+    ds->GetGeoTransform(gt);
+    double volume = 0;
+    for (int row = 0; row < ny; ++row)
+      for (int c = 0; c < nx; ++c) {
+        const double x = gt[0] + (c + 0.5) * gt[1], y = gt[3] + (row + 0.5) * gt[5];
+        const float e = v[size_t(row) * nx + c];
+        const bool eroded = x > 1.0 && x < 1.5 && y > 0.5 && y < 1.5;
+        const bool mine = eroded && ((y < 1.0) == failure);
+        EXPECT_NEAR(e, mine ? 2 * kDp : 0.0, 1e-6) << f << " " << x << ", " << y;
+        volume += e * gt[1] * -gt[5];
+      }
+    EXPECT_NEAR(volume, 200 * kV, 1e-6) << f;
+  }
 }
 
 }  // namespace

@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "sekiryu/sim/run.h"
 #include "sekiryu/sim/snapshot_io.h"
+#include "cases/rheology_cases.h"
 #include "support/sim_helpers.h"
 
 namespace sekiryu {
@@ -141,6 +144,52 @@ TEST(RunLog, ViscosityCapShareIsReportedAndWarnedWhenItGoverns) {
   EXPECT_EQ(count(bingham, "mud "), 1);  // the warning names the material and its cap
   const std::vector<std::string> newtonian = logged(RheologyKind::newtonian);
   EXPECT_EQ(count(newtonian, "viscosity cap"), 0);
+}
+
+// An erodible bed (phi 10) on a 30-degree slope with nothing on it fails by itself: the run log
+// and entrainment.csv report it as bed failure, apart from entrainment, and warn once; with
+// viscosity.implicit the log reports the solves at each snapshot.
+TEST(RunLog, BedFailureIsLoggedApartFromEntrainmentWithTheImplicitSolves) {
+  Material m;
+  m.name = "bed";
+  m.rho0 = 1900;
+  m.rheology = RheologyKind::hbp;
+  m.mu = 1.0;
+  m.m = 100;
+  m.yield = YieldKind::mohr_coulomb;
+  m.phi = 10;
+  m.cohesion = 5;
+  m.erodible = true;
+  SceneConfig s = cases::slope_scene(30, 0.1, 10, m);
+  s.viscosity.implicit = true;
+  s.t_end = 0.2;
+  s.output.every = 0.1;
+  s.output.vtk = false;
+  RunOptions o;
+  o.out_dir = fresh_dir("sekiryu_bed_failure_log");
+  o.device = Device::cpu;
+  std::vector<std::string> lines;
+  RunHooks h;
+  h.log = [&](const std::string& l) { lines.push_back(l); };
+  ASSERT_TRUE(run_scene(s, o, h).ok);
+  const auto count = [&](const std::string& needle) {
+    return std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(needle) != std::string::npos; });
+  };
+  EXPECT_EQ(count("warning: bed failure: "), 1);
+  EXPECT_EQ(count("implicit viscosity: "), 2);  // t = 0.1 and 0.2 s
+  EXPECT_EQ(count(" 0 unconverged"), 2);
+  std::ifstream csv(std::filesystem::path(o.out_dir) / "entrainment.csv");
+  std::string header, row, last;
+  std::getline(csv, header);
+  while (std::getline(csv, row)) last = row;
+  EXPECT_EQ(header, "time_s,held_bed,entrained,entrained_volume_m3,bed_failure,bed_failure_volume_m3");
+  // The last row: 0.2 s, then held, entrained, volume, bed failure, volume; most of the 80 failed.
+  std::vector<double> v;
+  std::stringstream ss(last);
+  for (std::string f; std::getline(ss, f, ',');) v.push_back(std::stod(f));
+  ASSERT_EQ(v.size(), 6u) << last;
+  EXPECT_GT(v[4], 40.0) << last;
+  EXPECT_NEAR(v[5], v[4] * s.dp * s.dp, 1e-9) << last;
 }
 
 TEST(RunErrors, ParticleLeavingDomainStopsAndKeepsLastGoodSnapshot) {

@@ -363,6 +363,32 @@ TEST_P(BedStability, ThirtyDegreeSlopeHoldsAtPhi35AndFailsAtPhi10) {
 // and must fail with nothing on it. Asserted: from 4 rows every bed particle is released within
 // 1 s, as the infinite slope says. Expected miss, asserted as measured so that the test fails
 // when it is fixed: a 1-row bed is held whatever its friction, a 2-row bed half released (8 of 16).
+// Bed failure is counted apart from entrainment (issue 33; docs/rheology.md, "Entrainment and bed
+// failure"). (a) The 10-row bed of the test below (phi 25 on 30 degrees, FS 0.81, nothing on it):
+// all 80 are released in 1 s, at least 90% as bed failure (measured 72). The other 8 yield by the
+// strain test under bed that has already failed and moves over them: a cascade, which the split
+// counts as entrainment (by the failed bed, not by a flow from upstream). (b) The step collapse (20
+// rows) onto a level phi-30 bed: at least 97% of the bed it releases is entrained (measured 143 of
+// 146; the 3 failures are free faces the flow left behind, with nothing moving by them any more).
+TEST_P(BedStability, FailureAloneIsNotEntrainmentAndAFlowEntrains) {
+  SceneConfig s = slope_scene(30, 0.1, 10, slope_bed(25));
+  s.t_end = 1.0;
+  const ParticleSet p0 = build_particles(s);
+  auto e = make_engine(s, p0, device());
+  test::run_until(*e, s.t_end);
+  const BedReleaseCount a = bed_release(p0, test::snapshot(*e), 0);
+  std::printf("  slope with nothing on it: %zu held, %zu bed failure, %zu entrained\n", a.held, a.failed, a.entrained);
+  EXPECT_EQ(a.held, 0u);
+  EXPECT_GE(double(a.failed), 0.9 * double(a.failed + a.entrained));
+  double t = 0;
+  BedReleaseCount b;
+  step_collapse_bed_moved(30, 20, &t, Knobs{.device = device()}, &b);
+  std::printf("  step collapse onto a level bed, at %.3f s: %zu held, %zu entrained, %zu bed failure\n", t, b.held,
+              b.entrained, b.failed);
+  EXPECT_GT(b.entrained, 50u);
+  EXPECT_GE(double(b.entrained), 0.97 * double(b.failed + b.entrained));
+}
+
 TEST_P(BedStability, BedBelowItsFrictionFailsFromFourRowsDeep) {
   const std::map<int, size_t> released_documented = {{1, 0}, {2, 8}, {4, 32}, {10, 80}};
   for (const auto& [rows, want] : released_documented) {

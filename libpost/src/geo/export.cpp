@@ -42,7 +42,9 @@ const std::vector<ProductInfo>& products() {
       {"arrival", "arrival.tif", "s", "first snapshot time at which the cell counts as flow (nodata: never)"},
       {"extent", "extent.gpkg, extent.geojson", "m2, m", "cells whose depth, while flow, exceeded the threshold, as polygons"},
       {"erosion-depth", "erosion_depth.tif", "m",
-       "bed lowering: entrained bed particles by the cell they started in, x dp^3 / cell area"},
+       "bed lowering by the flow: entrained bed particles by the cell they started in, x dp^3 / cell area"},
+      {"bed-failure-depth", "bed_failure_depth.tif", "m",
+       "bed lowering by bed failure (released with nothing moving on them), as erosion-depth"},
       {"volumes", "volumes.csv, volumes.h5", "m3", "fluid, source, entrained, held bed, moving, deposited, by material"},
       {"terrain", "terrain.vtp", "m", "the terrain (top boundary particles + dp/2) as a ParaView surface"},
 #ifdef SEKIRYU_HAVE_VDB
@@ -269,7 +271,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   bool gauges = false;
   std::optional<GaugeEos> eos = opt.eos;
   Grid grid;
-  Raster deposit, max_depth, max_speed, max_impact, max_pressure, arrival, erosion;
+  Raster deposit, max_depth, max_speed, max_impact, max_pressure, arrival, erosion, failure;
   double dp = 0;
   // Erosion: the cell each held bed particle of the first snapshot started in, by id.
   std::vector<long> bed_cell;
@@ -349,8 +351,8 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         warn("cell " + std::to_string(std::abs(grid.geotransform[1])) + " m is finer than dp " + std::to_string(dp) +
              " m: cells without a boundary particle are nodata");
       res.grid = grid;
-      deposit = max_depth = max_speed = max_impact = max_pressure = arrival = erosion = Raster(grid);
-      if (wants("erosion-depth"))
+      deposit = max_depth = max_speed = max_impact = max_pressure = arrival = erosion = failure = Raster(grid);
+      if (wants("erosion-depth") || wants("bed-failure-depth"))
         for (size_t i = 0; i < p.size(); ++i) {
           if (p.kind[i] != uint8_t(Kind::bed)) continue;
           if (p.id[i] >= bed_cell.size()) bed_cell.resize(size_t(p.id[i]) + 1, -1);
@@ -386,17 +388,19 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       if (flowing && arrival.v[c] == kNodata) arrival.v[c] = float(meta.time);
     }
     if (k == 0) terrain0 = s.terrain;
-    if (k == 0 && wants("erosion-depth"))
-      for (size_t c = 0; c < grid.size(); ++c) erosion.v[c] = s.depth.v[c] == kNodata ? kNodata : 0.0f;
+    if (k == 0)
+      for (size_t c = 0; c < grid.size(); ++c) erosion.v[c] = failure.v[c] = s.depth.v[c] == kNodata ? kNodata : 0.0f;
     if (k + 1 == snaps.size()) {
       deposit = s.depth;
       // A bed particle that yielded is fluid for good: the last snapshot holds all erosion.
       const float per = float(dp * dp * dp / grid.cell_area());
-      if (wants("erosion-depth"))
+      // Its group says how it left: entrained by the flow, or bed failure (BedRelease).
+      if (wants("erosion-depth") || wants("bed-failure-depth"))
         for (size_t i = 0; i < p.size(); ++i) {
           if (p.kind[i] != uint8_t(Kind::fluid) || p.id[i] >= bed_cell.size()) continue;
           const long c = bed_cell[p.id[i]];
-          if (c >= 0 && erosion.v[size_t(c)] != kNodata) erosion.v[size_t(c)] += per;
+          Raster& r = p.group[i] == uint8_t(BedRelease::failed) ? failure : erosion;
+          if (c >= 0 && r.v[size_t(c)] != kNodata) r.v[size_t(c)] += per;
         }
     }
     log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");
@@ -447,6 +451,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     raster("max-pressure", "max_pressure.tif", max_pressure);
     raster("arrival", "arrival.tif", arrival);
     raster("erosion-depth", "erosion_depth.tif", erosion);
+    raster("bed-failure-depth", "bed_failure_depth.tif", failure);
     if (wants("terrain")) {
       const std::string path = (out / "terrain.vtp").string();
       staged.emplace_back(temp_path(path), path);

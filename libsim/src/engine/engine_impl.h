@@ -143,7 +143,7 @@ class EngineT final : public Engine {
       }
     }
     if (!yield_.empty())
-      B::for_each(n_, BedYieldPass{kind_.data(), yield_.data(), deposit_.empty() ? nullptr : deposit_.data()});
+      B::for_each(n_, BedYieldPass{kind_.data(), group_.data(), yield_.data(), deposit_.empty() ? nullptr : deposit_.data()});
     time_ += dt;
     dt_ = dt;
     ++steps_;

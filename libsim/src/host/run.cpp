@@ -69,20 +69,31 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     const bool fresh = opt.restart.empty() || !fs::exists(ep);
     entrain.open(ep, fresh ? std::ios::trunc : std::ios::app);
     if (!entrain) throw std::runtime_error("cannot write " + ep.string());
-    if (fresh) entrain << "time_s,held_bed,entrained,entrained_volume_m3\n";
+    if (fresh) entrain << "time_s,held_bed,entrained,entrained_volume_m3,bed_failure,bed_failure_volume_m3\n";
   }
+  // Bed failure (released with nothing moving in the support: a bed too steep for its friction)
+  // is counted apart from entrainment by the flow, and warned about once.
+  bool failure_warned = false;
   auto entrainment = [&](const ParticleSet& p, double t) {
     if (!entrain.is_open()) return;
-    size_t held = 0, moved = 0;
+    size_t held = 0, moved = 0, failed = 0;
     for (size_t i = 0; i < p.size(); ++i) {
       held += p.kind[i] == uint8_t(Kind::bed);
-      moved += p.kind[i] == uint8_t(Kind::fluid) && scene.materials[p.material[i]].erodible;
+      if (p.kind[i] != uint8_t(Kind::fluid) || !scene.materials[p.material[i]].erodible) continue;
+      (p.group[i] == uint8_t(BedRelease::failed) ? failed : moved) += 1;
     }
-    entrain << t << ',' << held << ',' << moved << ',' << double(moved) * pvol << '\n' << std::flush;
-    char line[160];
-    std::snprintf(line, sizeof line, "t = %.4g s: entrained %zu bed particles (%.4g m3), %zu still held", t,
-                  moved, double(moved) * pvol, held);
+    entrain << t << ',' << held << ',' << moved << ',' << double(moved) * pvol << ',' << failed << ','
+            << double(failed) * pvol << '\n' << std::flush;
+    char line[200];
+    std::snprintf(line, sizeof line, "t = %.4g s: entrained %zu bed particles (%.4g m3), bed failure %zu (%.4g m3), %zu still held",
+                  t, moved, double(moved) * pvol, failed, double(failed) * pvol, held);
     log(line);
+    if (failed > 0 && !failure_warned) {
+      failure_warned = true;
+      log("warning: bed failure: " + std::to_string(failed) + " bed particles were released with nothing moving on "
+          "them (an erodible zone steeper than its material's friction holds; `sekiryu prepare` reports such zones). "
+          "They are counted apart from entrainment (entrainment.csv, volumes, bed_failure_depth.tif)");
+    }
   };
   // The viscosity cap's share of the motion (yield-stress materials): below yield a capped
   // particle creeps as a fluid of viscosity mu_max, so where most moving particles sit at the

@@ -19,7 +19,7 @@ struct VolumeOptions {
   double rest_speed = 0.05;  // m/s; fluid slower than this counts as deposited
 };
 
-// One snapshot's row: time_s, fluid_m3, source_m3, entrained_m3, bed_held_m3, moving_m3,
+// One snapshot's row: time_s, fluid_m3, source_m3, entrained_m3, bed_failure_m3, bed_held_m3, moving_m3,
 // deposited_m3, then fluid_<name>_m3 per material. `columns` names them.
 std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o);
 std::vector<std::string> volume_columns(const VolumeOptions& o);

@@ -15,6 +15,12 @@ namespace sekiryu {
 // until the yield test passes, then it turns fluid (entrained) for good.
 enum class Kind : uint8_t { fluid = 0, boundary_fixed = 1, boundary_moving = 2, bed = 3 };
 
+// How a particle left an erodible bed, in its `group` (which only moving boundaries use
+// otherwise): entrained by the flow (it yielded with moving material in its support), or bed
+// failure (the stability test released it with nothing moving in its support: a bed too steep for
+// its friction). Issue 33: the products report the two apart.
+enum class BedRelease : uint8_t { none = 0, entrained = 1, failed = 2 };
+
 //  X(member, element type, components, unit, description)
 #define SEKIRYU_PARTICLE_FIELDS(X)                                                     \
   X(pos, double, 3, "m", "position")                                                   \
@@ -22,7 +28,7 @@ enum class Kind : uint8_t { fluid = 0, boundary_fixed = 1, boundary_moving = 2, 
   X(rho, float, 1, "kg/m3", "density")                                                 \
   X(id, uint32_t, 1, "1", "particle id, stable over the run")                          \
   X(kind, uint8_t, 1, "1", "0 fluid, 1 fixed boundary, 2 moving boundary, 3 held bed")            \
-  X(group, uint8_t, 1, "1", "index of the prescribed motion of a moving boundary")          \
+  X(group, uint8_t, 1, "1", "moving boundary: index of its prescribed motion; fluid that left an erodible bed: 1 entrained by the flow, 2 bed failure (released with nothing moving in its support); else 0") \
   X(material, uint8_t, 1, "1", "index into the scene's materials (0 without materials)")
 
 // Deviatoric stress of an elastoplastic material (Pa), symmetric: six components.

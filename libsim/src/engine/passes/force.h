@@ -189,7 +189,7 @@ struct ForcePass {
           const float tau_y = rheo::yield_stress(mi, pri);
           fails = support <= 0.0f || sqrtf(norm2(at)) / support * (mi.p_eff * pri) > tau_y;
         }
-        if (fails) rv.yield[i] = 1;
+        if (fails) rv.yield[i] = 2;  // 2: released with nothing moving in its support (bed failure)
       }
     }
     if (f.visc_renorm > 0.0f) acc += vsum * (f.visc_renorm / fmaxf(m2, 0.5f * f.visc_renorm));

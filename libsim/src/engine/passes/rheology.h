@@ -160,15 +160,21 @@ struct RheologyPass {
   }
 };
 
-// A held bed particle whose yield test passed this step joins the flow, for good; a deposited
-// one flows again (and deposits again only after it has flowed faster than the deposit speed).
+// A held bed particle whose yield test passed this step joins the flow, for good, and its group
+// keeps how (yield 1: the strain test, flow in its support: entrained; 2: the stability test with
+// nothing moving in its support: bed failure). A deposited one flows again (and deposits again
+// only after it has flowed faster than the deposit speed).
 struct BedYieldPass {
   uint8_t* kind;
+  uint8_t* group;
   const uint8_t* yield;
   uint8_t* deposit;  // deposition state, or null
   SK_HD void operator()(uint32_t i) const {
     if (!yield[i]) return;
-    if (kind[i] == uint8_t(Kind::bed)) kind[i] = uint8_t(Kind::fluid);
+    if (kind[i] == uint8_t(Kind::bed)) {
+      kind[i] = uint8_t(Kind::fluid);
+      group[i] = uint8_t(yield[i] == 2 ? BedRelease::failed : BedRelease::entrained);
+    }
     else if (deposit && deposit[i] == 2) deposit[i] = 0;
   }
 };
