@@ -122,6 +122,20 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
   return {plug / np, sum * s.dp / nx, e->time(), wall, e->steps()};
 }
 
+Material slope_bed(double phi) {
+  Material m;
+  m.name = "bed";
+  m.rho0 = 1900;
+  m.rheology = RheologyKind::hbp;
+  m.mu = 1.0;
+  m.m = 100;
+  m.yield = YieldKind::mohr_coulomb;
+  m.phi = phi;
+  m.cohesion = 5;
+  m.erodible = true;
+  return m;
+}
+
 SceneConfig slope_scene(double theta_deg, double H, int rows, const Material& m) {
   SceneConfig s;
   s.file = "<rheology-slope>";

@@ -55,6 +55,10 @@ ChannelResult run_channel(const Channel& c, int cells, double mu_max, double t_e
 // gravity is tilted by theta.
 SceneConfig slope_scene(double theta_deg, double H, int rows, const Material& m);
 
+// The erodible bed of the stability tests: HBP (mu 1 Pa s, m 100 s), Mohr-Coulomb phi, c 5 Pa,
+// rho0 1900.
+Material slope_bed(double phi);
+
 // Surface speed of a bi-viscous layer (mu = min(mu_p + tau_y/gd, mu_max)) of depth H with shear
 // stress G s at depth s: the exact answer the regularised solver should give.
 double biviscous_surface_speed(double G, double H, double tau_y, double mu_p, double mu_max);

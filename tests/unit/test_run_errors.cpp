@@ -150,17 +150,7 @@ TEST(RunLog, ViscosityCapShareIsReportedAndWarnedWhenItGoverns) {
 // and entrainment.csv report it as bed failure, apart from entrainment, and warn once; with
 // viscosity.implicit the log reports the solves at each snapshot.
 TEST(RunLog, BedFailureIsLoggedApartFromEntrainmentWithTheImplicitSolves) {
-  Material m;
-  m.name = "bed";
-  m.rho0 = 1900;
-  m.rheology = RheologyKind::hbp;
-  m.mu = 1.0;
-  m.m = 100;
-  m.yield = YieldKind::mohr_coulomb;
-  m.phi = 10;
-  m.cohesion = 5;
-  m.erodible = true;
-  SceneConfig s = cases::slope_scene(30, 0.1, 10, m);
+  SceneConfig s = cases::slope_scene(30, 0.1, 10, cases::slope_bed(10));
   s.viscosity.implicit = true;
   s.t_end = 0.2;
   s.output.every = 0.1;

@@ -304,23 +304,9 @@ TEST_P(GranularSliding, CoulombLayerAcceleratesAtItsFrictionLimit) {
   }
 }
 
-// The erodible bed of the stability tests: HBP, Mohr-Coulomb of friction angle phi, c 5 Pa. Mohr-
-// Coulomb: on the solver's fluid-like stress state (isotropic pressure + shear), plane-strain
-// Drucker-Prager is Mohr-Coulomb with tan(phi_eff) = 3 tan(phi) / sqrt(9 + 12 tan^2(phi)), i.e.
+// The erodible bed of the stability tests (slope_bed, rheology_cases.h) is Mohr-Coulomb because,
+// on the solver's fluid-like stress state (isotropic pressure + shear), plane-strain Drucker-Prager is Mohr-Coulomb with tan(phi_eff) = 3 tan(phi) / sqrt(9 + 12 tan^2(phi)), i.e.
 // phi_eff = 28.6 degrees for phi = 35: such a bed would fail at 30.
-Material slope_bed(double phi) {
-  Material m;
-  m.name = "bed";
-  m.rho0 = 1900;
-  m.rheology = RheologyKind::hbp;
-  m.mu = 1.0;
-  m.m = 100;
-  m.yield = YieldKind::mohr_coulomb;
-  m.phi = phi;
-  m.cohesion = 5;
-  m.erodible = true;
-  return m;
-}
 
 // An erodible bed on a 30 degree slope, nothing flowing on it: with phi 35 no particle moves
 // more than 0.1 dp in 5 s; with phi 10 the bed fails (held particles yield and slide).

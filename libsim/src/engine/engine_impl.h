@@ -240,7 +240,8 @@ class EngineT final : public Engine {
     const RheoView rv = rheo_view();
     const ImplicitView iv = implicit_view();
     const float fdt = float(dt);
-    const CgSums s0 = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitStartPass<K>{pv, g, fp_, k, rv, iv, fdt}, CgSumsAdd{});
+    const ImplicitSystem<K> sys{pv, g, fp_, k, rv, iv, fdt};
+    const CgSums s0 = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitStartPass<K>{sys}, CgSumsAdd{});
     const double tol = scene_.viscosity.implicit_tolerance;
     // Stop at tol of the RMS velocity, or of 1 um/s where everything is (nearly) at rest.
     const double stop = tol * tol * (s0.b + s0.c * 1e-12);
@@ -248,7 +249,7 @@ class EngineT final : public Engine {
     long it = 0;
     const long max_it = scene_.viscosity.implicit_max_iterations;
     while (rz > stop && it < max_it) {
-      const CgSums dq = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitProductPass<K>{pv, g, fp_, k, rv, iv, fdt}, CgSumsAdd{});
+      const CgSums dq = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitProductPass<K>{sys}, CgSumsAdd{});
       if (!(dq.a > 0)) break;  // d = 0 to rounding: converged
       const double alpha = rz / dq.a;
       const CgSums r1 = backend_.reduce(n_, CgSums{0, 0, 0}, ImplicitUpdatePass{vel_.data(), iv, float(alpha)}, CgSumsAdd{});

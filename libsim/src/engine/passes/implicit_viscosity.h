@@ -63,10 +63,9 @@ SK_HD void for_each_viscous_pair(const ParticlesView& p, const GridView& g, cons
   for_each_candidate(g, ix, iy, iz, body);
 }
 
-// Start from x0 = v*: r0 = m_i dt sum_j A_ij (v_j - v_i), the explicit viscous impulse. Returns
-// {r.z, sum m v*^2, sum m} for the stopping test.
+// What the neighbour sweeps of the solve read: the system over dt.
 template <class K>
-struct ImplicitStartPass {
+struct ImplicitSystem {
   ParticlesView p;
   GridView g;
   ForceParams f;
@@ -74,7 +73,18 @@ struct ImplicitStartPass {
   RheoView rv;
   ImplicitView iv;
   float dt;
+};
+
+// Start from x0 = v*: r0 = m_i dt sum_j A_ij (v_j - v_i), the explicit viscous impulse. Returns
+// {r.z, sum m v*^2, sum m} for the stopping test.
+template <class K>
+struct ImplicitStartPass {
+  ImplicitSystem<K> sys;
   SK_HD CgSums operator()(uint32_t i) const {
+    const ParticlesView& p = sys.p;
+    const RheoView& rv = sys.rv;
+    const ImplicitView& iv = sys.iv;
+    const float dt = sys.dt;
     const Vec3f vi = p.vel[i];
     iv.b[i] = vi;
     if (!implicit_unknown(rv, p.kind, i)) {
@@ -85,7 +95,7 @@ struct ImplicitStartPass {
     const float mi = rv.mat[p.material[i]].mass;
     float sa = 0.0f;
     Vec3f sv{0, 0, 0};
-    for_each_viscous_pair(p, g, f, k, rv, i, [&](uint32_t j, float a, bool) SK_INLINE_LAMBDA {
+    for_each_viscous_pair(p, sys.g, sys.f, sys.k, rv, i, [&](uint32_t j, float a, bool) SK_INLINE_LAMBDA {
       sa += a;
       sv += (viscous_velocity(p, j) - vi) * a;
     });
@@ -101,20 +111,18 @@ struct ImplicitStartPass {
 // q = K d over the unknowns (the fixed neighbours' part is in r already). Returns {d.q, 0, 0}.
 template <class K>
 struct ImplicitProductPass {
-  ParticlesView p;
-  GridView g;
-  ForceParams f;
-  K k;
-  RheoView rv;
-  ImplicitView iv;
-  float dt;
+  ImplicitSystem<K> sys;
   SK_HD CgSums operator()(uint32_t i) const {
+    const ParticlesView& p = sys.p;
+    const RheoView& rv = sys.rv;
+    const ImplicitView& iv = sys.iv;
+    const float dt = sys.dt;
     if (!implicit_unknown(rv, p.kind, i)) {
       iv.q[i] = Vec3f{0, 0, 0};
       return {0, 0, 0};
     }
     Vec3f s{0, 0, 0};
-    for_each_viscous_pair(p, g, f, k, rv, i, [&](uint32_t j, float a, bool unknown) SK_INLINE_LAMBDA {
+    for_each_viscous_pair(p, sys.g, sys.f, sys.k, rv, i, [&](uint32_t j, float a, bool unknown) SK_INLINE_LAMBDA {
       if (unknown) s += iv.d[j] * a;
     });
     const Vec3f di = iv.d[i];
