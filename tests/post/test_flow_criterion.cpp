@@ -3,13 +3,12 @@
 // by its column (above the old fixed 0.1 m threshold). The hazard maxima must be the slab's.
 #include <gtest/gtest.h>
 
-#include <gdal_priv.h>
-
 #include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "post/band.h"
 #include "post/synthetic.h"
 #include "sekiryu/post/export.h"
 #include "sekiryu/post/raster.h"
@@ -17,38 +16,6 @@
 
 namespace sekiryu::post {
 namespace {
-
-struct Band {
-  std::vector<float> v;
-  std::array<double, 6> gt{};
-  int nx = 0, ny = 0;
-  std::string threshold, source, radius;
-  float at(double x, double y) const {
-    const int c = int(std::floor((x - gt[0]) / gt[1])), r = int(std::floor((y - gt[3]) / gt[5]));
-    return v[size_t(r) * size_t(nx) + size_t(c)];
-  }
-  float max() const { return *std::max_element(v.begin(), v.end()); }
-};
-
-Band read_band(const fs::path& file) {
-  Band b;
-  std::unique_ptr<GDALDataset> ds(GDALDataset::FromHandle(GDALOpenEx(file.c_str(), GDAL_OF_RASTER, nullptr, nullptr, nullptr)));
-  EXPECT_TRUE(ds) << file;
-  if (!ds) return b;
-  ds->GetGeoTransform(b.gt.data());
-  b.nx = ds->GetRasterXSize();
-  b.ny = ds->GetRasterYSize();
-  b.v.resize(size_t(b.nx) * size_t(b.ny));
-  EXPECT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, b.nx, b.ny, b.v.data(), b.nx, b.ny, GDT_Float32, 0, 0), CE_None);
-  auto item = [&](const char* k) {
-    const char* s = ds->GetMetadataItem(k);
-    return std::string(s ? s : "");
-  };
-  b.threshold = item("SEKIRYU_FLOW_THRESHOLD_M");
-  b.source = item("SEKIRYU_FLOW_THRESHOLD");
-  b.radius = item("SEKIRYU_SMOOTHING_RADIUS_M");
-  return b;
-}
 
 // dp 0.5 m (cell dp, h 2 dp): a 6 x 6 m slab 1.5 m deep at 1 m/s; three runaways on dry ground
 // ahead of it and one in the air just above it, at 20 m/s.
@@ -116,9 +83,9 @@ TEST(FlowCriterion, RunawayParticlesNeitherCountAsFlowNorSetTheMaxima) {
   EXPECT_NEAR(speed.at(3.25, 3.25), 1.0, 1e-5);
   EXPECT_NEAR(impact.at(3.25, 3.25), 1000.0, 0.05);
   // How the rasters were made is in their metadata.
-  EXPECT_NEAR(std::stod(speed.threshold), thr, 1e-9 * thr);  // written with 10 digits
-  EXPECT_NE(speed.source.find("automatic"), std::string::npos) << speed.source;
-  EXPECT_EQ(std::stod(speed.radius), 2.0);
+  EXPECT_NEAR(std::stod(speed.tag("SEKIRYU_FLOW_THRESHOLD_M")), thr, 1e-9 * thr);  // written with 10 digits
+  EXPECT_NE(speed.tag("SEKIRYU_FLOW_THRESHOLD").find("automatic"), std::string::npos) << speed.tag("SEKIRYU_FLOW_THRESHOLD");
+  EXPECT_EQ(std::stod(speed.tag("SEKIRYU_SMOOTHING_RADIUS_M")), 2.0);
 
   // A given threshold below two particles' worth is used, with a warning.
   o.threshold = 0.1;
@@ -128,7 +95,7 @@ TEST(FlowCriterion, RunawayParticlesNeitherCountAsFlowNorSetTheMaxima) {
   ASSERT_FALSE(given.warnings.empty());
   EXPECT_TRUE(std::any_of(given.warnings.begin(), given.warnings.end(),
                           [](const std::string& w) { return w.find("two particles' worth") != std::string::npos; }));
-  EXPECT_EQ(read_band(tmp.path / "out_given/max_speed.tif").source, "given");
+  EXPECT_EQ(read_band(tmp.path / "out_given/max_speed.tif").tag("SEKIRYU_FLOW_THRESHOLD"), "given");
 }
 
 }  // namespace

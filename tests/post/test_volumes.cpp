@@ -3,12 +3,11 @@
 // its area are entrained and carried 1.2 m downstream.
 #include <gtest/gtest.h>
 
-#include <gdal_priv.h>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "post/band.h"
 #include "post/synthetic.h"
 #include "sekiryu/post/export.h"
 #include "sekiryu/post/volumes.h"
@@ -92,25 +91,18 @@ TEST(Volumes, ErosionDepthRasterAndFilesFromExport) {
   o.out_dir = (run.tmp.path / "out").string();
   const ExportResult r = export_run(run.dir.string(), o);
   ASSERT_EQ(r.files.size(), 3u);
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open((run.tmp.path / "out/erosion_depth.tif").c_str(), GDAL_OF_RASTER));
-  ASSERT_TRUE(ds);
-  const int nx = ds->GetRasterXSize(), ny = ds->GetRasterYSize();
-  std::vector<float> v(size_t(nx) * ny);
-  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nx, ny, v.data(), nx, ny, GDT_Float32, 0, 0), CE_None);
-  double gt[6];
-  ds->GetGeoTransform(gt);
+  const Band b = read_band(run.tmp.path / "out/erosion_depth.tif");
   double eroded_volume = 0;
   int two_layers = 0;
-  for (int row = 0; row < ny; ++row)
-    for (int c = 0; c < nx; ++c) {
-      const double x = gt[0] + (c + 0.5) * gt[1], y = gt[3] + (row + 0.5) * gt[5];
-      const float e = v[size_t(row) * nx + c];
+  for (int row = 0; row < b.ny; ++row)
+    for (int c = 0; c < b.nx; ++c) {
+      const double x = b.x(c), y = b.y(row);
+      const float e = b.v[size_t(row) * b.nx + c];
       const bool in = x > 1.0 && x < 1.5 && y > 0.5 && y < 1.5;
       ASSERT_NE(e, kNodata) << x << ", " << y;  // the whole grid is terrain
       EXPECT_NEAR(e, in ? 2 * kDp : 0.0, 1e-6) << x << ", " << y;
       two_layers += in;
-      eroded_volume += e * gt[1] * -gt[5];
+      eroded_volume += e * b.cell_area();
     }
   EXPECT_EQ(two_layers, 200);
   EXPECT_NEAR(eroded_volume, 400 * kV, 1e-6);
@@ -146,25 +138,18 @@ TEST(Volumes, BedFailureIsReportedApartFromEntrainment) {
   o.out_dir = (run.tmp.path / "out").string();
   const ExportResult r = export_run(run.dir.string(), o);
   ASSERT_EQ(r.files.size(), 2u);
-  GDALAllRegister();
   for (const bool failure : {false, true}) {
     const fs::path f = run.tmp.path / "out" / (failure ? "bed_failure_depth.tif" : "erosion_depth.tif");
-    std::unique_ptr<GDALDataset> ds(GDALDataset::Open(f.c_str(), GDAL_OF_RASTER));
-    ASSERT_TRUE(ds) << f;
-    const int nx = ds->GetRasterXSize(), ny = ds->GetRasterYSize();
-    std::vector<float> v(size_t(nx) * ny);
-    ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nx, ny, v.data(), nx, ny, GDT_Float32, 0, 0), CE_None);
-    double gt[6];
-    ds->GetGeoTransform(gt);
+    const Band b = read_band(f);
     double volume = 0;
-    for (int row = 0; row < ny; ++row)
-      for (int c = 0; c < nx; ++c) {
-        const double x = gt[0] + (c + 0.5) * gt[1], y = gt[3] + (row + 0.5) * gt[5];
-        const float e = v[size_t(row) * nx + c];
+    for (int row = 0; row < b.ny; ++row)
+      for (int c = 0; c < b.nx; ++c) {
+        const double x = b.x(c), y = b.y(row);
+        const float e = b.v[size_t(row) * b.nx + c];
         const bool eroded = x > 1.0 && x < 1.5 && y > 0.5 && y < 1.5;
         const bool mine = eroded && ((y < 1.0) == failure);
         EXPECT_NEAR(e, mine ? 2 * kDp : 0.0, 1e-6) << f << " " << x << ", " << y;
-        volume += e * gt[1] * -gt[5];
+        volume += e * b.cell_area();
       }
     EXPECT_NEAR(volume, 200 * kV, 1e-6) << f;
   }

@@ -16,6 +16,16 @@ namespace sekiryu::detail {
 
 template <class T> struct TypeTag { using type = T; };
 
+// The kernel, the first of the runtime choices below; alone for passes that no other choice
+// specialises (the implicit viscous solve).
+template <class F>
+void dispatch_kernel(const SceneConfig& s, F&& f) {
+  switch (s.kernel.kind) {
+    case KernelKind::wendland: return f(TypeTag<sph::WendlandC2>{});
+    case KernelKind::cubic: return f(TypeTag<sph::CubicSpline>{});
+  }
+}
+
 // Runtime scene choices -> compile-time specialisations, in one place (STYLE.md 5).
 // Rheology (materials) is a fourth axis; it never meets SPS (the parser refuses the pair), so
 // that variant is not compiled.
@@ -47,10 +57,7 @@ void dispatch_physics(const SceneConfig& s, F&& f) {
         return with_ddt(k, std::integral_constant<ViscosityKind, ViscosityKind::laminar_sps>{});
     }
   };
-  switch (s.kernel.kind) {
-    case KernelKind::wendland: return with_visc(TypeTag<sph::WendlandC2>{});
-    case KernelKind::cubic: return with_visc(TypeTag<sph::CubicSpline>{});
-  }
+  return dispatch_kernel(s, with_visc);
 }
 
 // Elastoplastic shear modulus: the scene's, or Poisson's ratio 0.3 on the EOS bulk modulus
@@ -406,10 +413,7 @@ class EngineT final : public Engine {
     return {acc_.data(), imp_r_.data(), imp_d_.data(), imp_q_.data(), imp_diag_.data()};
   }
   void solve_viscous(double dt) {
-    switch (scene_.kernel.kind) {
-      case KernelKind::wendland: return solve_viscous_impl<sph::WendlandC2>(dt);
-      case KernelKind::cubic: return solve_viscous_impl<sph::CubicSpline>(dt);
-    }
+    dispatch_kernel(scene_, [&](auto k) { this->template solve_viscous_impl<typename decltype(k)::type>(dt); });
   }
 
   ParticlesView pview() {

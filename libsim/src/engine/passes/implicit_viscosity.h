@@ -36,33 +36,6 @@ SK_HD bool implicit_unknown(const RheoView& rv, const uint8_t* kind, uint32_t i)
   return kind[i] == uint8_t(Kind::fluid) && !is_deposited(rv, kind[i], i);
 }
 
-// on(j, A_ij, unknown_j) for every neighbour the explicit Morris term of ForcePass would sum over
-// for a moving particle i (walls only with viscosity.boundary; a wall shows mu_i).
-template <class K, class F>
-SK_HD void for_each_viscous_pair(const ParticlesView& p, const GridView& g, const ForceParams& f, const K& k,
-                                 const RheoView& rv, uint32_t i, const F& on) {
-  const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
-  const float rhoi = p.rho[i], mui = rv.mu[i];
-  auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
-    if (j == i) return;
-    const uint8_t kj = p.kind[j];
-    const bool wall = is_boundary(kj);
-    if (wall && !f.visc_boundary) return;
-    const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
-    const float r2 = norm2(rij);
-    if (r2 >= f.r2max || r2 < 1e-24f) return;
-    const float fac = k.fac(sqrtf(r2));
-    const float mj = wall ? f.mass : rv.mat[p.material[j]].mass;
-    const float muj = wall ? mui : rv.mu[j];
-    const float a = -sph::morris_coefficient(mj, rheo::pair_viscosity(mui, muj, f.pair_mean), r2, fac, rhoi,
-                                             p.rho[j], f.eta2);
-    on(j, a, implicit_unknown(rv, p.kind, j));
-  };
-  int ix, iy, iz;
-  cell_of(g, xi, yi, zi, ix, iy, iz);
-  for_each_candidate(g, ix, iy, iz, body);
-}
-
 // What the neighbour sweeps of the solve read: the system over dt.
 template <class K>
 struct ImplicitSystem {
@@ -73,6 +46,34 @@ struct ImplicitSystem {
   RheoView rv;
   ImplicitView iv;
   float dt;
+
+  SK_HD bool unknown(uint32_t i) const { return implicit_unknown(rv, p.kind, i); }
+  SK_HD float mass(uint32_t i) const { return rv.mat[p.material[i]].mass; }
+
+  // on(j, A_ij, unknown_j) for every neighbour the explicit Morris term of ForcePass would sum over
+  // for a moving particle i (walls only with viscosity.boundary; a wall shows mu_i).
+  template <class F>
+  SK_HD void for_each_pair(uint32_t i, const F& on) const {
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const float rhoi = p.rho[i], mui = rv.mu[i];
+    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
+      if (j == i) return;
+      const bool wall = is_boundary(p.kind[j]);
+      if (wall && !f.visc_boundary) return;
+      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+      const float r2 = norm2(rij);
+      if (r2 >= f.r2max || r2 < 1e-24f) return;
+      const float fac = k.fac(sqrtf(r2));
+      const float mj = wall ? f.mass : mass(j);
+      const float muj = wall ? mui : rv.mu[j];
+      const float a = -sph::morris_coefficient(mj, rheo::pair_viscosity(mui, muj, f.pair_mean), r2, fac, rhoi,
+                                               p.rho[j], f.eta2);
+      on(j, a, unknown(j));
+    };
+    int ix, iy, iz;
+    cell_of(g, xi, yi, zi, ix, iy, iz);
+    for_each_candidate(g, ix, iy, iz, body);
+  }
 };
 
 // Start from x0 = v*: r0 = m_i dt sum_j A_ij (v_j - v_i), the explicit viscous impulse. Returns
@@ -81,26 +82,23 @@ template <class K>
 struct ImplicitStartPass {
   ImplicitSystem<K> sys;
   SK_HD CgSums operator()(uint32_t i) const {
-    const ParticlesView& p = sys.p;
-    const RheoView& rv = sys.rv;
     const ImplicitView& iv = sys.iv;
-    const float dt = sys.dt;
-    const Vec3f vi = p.vel[i];
+    const Vec3f vi = sys.p.vel[i];
     iv.b[i] = vi;
-    if (!implicit_unknown(rv, p.kind, i)) {
+    if (!sys.unknown(i)) {
       iv.r[i] = iv.d[i] = Vec3f{0, 0, 0};
       iv.diag[i] = 1.0f;
       return {0, 0, 0};
     }
-    const float mi = rv.mat[p.material[i]].mass;
+    const float mi = sys.mass(i);
     float sa = 0.0f;
     Vec3f sv{0, 0, 0};
-    for_each_viscous_pair(p, sys.g, sys.f, sys.k, rv, i, [&](uint32_t j, float a, bool) SK_INLINE_LAMBDA {
+    sys.for_each_pair(i, [&](uint32_t j, float a, bool) SK_INLINE_LAMBDA {
       sa += a;
-      sv += (viscous_velocity(p, j) - vi) * a;
+      sv += (viscous_velocity(sys.p, j) - vi) * a;
     });
-    const float diag = mi * (1.0f + dt * sa);
-    const Vec3f r = sv * (mi * dt);
+    const float diag = mi * (1.0f + sys.dt * sa);
+    const Vec3f r = sv * (mi * sys.dt);
     iv.r[i] = r;
     iv.d[i] = r * (1.0f / diag);
     iv.diag[i] = diag;
@@ -113,20 +111,17 @@ template <class K>
 struct ImplicitProductPass {
   ImplicitSystem<K> sys;
   SK_HD CgSums operator()(uint32_t i) const {
-    const ParticlesView& p = sys.p;
-    const RheoView& rv = sys.rv;
     const ImplicitView& iv = sys.iv;
-    const float dt = sys.dt;
-    if (!implicit_unknown(rv, p.kind, i)) {
+    if (!sys.unknown(i)) {
       iv.q[i] = Vec3f{0, 0, 0};
       return {0, 0, 0};
     }
     Vec3f s{0, 0, 0};
-    for_each_viscous_pair(p, sys.g, sys.f, sys.k, rv, i, [&](uint32_t j, float a, bool unknown) SK_INLINE_LAMBDA {
+    sys.for_each_pair(i, [&](uint32_t j, float a, bool unknown) SK_INLINE_LAMBDA {
       if (unknown) s += iv.d[j] * a;
     });
     const Vec3f di = iv.d[i];
-    const Vec3f q = di * iv.diag[i] - s * (rv.mat[p.material[i]].mass * dt);
+    const Vec3f q = di * iv.diag[i] - s * (sys.mass(i) * sys.dt);
     iv.q[i] = q;
     return {double(dot(di, q)), 0, 0};
   }
