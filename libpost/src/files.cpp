@@ -2,6 +2,7 @@
 #include "sekiryu/post/files.h"
 
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace sekiryu::post {
@@ -10,6 +11,14 @@ namespace fs = std::filesystem;
 std::string temp_path(const std::string& final_path) {
   const fs::path p(final_path);
   return (p.parent_path() / (p.stem().string() + ".tmp" + p.extension().string())).string();
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + path + " (disk full?)");
 }
 
 void publish(const std::string& tmp, const std::string& path) {

@@ -80,8 +80,10 @@ void place_structures(const Lattice& lat, const std::vector<Structure>& structur
       if (!(ground < 1e300)) throw InputError(rep.label + ": the DTM " + dtm.file + " has no ground along the dam's axis");
       rep.crest_z = s.crest_z ? *s.crest_z : ground + s.height;
       for (size_t c : band) {
-        const int32_t n = int32_t(std::floor((rep.crest_z - zs[c]) / dp + 1e-9));
-        if (n <= 0) continue;  // the bank stands above the crest here
+        // To the nearest particle, as buildings: with floor a dam one particle high at a coarse
+        // dp (2 m at dp 2 m) loses every column to rounding and the scene cannot be prepared.
+        const int32_t n = int32_t(std::lround((rep.crest_z - zs[c]) / dp));
+        if (n <= 0) continue;  // the bank stands above the crest (within dp/2) here
         st_owner[c] = owner;
         st_n[c] = n;
         cols.push_back(c);

@@ -305,8 +305,8 @@ TEST(Export, GeoreferencedRunGivesEveryProduct) {
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   // Every product but the level set (asked for by name).
   const std::vector<std::string> every = {"arrival.tif", "bed_failure_depth.tif", "deposit.tif", "erosion_depth.tif", "extent.geojson", "extent.gpkg",
-                                    "max_depth.tif", "max_impact.tif", "max_pressure.tif", "max_speed.tif", "terrain.vtp", "volumes.csv",
-                                    "volumes.h5"};
+                                    "max_depth.tif", "max_impact.tif", "max_pressure.tif", "max_speed.tif", "runout.json", "terrain.vtp",
+                                    "volumes.csv", "volumes.h5"};
   EXPECT_EQ(files_in(out), every);
   for (const char* f : {"deposit.tif", "max_depth.tif", "max_speed.tif", "max_impact.tif", "max_pressure.tif", "arrival.tif"})
     expect_raster(out / f, gt, crs);

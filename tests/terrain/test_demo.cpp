@@ -22,6 +22,7 @@ namespace {
 using namespace test;
 
 const fs::path kDemo = fs::path(SEKIRYU_DATA_DIR) / "demo-catchment";
+const fs::path kGully = fs::path(SEKIRYU_DATA_DIR) / "gully-catchment";
 constexpr double kPi = 3.14159265358979323846;
 
 // `terrain_tests --regenerate-demo --gtest_filter='DemoCatchment.*'` rewrites the files.
@@ -77,6 +78,48 @@ TEST(DemoCatchment, PreparesWithItsVolumesAndStructures) {
   EXPECT_GE(min_distance(p, o.dp, is_mass, is_wall), 0.5 * o.dp);
   std::printf("[ demo dp 1 ] %zu particles: %zu boundary (%zu structures), %zu bed (%.1f m3), %zu fluid (%.1f m3)\n", p.size(),
               r.boundary, r.structure, r.bed, r.bed_volume, r.fluid, r.source_volume);
+}
+
+// The same flag rewrites data/gully-catchment.
+TEST(GullyCatchment, CommittedFilesAreTheGenerators) {
+  const GullyCatchment d;
+  if (::sekiryu::test::flags().regenerate_demo) write_gully_catchment(d, kGully.string());
+  const auto dir = fresh_dir("gully_gen");
+  write_gully_catchment(d, dir.string());
+  for (const char* f : {"area.geojson", "source.geojson"}) EXPECT_EQ(slurp(dir / f), slurp(kGully / f)) << f;
+  const Dtm a = load_dtm((kGully / "dtm.tif").string()), b = load_dtm((dir / "dtm.tif").string());
+  ASSERT_EQ(a.z.size(), b.z.size());
+  for (size_t k = 0; k < a.z.size(); ++k) ASSERT_EQ(a.z[k], b.z[k]) << k;
+  EXPECT_EQ(a.crs_name, "EPSG:32632");
+  EXPECT_LT(fs::file_size(kGully / "dtm.tif"), 200'000u);
+  // The closed-form thalweg drop against a midpoint sum of tan(angle), 0.01 m steps.
+  double z = 0;
+  for (double u = 0.005; u < 500; u += 0.01) z += 0.01 * std::tan(d.slope_deg(u) * kPi / 180);
+  EXPECT_NEAR(d.thalweg_drop(500), z, 1e-3);
+  EXPECT_NEAR(d.slope_deg(0), 43, 1e-12);
+  EXPECT_NEAR(d.slope_deg(220), 30, 1e-12);
+  EXPECT_NEAR(d.slope_deg(450), 5, 1e-12);
+}
+
+TEST(GullyCatchment, PreparesItsThreeThousandCubicMetreSource) {
+  const auto dir = fresh_dir("gully_prep");
+  PrepareOptions o;
+  o.dtm = (kGully / "dtm.tif").string();
+  o.area = (kGully / "area.geojson").string();
+  o.sources = {(kGully / "source.geojson").string()};
+  o.materials = (kGully / "materials.yaml").string();
+  o.dp = 2.0;
+  o.zeta = 10;
+  o.t_end = 1;
+  o.out = (dir / "gully").string();
+  const PrepareResult r = prepare(o);
+  // 60 x 16 m x 3.125 m along the meandering axis; the lattice at dp 2 holds it within 5%.
+  EXPECT_LT(std::abs(r.source_volume / 3000.0 - 1), 0.05) << r.source_volume;
+  const SceneConfig s = load_scene(r.scene_file);
+  const ParticleSet p = build_particles(s);
+  EXPECT_GE(min_distance(p, o.dp, is_mass, is_wall), 0.5 * o.dp);
+  std::printf("[ gully dp 2 ] %zu particles: %zu boundary, %zu fluid (%.1f m3)\n", p.size(), r.boundary, r.fluid,
+              r.source_volume);
 }
 
 }  // namespace

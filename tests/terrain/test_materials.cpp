@@ -88,13 +88,13 @@ TEST(PrepareMaterials, DamsAndBuildingsStandOnTheTerrain) {
   // above the lowest ground on the axis. The plane falls towards +x by 0.2 m/m.
   EXPECT_EQ(dam["columns"], 2 * 14);
   EXPECT_NEAR(dam["crest_z_m"].get<double>(), faux_elevation(s, s.x0 + 13, 0) + 1.5, 1e-4);
-  // floor((crest - z) / dp): 3 at x = 13.25 (1.55 m), 2 at x = 12.75 (1.45 m)
-  EXPECT_EQ(dam["particles"], 14 * (3 + 2));
+  // round((crest - z) / dp): 3 at x = 13.25 (1.55 m) and at x = 12.75 (1.45 m)
+  EXPECT_EQ(dam["particles"], 14 * (3 + 3));
   // The building: 8 x 6 columns, all within 3 of its outside (walls): 48 x 4 particles.
   EXPECT_EQ(house["type"], "building");
   EXPECT_EQ(house["columns"], 48);
   EXPECT_EQ(house["particles"], 48 * 4);
-  EXPECT_EQ(j["counts"]["structures"], 14 * 5 + 48 * 4);
+  EXPECT_EQ(j["counts"]["structures"], 14 * 6 + 48 * 4);
   // No bed under the dam: 2 x 8 of the zone's 12 x 8 columns are the dam's.
   EXPECT_EQ(j["erosion_zones"][0]["structure_columns"], 16);
   EXPECT_EQ(j["erosion_zones"][0]["columns"], 80);

@@ -22,6 +22,8 @@
 
 #include "cases/post_cases.h"
 #include "cases/rheology_cases.h"
+#include "sekiryu/post/files.h"
+#include "sekiryu/post/runout.h"
 #include "sekiryu/sim/engine.h"
 
 namespace {
@@ -324,6 +326,26 @@ Rows bench_products_case(Params& p) {
   return {{{"particles", n}, {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}}};
 }
 
+// A finished run's run-out figures: the export's runout product, without GDAL (the GPU machine's
+// pack has none), written to RUN/runout.json.
+Rows runout_case(Params& p) {
+  const std::string run = p.str("run", "");
+  const double cell = p.num("cell", 0), threshold = p.num("threshold", 0);
+  p.str("device", "cpu");
+  p.check_all_used("runout");
+  if (run.empty()) throw std::invalid_argument("runout: --run DIR (a run folder with snapshots/) is required");
+  double used = 0;
+  const post::Runout r =
+      post::runout_of_run(run, cell, threshold > 0 ? std::optional<double>(threshold) : std::nullopt, &used);
+  post::write_text(run + "/runout.json", post::runout_json(r, used));
+  if (!r.released) return {{{"run", run}, {"threshold_m", used}, {"released", false}}};
+  const post::RunoutFront last = r.series.empty() ? post::RunoutFront{} : r.series.back();
+  return {{{"run", run}, {"threshold_m", used}, {"extent_m2", r.extent_area}, {"reach_m", r.reach_length},
+           {"reach_angle_deg", r.reach_angle_deg}, {"last_toe_m", r.stop_length}, {"last_angle_deg", r.stop_angle_deg},
+           {"last_area_m2", r.stop_area}, {"last_max_depth_m", r.stop_max_depth}, {"centre_travel_m", r.centre_travel},
+           {"last_mean_speed_m_s", last.mean_speed}}};
+}
+
 struct Case {
   const char* name;
   std::function<Rows(Params&)> run;
@@ -347,6 +369,7 @@ const std::vector<Case>& all_cases() {
       {"louvain", louvain_case, "Louvain erosional dam break: rows (bed rows, 6), h_over_dp (0: sqrt 2)"},
       {"hydrostatic-wall-force", wall_force_case, "settled tank's wall pair force: steps (20000)"},
       {"bench-products", bench_products_case, "export and render timings: particles (150000), keep (DIR), no_vdb"},
+      {"runout", runout_case, "a finished run's run-out figures (RUN/runout.json): run (DIR), cell (0: the run's), threshold (0: automatic)"},
   };
   return c;
 }

@@ -52,6 +52,15 @@ std::function<int()> add_export(CLI::App& app) {
       std::printf("%d snapshots -> %zu files:\n", r.snapshots, r.files.size());
       for (const auto& f : r.files) std::printf("  %s\n", f.c_str());
       if (r.extent_area > 0) std::printf("extent: %.6g m2, perimeter %.6g m\n", r.extent_area, r.extent_perimeter);
+      if (r.runout && r.runout->released) {
+        const auto& ro = *r.runout;
+        std::printf("run-out: reach %.4g m (drop %.4g m, travel angle %.3g deg)", ro.reach_length, ro.reach_drop,
+                    ro.reach_angle_deg);
+        if (ro.stopped_anywhere)
+          std::printf("; last snapshot: toe %.4g m (%.3g deg), %.4g m2, up to %.3g m deep, centre moved %.4g m",
+                      ro.stop_length, ro.stop_angle_deg, ro.stop_area, ro.stop_max_depth, ro.centre_travel);
+        std::printf("\n");
+      }
     }
     return 0;
   };

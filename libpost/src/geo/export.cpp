@@ -22,6 +22,7 @@
 #include "sekiryu/post/level_set.h"
 #include "sekiryu/post/process.h"
 #include "sekiryu/post/run_files.h"
+#include "sekiryu/post/runout.h"
 #include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/post/volumes.h"
 #include "sekiryu/sim/engine.h"
@@ -45,6 +46,9 @@ const std::vector<ProductInfo>& products() {
        "bed lowering by the flow: entrained bed particles by the cell they started in, x dp^3 / cell area"},
       {"bed-failure-depth", "bed_failure_depth.tif", "m",
        "bed lowering by bed failure (released with nothing moving on them), as erosion-depth"},
+      {"runout", "runout.json", "m, m2, deg",
+       "run-out length, drop and travel angle from the release's apex to the farthest extent cell and to the last "
+       "snapshot's flow; deposit area and depth"},
       {"volumes", "volumes.csv, volumes.h5", "m3", "fluid, source, entrained, held bed, moving, deposited, by material"},
       {"terrain", "terrain.vtp", "m", "the terrain (top boundary particles + dp/2) as a ParaView surface"},
 #ifdef SEKIRYU_HAVE_VDB
@@ -276,6 +280,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   // Erosion: the cell each held bed particle of the first snapshot started in, by id.
   std::vector<long> bed_cell;
   Raster terrain0;
+  RunoutSeries runout;
   std::vector<std::string> volume_warnings;
   std::optional<VolumeSeries> volumes;
   if (wants("volumes")) volumes.emplace(VolumeOptions{}, &volume_warnings);
@@ -388,6 +393,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       if (flowing && arrival.v[c] == kNodata) arrival.v[c] = float(meta.time);
     }
     if (k == 0) terrain0 = s.terrain;
+    if (wants("runout")) runout.add(s, meta.time, threshold);
     if (k == 0)
       for (size_t c = 0; c < grid.size(); ++c) erosion.v[c] = failure.v[c] = s.depth.v[c] == kNodata ? kNodata : 0.0f;
     if (k + 1 == snaps.size()) {
@@ -476,6 +482,15 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
         if (std::string(file).ends_with(".csv")) write_csv(staged.back().first, volumes->table());
         else write_h5(staged.back().first, {volumes->table()});
       }
+    }
+    if (wants("runout")) {
+      res.runout = runout.result();
+      if (!res.runout->released)
+        warn("runout: no cell of any snapshot reached the threshold " + std::to_string(threshold) +
+             " m: there is no release to measure the run-out from");
+      const std::string path = (out / "runout.json").string();
+      staged.emplace_back(temp_path(path), path);
+      write_text(staged.back().first, runout_json(*res.runout, threshold));
     }
     if (wants("extent")) {
       for (const char* file : {"extent.gpkg", "extent.geojson"}) {

@@ -10,6 +10,7 @@
 
 #include "sekiryu/post/raster.h"
 #include "sekiryu/post/run_files.h"
+#include "sekiryu/post/runout.h"
 #include "sekiryu/sim/scene.h"
 
 namespace sekiryu::post {
@@ -51,6 +52,7 @@ struct ExportResult {
   double extent_perimeter = 0;  // m
   double threshold = 0;         // m, the flow threshold used (given or automatic)
   double smoothing_radius = 0;  // m, of the flow criterion
+  std::optional<Runout> runout;  // with the runout product
 };
 
 // Reads every snapshot (a missing or truncated one: InputError naming it), accumulates the

@@ -8,6 +8,7 @@
 namespace sekiryu::post {
 
 std::string temp_path(const std::string& final_path);            // "<dir>/<stem>.tmp<ext>"
+void write_text(const std::string& path, const std::string& text);  // or throws naming the path
 void publish(const std::string& tmp, const std::string& path);   // renames tmp to path, or throws
 void publish(const std::vector<std::string>& finals);             // renames every temp_path(f) to f
 void discard(const std::vector<std::string>& finals);             // removes every temp_path(f)

@@ -27,4 +27,30 @@ struct DemoCatchment {
 // member). materials.yaml is written by hand (data/demo-catchment/README.md).
 void write_demo_catchment(const DemoCatchment& d, const std::string& dir);
 
+// The gully catchment (data/gully-catchment): the shape of the steep gullies the field cases are
+// run on (a 43-30 degree gully on a 5 m DTM, a 3,000 m3 source on its 36.5-33 degree scar), with
+// the irregular ground of a real DTM (roughness waves) and a meandering axis. Local coordinates
+// as the demo's.
+struct GullyCatchment {
+  double x0 = 613000, y0 = 5101000;  // m, north-west corner (EPSG:32632)
+  double length = 720, width = 160;  // m
+  double cell = 5.0;                 // m, DTM pixels
+  double z_top = 1800;               // m at u = 0 on the axis
+  double steep_top_deg = 43, scar_deg = 30, mouth_deg = 12, fan_deg = 5;  // thalweg angle, linear between the knots
+  double scar_end = 220, gully_end = 360, fan_start = 420;                // m in u
+  double thalweg_v = 80, meander_amplitude = 8, meander_wavelength = 160;  // m
+  double floor_width = 4, side_deg = 35;                                  // the gully's cross-section
+  double fan_half_width = 40;        // m off the axis where the fan's valley sides begin
+  double counter_slope_start = 660;  // m in u
+  double roughness = 1.0;            // m, peak amplitude of the roughness waves (sum of weights 1)
+  double source_start = 110;         // m in u: the source covers 110-170 m (36.5-33 degrees)
+  double slope_deg(double u) const;      // thalweg angle
+  double thalweg_drop(double u) const;   // m below z_top along the axis
+  double axis_v(double u) const;         // m, the meandering axis
+  double elevation(double u, double v) const;
+};
+
+// Writes dtm.tif, area.geojson and source.geojson into `dir`; materials.yaml is by hand.
+void write_gully_catchment(const GullyCatchment& d, const std::string& dir);
+
 }  // namespace sekiryu::terrain
