@@ -42,9 +42,9 @@ pack_solver() (
   set -euo pipefail
   cmake -S . -B build/device -G Ninja -DCMAKE_BUILD_TYPE=Release -DSEKIRYU_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 \
     -DSEKIRYU_WERROR=ON -DSEKIRYU_CPU_ARCH=x86-64-v3 -DSEKIRYU_GEO=OFF -DSEKIRYU_VDB=OFF -DSEKIRYU_RENDER=OFF >/dev/null
-  cmake --build build/device --target sekiryu gpu_tests validation_tests sekiryu_measure
+  cmake --build build/device --target sekiryu gpu_tests validation_tests unit_tests sekiryu_measure
   rm -rf .devlibs && mkdir -p .devlibs/lib .devlibs/bin
-  cp build/device/apps/sekiryu/sekiryu build/device/tests/gpu_tests build/device/tests/validation_tests \
+  cp build/device/apps/sekiryu/sekiryu build/device/tests/gpu_tests build/device/tests/validation_tests build/device/tests/unit_tests \
       build/device/tools/measure/sekiryu_measure .devlibs/bin/
   for b in .devlibs/bin/*; do ldd "$b" | awk '/=>/ {print $3}'; done | sort -u |
     grep -vE 'libc\.so|libm\.so|libresolv|libpthread|libdl\.so|librt\.so' | xargs -I{} cp -L {} .devlibs/lib/

@@ -414,7 +414,9 @@ PrepareResult prepare(const PrepareOptions& o) {
   const double dp = o.dp;
   t.domain_min = {m.xmin - dp, m.ymin - dp, m.terrain_zmin - 2 * dp};
   t.domain_max = {m.xmax + dp, m.ymax + dp, std::max(m.terrain_zmax, m.fluid_zmax) + m.max_depth + 10 * dp};
-  t.domain_note = "terrain bounding box; z from below the deepest layer to above the highest mass";
+  t.domain_note = "terrain bounding box; z from below the deepest layer to above the highest mass; the flow leaves "
+                  "through every face and off the terrain (outflow.csv)";
+  t.outflow = true;
   t.crs = dtm.crs_name.empty() ? dtm.crs_wkt : dtm.crs_name;
   t.geotransform = dtm.geotransform;
   t.materials = mp;

@@ -30,6 +30,7 @@ struct SceneText {
   std::string c0_note;
   std::array<double, 3> domain_min{}, domain_max{};
   std::string domain_note;
+  bool outflow = false;             // a DTM scene: the flow leaves through every face and off the terrain
   std::optional<std::string> crs;   // georef, when the scene is georeferenced
   std::array<double, 6> geotransform{};
   std::vector<Motion> motions;

@@ -220,6 +220,22 @@ TEST(Scene, TwoDimensionalUsesXZPlane) {
                {"mem.yaml:7:", "domain.periodic", "y cannot be periodic"});
 }
 
+// Outflow faces by name (or all of them), the terrain test, and a periodic axis' faces refused.
+TEST(Scene, OutflowFacesAndTerrainOutflow) {
+  const SceneConfig s = parse_scene(kMinimal + "domain:\n  outflow: [xmax, zmin]\n  terrain_outflow: true\n", "m");
+  EXPECT_EQ(s.domain.outflow, (std::array<bool, 6>{false, true, false, false, true, false}));
+  EXPECT_TRUE(s.domain.terrain_outflow);
+  EXPECT_TRUE(s.domain.any_outflow());
+  const SceneConfig all = parse_scene(kMinimal + "domain:\n  outflow: [all]\n", "m");
+  EXPECT_EQ(all.domain.outflow, (std::array<bool, 6>{true, true, true, true, true, true}));
+  EXPECT_FALSE(all.domain.terrain_outflow);
+  EXPECT_FALSE(parse_scene(kMinimal, "m").domain.any_outflow());
+  expect_error(kMinimal + "domain:\n  outflow: [xmax, top]\n", {"mem.yaml:6:", "domain.outflow", "top"});
+  expect_error(kMinimal + "domain:\n  periodic: [x]\n  outflow: [xmin]\n",
+               {"mem.yaml:7:", "domain.outflow", "axis x is periodic"});
+  expect_error(kMinimal + "domain:\n  terrain_outflow: maybe\n", {"mem.yaml:6:", "domain.terrain_outflow"});
+}
+
 TEST(SceneErrors, MissingFile) {
   try {
     load_scene("/nonexistent/dir/scene.yaml");

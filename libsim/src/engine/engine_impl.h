@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "sekiryu/sim/engine.h"
 #include "passes.h"
@@ -112,8 +114,10 @@ class EngineT final : public Engine {
  public:
   EngineT(const SceneConfig& scene, const ParticleSet& ps, Device dev)
       : scene_(scene), d_(derive(scene, ps)), run_(run_constants(scene, d_)), dev_(dev), n_(uint32_t(ps.size())) {
+    id_end_ = n_ ? ps.id[n_ - 1] + 1 : 0;
     allocate();
     upload(ps);
+    if (scene_.domain.terrain_outflow) make_terrain_floor(ps);
     setup_params();
   }
 
@@ -210,21 +214,28 @@ class EngineT final : public Engine {
     B::download(s.kind.data(), kind_.data(), n_);
     B::download(s.group.data(), group_.data(), n_);
     if (!material_.empty()) B::download(s.material.data(), material_.data(), n_);
+    // Back to id order: ids are unique below id_end_, with gaps where particles left (outflow).
+    std::vector<uint32_t> at(id_end_, ~0u);
+    for (uint32_t i = 0; i < n_; ++i) at[s.id[i]] = i;
+    std::vector<uint32_t> order;
+    order.reserve(n_);
+    for (uint32_t k = 0; k < id_end_; ++k)
+      if (at[k] != ~0u) order.push_back(at[k]);
     out.resize(n_);
-    for (uint32_t i = 0; i < n_; ++i) {  // back to id order
-      const uint32_t k = s.id[i];
-      out.pos[k] = {x[i], y[i], z[i]};
-      out.vel[k] = s.vel[i]; out.rho[k] = s.rho[i]; out.id[k] = k;
-      out.kind[k] = s.kind[i]; out.group[k] = s.group[i]; out.material[k] = s.material[i];
+    for (uint32_t j = 0; j < n_; ++j) {
+      const uint32_t i = order[j];
+      out.pos[j] = {x[i], y[i], z[i]};
+      out.vel[j] = s.vel[i]; out.rho[j] = s.rho[i]; out.id[j] = s.id[i];
+      out.kind[j] = s.kind[i]; out.group[j] = s.group[i]; out.material[j] = s.material[i];
     }
     out.stress.clear();
     if (!stress_.empty()) {
       std::vector<sph::Sym3> t(n_);
       B::download(t.data(), stress_.data(), n_);
       out.stress.resize(n_);
-      for (uint32_t i = 0; i < n_; ++i) {
-        const sph::Sym3& a = t[i];
-        out.stress[s.id[i]] = DeviatoricStress{a.xx, a.xy, a.xz, a.yy, a.yz, a.zz};
+      for (uint32_t j = 0; j < n_; ++j) {
+        const sph::Sym3& a = t[order[j]];
+        out.stress[j] = DeviatoricStress{a.xx, a.xy, a.xz, a.yy, a.yz, a.zz};
       }
     }
   }
@@ -442,14 +453,95 @@ class EngineT final : public Engine {
   }
 
   void sort_and_reorder() {
-    B::for_each(n_, KeyPass{pview(), gview(), key_.data()});
+    B::for_each(n_, KeyPass{pview(), gview(), key_.data(), floor_.empty() ? nullptr : floor_.data(), float(2 * d_.h)});
     const uint32_t nc = gview().ncells();
     backend_.sort(key_.data(), perm_.data(), n_, nc);
     if (n_ > 0 && B::read(key_.data() + (n_ - 1)) >= nc) {
       reorder_all();  // keep the state consistent for the report
-      throw SimulationError(describe_bad_particle());
+      if (!scene_.domain.any_outflow()) throw SimulationError(describe_bad_particle());
+      // The flagged particles sort last: [first, n_). Remove them, or stop on one that may not leave.
+      B::for_each(nc + 1, CellBeginPass{key_.data(), cbegin_.data(), n_});
+      const uint32_t first = B::read(cbegin_.data() + nc);
+      take_leaving(first);
+      n_ = first;
+      return;
     }
     reorder_all();
+  }
+
+  // The particles [first, n_) the key pass flagged: each leaves through an outflow face or the
+  // terrain test, or stops the run (a stop face, a boundary particle, a non-finite state).
+  void take_leaving(uint32_t first) {
+    const uint32_t m = n_ - first;
+    std::vector<double> x(m), y(m), z(m);
+    std::vector<Vec3f> v(m);
+    std::vector<float> r(m);
+    std::vector<uint32_t> id(m);
+    std::vector<uint8_t> kind(m), mat(m, 0);
+    B::download(x.data(), x_.data() + first, m);
+    B::download(y.data(), y_.data() + first, m);
+    B::download(z.data(), z_.data() + first, m);
+    B::download(v.data(), vel_.data() + first, m);
+    B::download(r.data(), rho_.data() + first, m);
+    B::download(id.data(), id_.data() + first, m);
+    B::download(kind.data(), kind_.data() + first, m);
+    if (!material_.empty()) B::download(mat.data(), material_.data() + first, m);
+    const Vec3d lo = d_.domain_min, hi = d_.domain_max;
+    const GridView g = gview();
+    std::vector<OutflowEvent> out;
+    out.reserve(m);
+    for (uint32_t k = 0; k < m; ++k) {
+      const bool finite = std::isfinite(x[k]) && std::isfinite(y[k]) && std::isfinite(z[k]) && std::isfinite(v[k].x) &&
+                          std::isfinite(v[k].y) && std::isfinite(v[k].z) && std::isfinite(r[k]);
+      const bool mass = kind[k] == uint8_t(Kind::fluid) || kind[k] == uint8_t(Kind::bed);
+      OutflowEvent e{time_, id[k], kind[k], mat[k], {x[k], y[k], z[k]}, v[k], OutflowReason::off_terrain};
+      bool may_leave = false;
+      if (finite && mass) {
+        const double c[3] = {x[k], y[k], z[k]}, a[3] = {lo.x, lo.y, lo.z}, b[3] = {hi.x, hi.y, hi.z};
+        const int dims = scene_.dimension == 2 ? 2 : 3;
+        int face = -1;
+        for (int ax = 0; ax < 3 && face < 0; ++ax) {
+          if (dims == 2 && ax == 1) continue;
+          if (c[ax] < a[ax]) face = 2 * ax;
+          else if (c[ax] >= b[ax]) face = 2 * ax + 1;
+        }
+        if (face >= 0) {
+          e.reason = OutflowReason(face);
+          may_leave = scene_.domain.outflow[size_t(face)];
+        } else if (!floor_host_.empty()) {
+          const int ix = GridView::axis_cell(x[k], g.ox, g.cx, g.nx), iy = GridView::axis_cell(y[k], g.oy, g.cy, g.ny);
+          const float f = floor_host_[size_t(iy) * size_t(g.nx) + size_t(ix)];
+          e.reason = std::isnan(f) ? OutflowReason::off_terrain : OutflowReason::below_terrain;
+          may_leave = true;
+        }
+      }
+      if (!may_leave) throw SimulationError(describe_particle(id[k], kind[k], {x[k], y[k], z[k]}, v[k], r[k], finite));
+      out.push_back(e);
+    }
+    outflow_.insert(outflow_.end(), out.begin(), out.end());
+  }
+
+  // The terrain under each (ix, iy) grid column: the lowest fixed boundary particle's z, NaN where
+  // the column holds none (off the terrain).
+  void make_terrain_floor(const ParticleSet& ps) {
+    const GridView g = gview();
+    floor_host_.assign(size_t(g.nx) * size_t(g.ny), std::numeric_limits<float>::quiet_NaN());
+    for (size_t i = 0; i < ps.size(); ++i) {
+      if (ps.kind[i] != uint8_t(Kind::boundary_fixed)) continue;
+      const int ix = GridView::axis_cell(ps.pos[i].x, g.ox, g.cx, g.nx), iy = GridView::axis_cell(ps.pos[i].y, g.oy, g.cy, g.ny);
+      if (ix < 0 || ix >= g.nx || iy < 0 || iy >= g.ny) continue;
+      float& f = floor_host_[size_t(iy) * size_t(g.nx) + size_t(ix)];
+      const float z = float(ps.pos[i].z);
+      if (std::isnan(f) || z < f) f = z;
+    }
+    floor_.resize(floor_host_.size());
+    B::upload(floor_.data(), floor_host_.data(), floor_host_.size());
+  }
+
+  std::vector<OutflowEvent> take_outflow() override {
+    std::vector<OutflowEvent> e;
+    e.swap(outflow_);
+    return e;
   }
   void reorder_all() {
     reorder(x_); reorder(y_); reorder(z_); reorder(vel_); reorder(rho_); reorder(id_);
@@ -550,23 +642,31 @@ class EngineT final : public Engine {
                           std::isfinite(s.rho[i]);
       const bool inside = p.x >= lo.x && p.x < hi.x && p.y >= lo.y && p.y < hi.y && p.z >= lo.z && p.z < hi.z;
       if (finite && inside) continue;
-      std::ostringstream os;
-      os << "stopped at t = " << time_ << " s (step " << steps_ << "): particle " << s.id[i]
-         << " (" << (s.kind[i] == 0 ? "fluid" : "boundary") << ") "
-         << (finite ? "left the domain" : "has a non-finite state (NaN/Inf)") << " at ("
-         << p.x << ", " << p.y << ", " << p.z << ") m with velocity (" << v.x << ", " << v.y
-         << ", " << v.z << ") m/s and density " << s.rho[i] << " kg/m3; domain is ("
-         << lo.x << ", " << lo.y << ", " << lo.z << ") .. (" << hi.x << ", " << hi.y << ", "
-         << hi.z << ") m";
-      if (finite) os << " (enlarge domain.min/max if the flow may go there)";
-      else os << " (try a smaller integrator.cfl or more viscosity)";
-      return os.str();
+      return describe_particle(s.id[i], s.kind[i], p, v, s.rho[i], finite);
     }
     return "stopped: a particle left the domain (not found on download)";
+  }
+  std::string describe_particle(uint32_t id, uint8_t kind, Vec3d p, Vec3f v, float rho, bool finite) const {
+    const Vec3d lo = d_.domain_min, hi = d_.domain_max;
+    std::ostringstream os;
+    os << "stopped at t = " << time_ << " s (step " << steps_ << "): particle " << id
+       << " (" << (kind == 0 ? "fluid" : kind == uint8_t(Kind::bed) ? "bed" : "boundary") << ") "
+       << (finite ? "left the domain" : "has a non-finite state (NaN/Inf)") << " at ("
+       << p.x << ", " << p.y << ", " << p.z << ") m with velocity (" << v.x << ", " << v.y
+       << ", " << v.z << ") m/s and density " << rho << " kg/m3; domain is ("
+       << lo.x << ", " << lo.y << ", " << lo.z << ") .. (" << hi.x << ", " << hi.y << ", "
+       << hi.z << ") m";
+    if (finite) os << " (enlarge domain.min/max if the flow may go there, or let it out: domain.outflow)";
+    else os << " (try a smaller integrator.cfl or more viscosity)";
+    return os.str();
   }
 
   SceneConfig scene_;
   Derived d_;
+  uint32_t id_end_ = 0;  // one past the largest id (ids stay unique as particles leave)
+  std::vector<OutflowEvent> outflow_;  // taken out since the last take_outflow()
+  std::vector<float> floor_host_;      // terrain outflow: the floor per grid column, as floor_
+  Buf<float> floor_;
   RunConstants run_;  // what every snapshot carries for the products
   Device dev_;
   uint32_t n_;

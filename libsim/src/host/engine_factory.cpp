@@ -171,10 +171,24 @@ RunConstants run_constants(const SceneConfig& s, const Derived& d) {
   return r;
 }
 
+const char* outflow_reason_name(Engine::OutflowReason r) {
+  switch (r) {
+    case Engine::OutflowReason::xmin: return "xmin";
+    case Engine::OutflowReason::xmax: return "xmax";
+    case Engine::OutflowReason::ymin: return "ymin";
+    case Engine::OutflowReason::ymax: return "ymax";
+    case Engine::OutflowReason::zmin: return "zmin";
+    case Engine::OutflowReason::zmax: return "zmax";
+    case Engine::OutflowReason::off_terrain: return "off_terrain";
+    case Engine::OutflowReason::below_terrain: return "below_terrain";
+  }
+  return "?";
+}
+
 std::unique_ptr<Engine> make_engine(const SceneConfig& scene, const ParticleSet& particles,
                                     Device device) {
-  for (size_t i = 0; i < particles.size(); ++i)
-    if (particles.id[i] != i) throw InputError(scene.file + ": particles must be in id order");
+  for (size_t i = 1; i < particles.size(); ++i)
+    if (particles.id[i] <= particles.id[i - 1]) throw InputError(scene.file + ": particles must be in id order");
   if (scene.motions.size() > 16) throw InputError(scene.file + ": at most 16 motions");
   if (device == Device::automatic) device = cuda_available() ? Device::cuda : Device::cpu;
   if (device == Device::cuda) {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include <stdexcept>
 
@@ -25,7 +26,9 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   if (!sc.file.empty() && fs::exists(sc.file)) sc.file = fs::absolute(sc.file).lexically_normal().string();
   if (!opt.restart.empty()) {
     resumed = read_snapshot(opt.restart, &resumed_meta);
-    if (resumed.size() != built.size() || resumed_meta.dp != scene.dp || resumed_meta.scene != scene.name)
+    // Outflow takes particles out: a checkpoint then holds fewer than the scene builds.
+    const bool count_ok = scene.domain.any_outflow() ? resumed.size() <= built.size() : resumed.size() == built.size();
+    if (!count_ok || resumed_meta.dp != scene.dp || resumed_meta.scene != scene.name)
       throw InputError(opt.restart + ": snapshot of scene '" + resumed_meta.scene + "' with " +
                        std::to_string(resumed.size()) + " particles at dp " + std::to_string(resumed_meta.dp) +
                        " m does not belong to scene '" + scene.name + "' (" + std::to_string(built.size()) +
@@ -95,6 +98,53 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
           "They are counted apart from entrainment (entrainment.csv, volumes, bed_failure_depth.tif)");
     }
   };
+  // Outflow: every particle taken out, once, with where, when and why (outflow.csv), and the
+  // running volume per material in the log.
+  std::ofstream outflow_csv;
+  std::vector<double> left_volume(std::max<size_t>(1, scene.materials.size()), 0.0);
+  size_t left_count = 0;
+  if (scene.domain.any_outflow()) {
+    const fs::path op = fs::path(opt.out_dir) / "outflow.csv";
+    const bool fresh = opt.restart.empty() || !fs::exists(op);
+    outflow_csv.open(op, fresh ? std::ios::trunc : std::ios::app);
+    if (!outflow_csv) throw std::runtime_error("cannot write " + op.string());
+    if (fresh) outflow_csv << "time_s,id,material,kind,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg\n";
+    outflow_csv.precision(10);
+  }
+  auto material_name = [&](uint8_t m) { return scene.materials.empty() ? std::string("fluid") : scene.materials[m].name; };
+  auto outflow = [&] {
+    if (!outflow_csv.is_open()) return;
+    const std::vector<Engine::OutflowEvent> ev = engine->take_outflow();
+    for (const Engine::OutflowEvent& e : ev) {
+      const double rho0 = scene.materials.empty() ? scene.eos.rho0 : scene.materials[e.material].rho0;
+      outflow_csv << e.time << ',' << e.id << ',' << material_name(e.material) << ','
+                  << (e.kind == uint8_t(Kind::bed) ? "bed" : "fluid") << ',' << e.pos.x << ',' << e.pos.y << ','
+                  << e.pos.z << ',' << e.vel.x << ',' << e.vel.y << ',' << e.vel.z << ','
+                  << outflow_reason_name(e.reason) << ',' << pvol << ',' << rho0 * pvol << '\n';
+      left_volume[e.material] += pvol;
+      ++left_count;
+    }
+    if (!ev.empty()) outflow_csv << std::flush;
+  };
+  bool outflow_warned = false;
+  auto outflow_line = [&](double t) {
+    if (left_count == 0) return;
+    std::string per;
+    for (size_t m = 0; m < left_volume.size(); ++m)
+      if (left_volume[m] > 0) {
+        char c[96];
+        std::snprintf(c, sizeof c, "%s%s %.4g m3", per.empty() ? "" : ", ", material_name(uint8_t(m)).c_str(), left_volume[m]);
+        per += c;
+      }
+    char line[320];
+    std::snprintf(line, sizeof line, "t = %.4g s: outflow: %zu particles left the simulation (%s)", t, left_count, per.c_str());
+    log(line);
+    if (!outflow_warned) {
+      outflow_warned = true;
+      log("warning: outflow: particles are leaving the simulation (domain.outflow, domain.terrain_outflow); each is in "
+          "outflow.csv with where, when and why, and the volume products count them as left_m3");
+    }
+  };
   // The viscosity cap's share of the motion (yield-stress materials): below yield a capped
   // particle creeps as a fluid of viscosity mu_max, so where most moving particles sit at the
   // cap the run-out is set by a numerical parameter, and the run says so (issue 33).
@@ -146,6 +196,8 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     }
   };
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
+    outflow();
+    outflow_line(m.time);
     entrainment(p, m.time);
     cap_share(m.time);
     implicit_solves(m.time);
@@ -187,6 +239,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     res.ok = false;
     res.error = e.what();
   }
+  outflow();  // those taken out since the last snapshot (a stopped run too)
   res.snapshots = index;
   res.steps = engine->steps();
   res.time = engine->time();

@@ -223,6 +223,9 @@ inline constexpr Name<GaugeKind> kGaugeKinds[] = {{"point", GaugeKind::point},
                                               {"wall", GaugeKind::wall},
                                               {"section", GaugeKind::section}};
 inline constexpr Name<int> kAxes[] = {{"x", 0}, {"y", 1}, {"z", 2}};
+// Domain faces (DomainFace order), named as boxes' faces; `all` stands for the six.
+inline constexpr Name<int> kDomainFaces[] = {{"xmin", 0}, {"xmax", 1}, {"ymin", 2}, {"ymax", 3},
+                                             {"zmin", 4}, {"zmax", 5}, {"all", 6}};
 
 template <class T, std::size_t N>
 T pick(const Field& f, const YAML::Node& n, const Name<T> (&names)[N]) {

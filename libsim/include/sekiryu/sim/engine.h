@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "sekiryu/sim/particles.h"
 #include "sekiryu/sim/scene.h"
@@ -51,7 +52,7 @@ class Engine {
   virtual double dt() const = 0;                 // s, last step
   virtual long steps() const = 0;
   virtual size_t size() const = 0;
-  virtual void download(ParticleSet& out) const = 0;  // in id order
+  virtual void download(ParticleSet& out) const = 0;  // in id order (gaps where particles left)
   virtual SnapshotMeta meta() const = 0;
   virtual size_t device_bytes() const = 0;       // bytes held by particle/grid buffers
   virtual const Derived& derived() const = 0;
@@ -77,9 +78,23 @@ class Engine {
     long solves = 0, iterations = 0, max_iterations = 0, unconverged = 0;
   };
   virtual ImplicitReport implicit_viscosity() = 0;
+  // Outflow (domain.outflow, domain.terrain_outflow): the particles taken out of the simulation
+  // since the last call, each once, at the start of the step that found them (time() then).
+  enum class OutflowReason : uint8_t { xmin, xmax, ymin, ymax, zmin, zmax, off_terrain, below_terrain };
+  struct OutflowEvent {
+    double time = 0;  // s
+    uint32_t id = 0;
+    uint8_t kind = 0, material = 0;
+    Vec3d pos{};
+    Vec3f vel{};
+    OutflowReason reason{};
+  };
+  virtual std::vector<OutflowEvent> take_outflow() = 0;
 };
+const char* outflow_reason_name(Engine::OutflowReason r);  // "xmin", ..., "off_terrain", "below_terrain"
 
-// Particles must be in id order (id[i] == i). Throws InputError on an inconsistent scene.
+// Particles must be in id order (ids strictly increasing: 0..N-1 for a scene, with gaps in a
+// snapshot taken after outflow). Throws InputError on an inconsistent scene.
 std::unique_ptr<Engine> make_engine(const SceneConfig& scene, const ParticleSet& particles,
                                     Device device);
 

@@ -172,6 +172,19 @@ struct NeighbourConfig {
 struct DomainConfig {
   std::optional<Vec3d> min, max;   // m; default: particle bounding box plus margin
   std::array<bool, 3> periodic{false, false, false};
+  // Outflow (docs/scene.md, "domain"): fluid and bed particles that cross a face marked here
+  // (xmin, xmax, ymin, ymax, zmin, zmax) leave the simulation, counted (Engine::take_outflow);
+  // crossing another face stops the run.
+  std::array<bool, 6> outflow{false, false, false, false, false, false};
+  // Terrain scenes: a fluid particle over a grid column with no fixed boundary particle (off the
+  // terrain: it left the computation area) or more than 2h below the column's lowest one (it
+  // fell through the terrain) leaves too.
+  bool terrain_outflow = false;
+  bool any_outflow() const {
+    for (bool b : outflow)
+      if (b) return true;
+    return terrain_outflow;
+  }
 };
 
 struct OutputConfig {

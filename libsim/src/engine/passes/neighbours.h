@@ -6,10 +6,15 @@ namespace sekiryu::detail {
 
 // Cell key per particle; particles outside the domain or with non-finite state get key
 // ncells, which sorts last, so one read after the sort tells whether the run must stop.
+// Key ncells: outside the domain, not finite, or (terrain outflow, `floor` set) a fluid particle
+// over a column without terrain or more than `below` under its lowest fixed boundary particle
+// (NaN floor: no terrain there). They sort last; the engine removes or reports them.
 struct KeyPass {
   ParticlesView p;
   GridView g;
   uint32_t* key;
+  const float* floor = nullptr;  // per (ix, iy) column, terrain outflow only
+  float below = 0;
   SK_HD void operator()(uint32_t i) const {
     const double x = p.x[i], y = p.y[i], z = p.z[i];
     const Vec3f v = p.vel[i];
@@ -19,7 +24,9 @@ struct KeyPass {
     const int ix = finite ? GridView::axis_cell(x, g.ox, g.cx, g.nx) : -1;
     const int iy = finite ? GridView::axis_cell(y, g.oy, g.cy, g.ny) : -1;
     const int iz = finite ? GridView::axis_cell(z, g.oz, g.cz, g.nz) : -1;
-    const bool inside = ix >= 0 && ix < g.nx && iy >= 0 && iy < g.ny && iz >= 0 && iz < g.nz;
+    bool inside = ix >= 0 && ix < g.nx && iy >= 0 && iy < g.ny && iz >= 0 && iz < g.nz;
+    if (inside && floor && p.kind[i] == uint8_t(Kind::fluid))
+      inside = z >= double(floor[size_t(iy) * size_t(g.nx) + size_t(ix)]) - double(below);  // false on NaN
     key[i] = inside ? g.key(ix, iy, iz) : g.ncells();
   }
 };
