@@ -6,7 +6,9 @@
 # recommends for it): the three columns of docs/accuracy.md.
 # DP defaults to 2 m (45 k particles, 375 of them the 3,000 m3 source: the resolution a user
 # first tries on a 5 m DTM); 1 m gives 182 k (3,000 fluid), 0.5 m 742 k (24,000 fluid).
-# SEKIRYU names the binary (default: build/cpu/apps/sekiryu/sekiryu).
+# SEKIRYU names the binary (default: build/cpu/apps/sekiryu/sekiryu); LAYERS the terrain's boundary
+# layers (prepare's --layers; default 5 for elastoplastic, whose extrapolated walls let a settling
+# deposit through 3 layers on the 30-36 degree gully at dp 0.5 m (docs/accuracy.md), else 3).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: scripts/prepare_gully.sh OUT [DP] [T_END]}
@@ -16,12 +18,12 @@ law=${4:-hbp}
 bin=${SEKIRYU:-build/cpu/apps/sekiryu/sekiryu}
 d=data/gully-catchment
 case $law in
-  hbp | hbp-implicit) materials=$d/materials.yaml ;;
-  elastoplastic) materials=$d/materials-elastoplastic.yaml ;;
+  hbp | hbp-implicit) materials=$d/materials.yaml; layers=${LAYERS:-3} ;;
+  elastoplastic) materials=$d/materials-elastoplastic.yaml; layers=${LAYERS:-5} ;;
   *) echo "scripts/prepare_gully.sh: LAW '$law': expected hbp, hbp-implicit or elastoplastic" >&2; exit 2 ;;
 esac
 "$bin" prepare --dtm "$d/dtm.tif" --area "$d/area.geojson" --materials "$materials" \
-  --source "$d/source.geojson" --dp "$dp" --zeta 10 --t-end "$t_end" --output-every 1 \
+  --source "$d/source.geojson" --dp "$dp" --zeta 10 --t-end "$t_end" --output-every 1 --layers "$layers" \
   --name gully-catchment --force --out "$out" >/dev/null
 scene=$out/scene.yaml
 edit() {  # one key of the written scene, which has every key once

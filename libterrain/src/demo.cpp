@@ -112,7 +112,8 @@ double DemoCatchment::elevation(double u, double v) const {
   // On the fan a gentle convexity (0.5% per metre off the axis) spreads the flow.
   const double fan = (1 - fade) * 0.005 * std::abs(v - thalweg_v);
   // The foot of the fan meets the opposite valley side, a parabola steepening to 60 degrees
-  // (22 m high), which keeps the flow on the terrain (the solver has no outflow yet).
+  // (22 m high), which keeps the flow on the terrain (built when a particle leaving the domain
+  // stopped the run; kept so that the demo's figures stay comparable).
   const double rise = u > counter_slope_start ? 0.5 * counter_slope_end_tan * (u - counter_slope_start) *
                                                     (u - counter_slope_start) / (length - counter_slope_start)
                                               : 0.0;
@@ -177,7 +178,7 @@ double GullyCatchment::elevation(double u, double v) const {
   const double fan = (1 - fade) * 0.01 * off;
   const double side_off = std::max(0.0, off - fan_half_width);
   const double sides = (1 - fade) * side_off * side_off / 20.0;
-  // The fan's foot meets the opposite valley side (a parabola): the solver has no outflow yet.
+  // The fan's foot meets the opposite valley side (a parabola), which keeps the run-out on the terrain.
   const double rise = u > counter_slope_start ? 0.5 * 1.2 * (u - counter_slope_start) * (u - counter_slope_start) /
                                                     (length - counter_slope_start)
                                               : 0.0;

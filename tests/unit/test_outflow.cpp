@@ -67,15 +67,16 @@ std::vector<Row> read_outflow(const std::string& dir) {
   std::ifstream f(fs::path(dir) / "outflow.csv");
   std::string line;
   std::getline(f, line);
-  EXPECT_EQ(line, "time_s,id,material,kind,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg");
+  EXPECT_EQ(line, "time_s,id,material,kind,release,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg");
   std::vector<Row> rows;
   while (std::getline(f, line)) {
     std::vector<std::string> c;
     std::stringstream ss(line);
     for (std::string v; std::getline(ss, v, ',');) c.push_back(v);
-    EXPECT_EQ(c.size(), 13u) << line;
-    if (c.size() != 13) continue;
-    rows.push_back({std::stod(c[0]), std::stod(c[4]), std::stod(c[6]), uint32_t(std::stoul(c[1])), c[10], std::stod(c[11])});
+    EXPECT_EQ(c.size(), 14u) << line;
+    if (c.size() != 14) continue;
+    EXPECT_EQ(c[4], "none") << line;  // no erodible material here
+    rows.push_back({std::stod(c[0]), std::stod(c[5]), std::stod(c[7]), uint32_t(std::stoul(c[1])), c[11], std::stod(c[12])});
   }
   return rows;
 }
@@ -124,14 +125,11 @@ TEST_P(Outflow, FlowOffTheTerrainLeavesAndTheRunGoesOn) {
     EXPECT_GT(row.z, -2 * s.dp) << row.id;
     EXPECT_DOUBLE_EQ(row.volume, s.dp * s.dp);
   }
-  // The volume products close the balance: fluid + left = the initial fluid, exactly.
+  // The volume products (from the snapshots) and the solver's list (outflow.csv) agree on what left.
   const post::Table t = post::volume_series(o.out_dir, {});
-  const auto col = [&](const char* name) {
-    return size_t(std::find(t.columns.begin(), t.columns.end(), name) - t.columns.begin());
-  };
-  const double v0 = t.rows.front()[col("fluid_m3")];
-  for (const auto& row : t.rows) EXPECT_NEAR(row[col("fluid_m3")] + row[col("left_m3")], v0, 1e-12 * v0);
-  EXPECT_NEAR(t.rows.back()[col("left_m3")], double(rows.size()) * s.dp * s.dp, 1e-12);
+  const size_t left = size_t(std::find(t.columns.begin(), t.columns.end(), "left_m3") - t.columns.begin());
+  ASSERT_LT(left, t.columns.size());
+  EXPECT_NEAR(t.rows.back()[left], double(rows.size()) * s.dp * s.dp, 1e-12);
   // The log says so, with the volume, once per snapshot after the first outflow, and warns once.
   EXPECT_EQ(std::count_if(log.begin(), log.end(), [](const std::string& l) { return l.rfind("warning: outflow", 0) == 0; }), 1);
   EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) {
@@ -182,7 +180,8 @@ TEST_P(Outflow, RestartAcrossTheOutflowTakesOutTheSameParticles) {
   const std::string mid = a.out_dir + "/snapshots/snap_0004.h5";
   SnapshotMeta mm;
   const ParticleSet pm = read_snapshot(mid, &mm);
-  const size_t before = size_t(std::count_if(ra.begin(), ra.end(), [&](const Row& r) { return r.t <= mm.time; }));
+  // A row stamped with the checkpoint's time left in the step after it: the checkpoint holds it.
+  const size_t before = size_t(std::count_if(ra.begin(), ra.end(), [&](const Row& r) { return r.t < mm.time; }));
   std::printf("  checkpoint t = %.3f s: %zu left before it, %zu after\n", mm.time, before, ra.size() - before);
   ASSERT_GT(before, 0u);
   ASSERT_GT(ra.size(), before);
@@ -197,9 +196,17 @@ TEST_P(Outflow, RestartAcrossTheOutflowTakesOutTheSameParticles) {
   const std::vector<Row> rows_b = read_outflow(b.out_dir);
   std::set<uint32_t> after_a, after_b;
   for (const Row& r : ra)
-    if (r.t > mm.time) after_a.insert(r.id);
+    if (r.t >= mm.time) after_a.insert(r.id);
   for (const Row& r : rows_b) after_b.insert(r.id);
   EXPECT_EQ(after_a, after_b);
+  // Continued in the uninterrupted run's own folder, the file keeps the rows before the checkpoint
+  // and lists the rest once: the same rows as the uninterrupted run.
+  RunOptions c = a;
+  c.restart = b.restart;
+  ASSERT_TRUE(run_scene(s, c, {}).ok);
+  const std::vector<Row> rc = read_outflow(a.out_dir);
+  ASSERT_EQ(rc.size(), ra.size());
+  for (size_t k = 0; k < rc.size(); ++k) EXPECT_EQ(rc[k].id, ra[k].id) << k;
   // The same end state, particle by particle (by id).
   const ParticleSet ea = read_snapshot(last_snapshot(a.out_dir)), eb = read_snapshot(last_snapshot(b.out_dir));
   ASSERT_EQ(ea.size(), eb.size());

@@ -230,6 +230,9 @@ TEST(Scene, OutflowFacesAndTerrainOutflow) {
   EXPECT_EQ(all.domain.outflow, (std::array<bool, 6>{true, true, true, true, true, true}));
   EXPECT_FALSE(all.domain.terrain_outflow);
   EXPECT_FALSE(parse_scene(kMinimal, "m").domain.any_outflow());
+  // `all` with a periodic axis: the other axes' faces.
+  const SceneConfig per = parse_scene(kMinimal + "domain:\n  periodic: [y]\n  outflow: [all]\n", "m");
+  EXPECT_EQ(per.domain.outflow, (std::array<bool, 6>{true, true, false, false, true, true}));
   expect_error(kMinimal + "domain:\n  outflow: [xmax, top]\n", {"mem.yaml:6:", "domain.outflow", "top"});
   expect_error(kMinimal + "domain:\n  periodic: [x]\n  outflow: [xmin]\n",
                {"mem.yaml:7:", "domain.outflow", "axis x is periodic"});

@@ -398,7 +398,8 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       for (size_t c = 0; c < grid.size(); ++c) erosion.v[c] = failure.v[c] = s.depth.v[c] == kNodata ? kNodata : 0.0f;
     if (k + 1 == snaps.size()) {
       deposit = s.depth;
-      // A bed particle that yielded is fluid for good: the last snapshot holds all erosion.
+      // A bed particle that yielded is fluid for good: the last snapshot holds all erosion but
+      // that which left the run (outflow.csv lists it).
       const float per = float(dp * dp * dp / grid.cell_area());
       // Its group says how it left: entrained by the flow, or bed failure (BedRelease).
       if (wants("erosion-depth") || wants("bed-failure-depth"))

@@ -94,6 +94,7 @@ struct CudaBackend {
 
   // Radix sort on the bits the grid needs (keys <= nkeys); sorted keys back in keys, perm[new] = old.
   void sort(uint32_t* keys, uint32_t* perm, uint32_t n, uint32_t nkeys) {
+    if (n == 0) return;  // every particle left (outflow): a zero-block launch is an error
     if (keys_alt_.size() < n) { keys_alt_.resize(n); vals_.resize(n); }
     iota_kernel<<<(n + kBlock - 1) / kBlock, kBlock>>>(n, vals_.data());
     SK_CUDA(cudaGetLastError());

@@ -117,7 +117,16 @@ class EngineT final : public Engine {
     id_end_ = n_ ? ps.id[n_ - 1] + 1 : 0;
     allocate();
     upload(ps);
-    if (scene_.domain.terrain_outflow) make_terrain_floor(ps);
+    if (scene_.domain.terrain_outflow) {
+      // A grid column narrower than dp can fall between the terrain's particle columns, and fluid
+      // over it would count as off the terrain.
+      const GridView g = gview();
+      if (g.cx < scene_.dp * (1 - 1e-9) || (scene_.dimension == 3 && g.cy < scene_.dp * (1 - 1e-9)))
+        throw InputError(scene_.file + ": domain.terrain_outflow needs grid cells at least dp wide (cells of " +
+                         std::to_string(std::min(g.cx, scene_.dimension == 3 ? g.cy : g.cx)) + " m at dp " +
+                         std::to_string(scene_.dp) + " m: lower neighbours.cells_per_support or raise kernel.h_over_dp)");
+      make_terrain_floor(ps);
+    }
     setup_params();
   }
 
@@ -477,7 +486,7 @@ class EngineT final : public Engine {
     std::vector<Vec3f> v(m);
     std::vector<float> r(m);
     std::vector<uint32_t> id(m);
-    std::vector<uint8_t> kind(m), mat(m, 0);
+    std::vector<uint8_t> kind(m), mat(m, 0), grp(m);
     B::download(x.data(), x_.data() + first, m);
     B::download(y.data(), y_.data() + first, m);
     B::download(z.data(), z_.data() + first, m);
@@ -485,8 +494,8 @@ class EngineT final : public Engine {
     B::download(r.data(), rho_.data() + first, m);
     B::download(id.data(), id_.data() + first, m);
     B::download(kind.data(), kind_.data() + first, m);
+    B::download(grp.data(), group_.data() + first, m);
     if (!material_.empty()) B::download(mat.data(), material_.data() + first, m);
-    const Vec3d lo = d_.domain_min, hi = d_.domain_max;
     const GridView g = gview();
     std::vector<OutflowEvent> out;
     out.reserve(m);
@@ -494,23 +503,24 @@ class EngineT final : public Engine {
       const bool finite = std::isfinite(x[k]) && std::isfinite(y[k]) && std::isfinite(z[k]) && std::isfinite(v[k].x) &&
                           std::isfinite(v[k].y) && std::isfinite(v[k].z) && std::isfinite(r[k]);
       const bool mass = kind[k] == uint8_t(Kind::fluid) || kind[k] == uint8_t(Kind::bed);
-      OutflowEvent e{time_, id[k], kind[k], mat[k], {x[k], y[k], z[k]}, v[k], OutflowReason::off_terrain};
+      OutflowEvent e{time_, id[k], kind[k], mat[k], grp[k], {x[k], y[k], z[k]}, v[k], OutflowReason::off_terrain};
       bool may_leave = false;
       if (finite && mass) {
-        const double c[3] = {x[k], y[k], z[k]}, a[3] = {lo.x, lo.y, lo.z}, b[3] = {hi.x, hi.y, hi.z};
-        const int dims = scene_.dimension == 2 ? 2 : 3;
+        // The face from the key pass's own cell arithmetic (-1: the min face, n: the max face), so
+        // that the two never disagree at a face.
+        const int cell[3] = {GridView::axis_cell(x[k], g.ox, g.cx, g.nx), GridView::axis_cell(y[k], g.oy, g.cy, g.ny),
+                             GridView::axis_cell(z[k], g.oz, g.cz, g.nz)};
+        const int ncell[3] = {g.nx, g.ny, g.nz};
         int face = -1;
         for (int ax = 0; ax < 3 && face < 0; ++ax) {
-          if (dims == 2 && ax == 1) continue;
-          if (c[ax] < a[ax]) face = 2 * ax;
-          else if (c[ax] >= b[ax]) face = 2 * ax + 1;
+          if (cell[ax] < 0) face = 2 * ax;
+          else if (cell[ax] >= ncell[ax]) face = 2 * ax + 1;
         }
         if (face >= 0) {
           e.reason = OutflowReason(face);
           may_leave = scene_.domain.outflow[size_t(face)];
         } else if (!floor_host_.empty()) {
-          const int ix = GridView::axis_cell(x[k], g.ox, g.cx, g.nx), iy = GridView::axis_cell(y[k], g.oy, g.cy, g.ny);
-          const float f = floor_host_[size_t(iy) * size_t(g.nx) + size_t(ix)];
+          const float f = floor_host_[size_t(cell[1]) * size_t(g.nx) + size_t(cell[0])];
           e.reason = std::isnan(f) ? OutflowReason::off_terrain : OutflowReason::below_terrain;
           may_leave = true;
         }

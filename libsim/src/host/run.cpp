@@ -103,22 +103,42 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   std::ofstream outflow_csv;
   std::vector<double> left_volume(std::max<size_t>(1, scene.materials.size()), 0.0);
   size_t left_count = 0;
+  auto material_name = [&](uint8_t m) { return scene.materials.empty() ? std::string("fluid") : scene.materials[m].name; };
   if (scene.domain.any_outflow()) {
     const fs::path op = fs::path(opt.out_dir) / "outflow.csv";
-    const bool fresh = opt.restart.empty() || !fs::exists(op);
-    outflow_csv.open(op, fresh ? std::ios::trunc : std::ios::app);
+    const char* header = "time_s,id,material,kind,release,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg";
+    // A restart keeps the rows from before its checkpoint (the checkpoint still holds the
+    // particles stamped with its own time) and counts them; the run then lists the rest.
+    std::vector<std::string> kept;
+    if (!opt.restart.empty() && fs::exists(op)) {
+      std::ifstream in(op);
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line)) {
+        const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
+        if (c3 == std::string::npos || !(std::strtod(line.c_str(), nullptr) < resumed_meta.time)) continue;
+        const std::string mat = line.substr(c2 + 1, c3 - c2 - 1);
+        for (size_t m = 0; m < left_volume.size(); ++m)
+          if (material_name(uint8_t(m)) == mat) left_volume[m] += pvol;
+        ++left_count;
+        kept.push_back(line);
+      }
+    }
+    outflow_csv.open(op, std::ios::trunc);
     if (!outflow_csv) throw std::runtime_error("cannot write " + op.string());
-    if (fresh) outflow_csv << "time_s,id,material,kind,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg\n";
+    outflow_csv << header << '\n';
+    for (const std::string& line : kept) outflow_csv << line << '\n';
     outflow_csv.precision(10);
   }
-  auto material_name = [&](uint8_t m) { return scene.materials.empty() ? std::string("fluid") : scene.materials[m].name; };
   auto outflow = [&] {
     if (!outflow_csv.is_open()) return;
     const std::vector<Engine::OutflowEvent> ev = engine->take_outflow();
     for (const Engine::OutflowEvent& e : ev) {
       const double rho0 = scene.materials.empty() ? scene.eos.rho0 : scene.materials[e.material].rho0;
+      const bool eroded = !scene.materials.empty() && scene.materials[e.material].erodible && e.kind == uint8_t(Kind::fluid);
+      const char* release = !eroded ? "none" : e.group == uint8_t(BedRelease::failed) ? "bed_failure" : "entrained";
       outflow_csv << e.time << ',' << e.id << ',' << material_name(e.material) << ','
-                  << (e.kind == uint8_t(Kind::bed) ? "bed" : "fluid") << ',' << e.pos.x << ',' << e.pos.y << ','
+                  << (e.kind == uint8_t(Kind::bed) ? "bed" : "fluid") << ',' << release << ',' << e.pos.x << ',' << e.pos.y << ','
                   << e.pos.z << ',' << e.vel.x << ',' << e.vel.y << ',' << e.vel.z << ','
                   << outflow_reason_name(e.reason) << ',' << pvol << ',' << rho0 * pvol << '\n';
       left_volume[e.material] += pvol;

@@ -346,10 +346,10 @@ const std::vector<Key<DomainConfig>>& domain_keys() {
               "Upper corner of the domain"),
       custom_key<DomainConfig>("periodic", "list of names", "—", "`x`, `y`, `z` (no `y` in 2-D)", "", false, &periodic_text,
               "Periodic axes"),
-      custom_key<DomainConfig>("outflow", "list of names", "—", "`xmin`, `xmax`, `ymin`, `ymax`, `zmin`, `zmax`, `all`; not a periodic axis' faces", "[] (none)", false, &outflow_text,
+      custom_key<DomainConfig>("outflow", "list of names", "—", "`xmin`, `xmax`, `ymin`, `ymax`, `zmin`, `zmax`, `all` (the faces of every axis that is not periodic); not a periodic axis' faces by name", "[] (none)", false, &outflow_text,
               "Faces through which the flow leaves: a fluid or bed particle that crosses one is taken out of the simulation and counted (the run log, `outflow.csv`, `left_m3` in the volume products). Crossing any other face stops the run with the particle named, as without the key. `sekiryu prepare` writes `[all]`"),
       custom_key<DomainConfig>("terrain_outflow", "bool", "—", "", "false", false, &terrain_outflow_text,
-              "Terrain scenes: a fluid particle over a grid column that holds no fixed boundary particle (it left the computation area) or more than 2h below the lowest fixed boundary particle of its column (it fell through the terrain) is taken out and counted as outflow. One float per grid column, one read per fluid particle per step. `sekiryu prepare` writes `true`"),
+              "Terrain scenes: a fluid particle over a grid column that holds no fixed boundary particle (it left the computation area) or more than 2h below the lowest fixed boundary particle of its column (it fell through the terrain) is taken out and counted as outflow. Needs grid cells at least dp wide. One float per grid column, one read per fluid particle per step. `sekiryu prepare` writes `true`"),
   };
   return keys;
 }

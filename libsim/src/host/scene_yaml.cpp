@@ -204,14 +204,20 @@ SceneConfig build(const Field& top) {
       if (dim == 2 && k == 1) per.fail("in 2-D the model is the x-z plane, so y cannot be periodic");
       s.domain.periodic[k] = true;
     }
-  if (const Field out = domain["outflow"]; out.present())
+  if (const Field out = domain["outflow"]; out.present()) {
+    bool all = false;
     for (const int k : read_names(out, kDomainFaces)) {
-      if (k == 6) s.domain.outflow.fill(true);
+      if (k == 6) all = true;
       else s.domain.outflow[size_t(k)] = true;
     }
-  for (int a = 0; a < 3; ++a)
-    if (s.domain.periodic[size_t(a)] && (s.domain.outflow[size_t(2 * a)] || s.domain.outflow[size_t(2 * a + 1)]))
-      domain["outflow"].fail(std::string("axis ") + "xyz"[a] + " is periodic: its faces have no outflow");
+    for (int a = 0; a < 3; ++a)
+      if (s.domain.periodic[size_t(a)] && (s.domain.outflow[size_t(2 * a)] || s.domain.outflow[size_t(2 * a + 1)]))
+        out.fail(std::string("axis ") + "xyz"[a] + " is periodic: its faces have no outflow");
+    // `all`: every face of an axis that is not periodic.
+    if (all)
+      for (int a = 0; a < 3; ++a)
+        if (!s.domain.periodic[size_t(a)]) s.domain.outflow[size_t(2 * a)] = s.domain.outflow[size_t(2 * a + 1)] = true;
+  }
   if (const Field tf = domain["terrain_outflow"]; tf.present()) read(tf, s.domain.terrain_outflow);
 
   read_keys(Map(root["output"], key_names(output_keys())), output_keys(), s.output, dim);

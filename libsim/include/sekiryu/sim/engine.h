@@ -79,12 +79,14 @@ class Engine {
   };
   virtual ImplicitReport implicit_viscosity() = 0;
   // Outflow (domain.outflow, domain.terrain_outflow): the particles taken out of the simulation
-  // since the last call, each once, at the start of the step that found them (time() then).
+  // since the last call, each once, stamped with the time the step that found them began: the
+  // snapshot at that time still holds them.
   enum class OutflowReason : uint8_t { xmin, xmax, ymin, ymax, zmin, zmax, off_terrain, below_terrain };
   struct OutflowEvent {
     double time = 0;  // s
     uint32_t id = 0;
     uint8_t kind = 0, material = 0;
+    uint8_t group = 0;  // an eroded bed particle's BedRelease (moving boundaries' group otherwise)
     Vec3d pos{};
     Vec3f vel{};
     OutflowReason reason{};
