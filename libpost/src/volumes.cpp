@@ -15,13 +15,23 @@ std::vector<std::string> volume_columns(const VolumeOptions& o) {
   std::vector<std::string> c = {"time_s",      "fluid_m3",  "source_m3",   "entrained_m3", "bed_failure_m3",
                                 "bed_held_m3", "moving_m3", "deposited_m3", "left_m3"};
   const size_t n = std::max<size_t>(o.names.size(), 1);
-  for (size_t k = 0; k < n; ++k)
-    c.push_back("fluid_" + (k < o.names.size() && !o.names[k].empty() ? o.names[k] : "material" + std::to_string(k)) +
-                "_m3");
+  auto name = [&](size_t k) { return k < o.names.size() && !o.names[k].empty() ? o.names[k] : "material" + std::to_string(k); };
+  for (size_t k = 0; k < n; ++k) c.push_back("fluid_" + name(k) + "_m3");
+  for (size_t k = 0; k < n; ++k) c.push_back("left_" + name(k) + "_m3");
   return c;
 }
 
-std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o, double initial) {
+std::vector<double> mass_volume_by_material(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o) {
+  const double v = std::pow(m.dp, m.dimension);
+  std::vector<double> by(std::max<size_t>(o.names.size(), 1), 0.0);
+  for (size_t i = 0; i < p.size(); ++i)
+    if ((p.kind[i] == uint8_t(Kind::fluid) || p.kind[i] == uint8_t(Kind::bed)) && p.material[i] < by.size())
+      by[p.material[i]] += v;
+  return by;
+}
+
+std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o,
+                               const std::vector<double>* initial) {
   const double v = std::pow(m.dp, m.dimension);
   const size_t nmat = std::max<size_t>(o.names.size(), 1);
   double fluid = 0, entrained = 0, failed = 0, bed = 0, moving = 0;
@@ -41,9 +51,15 @@ std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, cons
     if (norm2(to_double(p.vel[i])) >= rest2) moving += v;
   }
   // Particles only ever leave (outflow): what the first snapshot held and this one lacks has left.
-  const double left = initial >= 0 ? initial - (fluid + bed) : 0.0;
+  std::vector<double> left_by(nmat, 0.0);
+  double left = 0;
+  if (initial) {
+    const std::vector<double> now = mass_volume_by_material(p, m, o);
+    for (size_t k = 0; k < nmat && k < initial->size(); ++k) left += left_by[k] = (*initial)[k] - now[k];
+  }
   std::vector<double> row = {m.time, fluid, fluid - entrained - failed, entrained, failed, bed, moving, fluid - moving, left};
   row.insert(row.end(), by.begin(), by.end());
+  row.insert(row.end(), left_by.begin(), left_by.end());
   return row;
 }
 
@@ -89,10 +105,9 @@ void VolumeSeries::add(size_t k, const std::string&, const SnapshotMeta& m, cons
     if (o_.names.empty() && !materials_from_meta(m, o_) && !materials_from_scene(m.scene_file, o_, &why) && warnings_)
       warnings_->push_back("volumes: " + why + "; no material is taken as erodible (entrained = 0)");
     table_.columns = volume_columns(o_);
-    const std::vector<double> r0 = volume_row(p, m, o_);
-    initial_ = r0[1] + r0[5];  // fluid and held bed
+    initial_ = mass_volume_by_material(p, m, o_);
   }
-  table_.rows.push_back(volume_row(p, m, o_, initial_));
+  table_.rows.push_back(volume_row(p, m, o_, &initial_));
 }
 
 Table volume_series(const std::string& run_dir, VolumeOptions o, std::vector<std::string>* warnings) {

@@ -66,11 +66,12 @@ TEST(Volumes, SourceEntrainedBedAndDeposit) {
   const Table t = volume_series(run.dir.string(), {}, &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   const std::vector<std::string> cols = {"time_s",    "fluid_m3",     "source_m3",       "entrained_m3", "bed_failure_m3",
-                                         "bed_held_m3", "moving_m3", "deposited_m3", "left_m3", "fluid_debris_m3", "fluid_bed_m3"};
+                                         "bed_held_m3", "moving_m3", "deposited_m3", "left_m3", "fluid_debris_m3", "fluid_bed_m3",
+                                         "left_debris_m3", "left_bed_m3"};
   EXPECT_EQ(t.columns, cols);
   ASSERT_EQ(t.rows.size(), 2u);
-  const std::vector<double> r0 = {0, 800 * kV, 800 * kV, 0, 0, 1600 * kV, 800 * kV, 0, 0, 800 * kV, 0};
-  const std::vector<double> r1 = {1, 1200 * kV, 800 * kV, 400 * kV, 0, 1200 * kV, 400 * kV, 800 * kV, 0, 800 * kV, 400 * kV};
+  const std::vector<double> r0 = {0, 800 * kV, 800 * kV, 0, 0, 1600 * kV, 800 * kV, 0, 0, 800 * kV, 0, 0, 0};
+  const std::vector<double> r1 = {1, 1200 * kV, 800 * kV, 400 * kV, 0, 1200 * kV, 400 * kV, 800 * kV, 0, 800 * kV, 400 * kV, 0, 0};
   for (size_t c = 0; c < cols.size(); ++c) {
     EXPECT_NEAR(t.rows[0][c], r0[c], 1e-12) << cols[c];
     EXPECT_NEAR(t.rows[1][c], r1[c], 1e-12) << cols[c];
@@ -112,7 +113,8 @@ TEST(Volumes, ErosionDepthRasterAndFilesFromExport) {
   std::getline(csv, row0);
   std::getline(csv, row1);
   EXPECT_EQ(header,
-            "time_s,fluid_m3,source_m3,entrained_m3,bed_failure_m3,bed_held_m3,moving_m3,deposited_m3,left_m3,fluid_debris_m3,fluid_bed_m3");
+            "time_s,fluid_m3,source_m3,entrained_m3,bed_failure_m3,bed_held_m3,moving_m3,deposited_m3,left_m3,fluid_debris_m3,fluid_bed_m3,"
+            "left_debris_m3,left_bed_m3");
   EXPECT_EQ(row1.substr(0, 2), "1,");
   std::ifstream h5(run.tmp.path / "out/volumes.h5", std::ios::binary);
   char sig[4] = {};
@@ -153,6 +155,67 @@ TEST(Volumes, BedFailureIsReportedApartFromEntrainment) {
       }
     EXPECT_NEAR(volume, 200 * kV, 1e-6) << f;
   }
+}
+
+// Outflow: 40 source particles and 100 of the entrained bed particles left the run before the last
+// snapshot (the solver lists them in outflow.csv). The volumes count them per material; the
+// erosion depth still shows the whole 400 particles' lowering.
+TEST(Volumes, OutflowIsCountedPerMaterialAndInTheErosionDepth) {
+  const ErodedRun run;
+  const std::string last_file = (run.dir / "snapshots/snap_0001.h5").string();
+  SnapshotMeta m;
+  const ParticleSet full = read_snapshot(last_file, &m);
+  ParticleSet kept;
+  std::ofstream csv(run.dir / "outflow.csv");
+  csv << "time_s,id,material,kind,release,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg\n";
+  size_t source_gone = 0, bed_gone = 0;
+  for (size_t i = 0; i < full.size(); ++i) {
+    const bool fluid = full.kind[i] == uint8_t(Kind::fluid);
+    const bool gone = fluid && ((full.material[i] == 0 && source_gone < 40) || (full.material[i] == 1 && full.pos[i].y > 1.25));
+    if (!gone) {
+      kept.pos.push_back(full.pos[i]);
+      kept.vel.push_back(full.vel[i]);
+      kept.rho.push_back(full.rho[i]);
+      kept.id.push_back(full.id[i]);
+      kept.kind.push_back(full.kind[i]);
+      kept.group.push_back(full.group[i]);
+      kept.material.push_back(full.material[i]);
+      continue;
+    }
+    (full.material[i] == 0 ? source_gone : bed_gone) += 1;
+    csv << "0.5," << full.id[i] << ',' << (full.material[i] == 0 ? "debris,fluid,none" : "bed,fluid,entrained")
+        << ",0,0,0,0,0,0,xmax," << kV << ",0\n";
+  }
+  csv.close();
+  ASSERT_EQ(source_gone, 40u);
+  ASSERT_EQ(bed_gone, 100u);
+  write_snapshot(last_file, kept, m);
+  const Table t = volume_series(run.dir.string(), {});
+  const auto at = [&](const char* name) {
+    const size_t c = size_t(std::find(t.columns.begin(), t.columns.end(), name) - t.columns.begin());
+    EXPECT_LT(c, t.columns.size()) << name;
+    return t.rows.back()[c];
+  };
+  EXPECT_NEAR(at("left_m3"), 140 * kV, 1e-12);
+  EXPECT_NEAR(at("left_debris_m3"), 40 * kV, 1e-12);
+  EXPECT_NEAR(at("left_bed_m3"), 100 * kV, 1e-12);
+  EXPECT_NEAR(at("entrained_m3"), 300 * kV, 1e-12);  // what is still in the run
+  // The balance per material: the first snapshot's = what remains + what left.
+  EXPECT_NEAR(at("source_m3") + at("left_debris_m3"), 800 * kV, 1e-12);
+  EXPECT_NEAR(at("entrained_m3") + at("bed_held_m3") + at("left_bed_m3"), 1600 * kV, 1e-12);
+  ExportOptions o;
+  o.what = {"erosion-depth"};
+  o.out_dir = (run.tmp.path / "out").string();
+  export_run(run.dir.string(), o);
+  const Band b = read_band(run.tmp.path / "out/erosion_depth.tif");
+  double volume = 0;
+  for (int row = 0; row < b.ny; ++row)
+    for (int c = 0; c < b.nx; ++c) {
+      const bool eroded = b.x(c) > 1.0 && b.x(c) < 1.5 && b.y(row) > 0.5 && b.y(row) < 1.5;
+      EXPECT_NEAR(b.v[size_t(row) * b.nx + c], eroded ? 2 * kDp : 0.0, 1e-6) << b.x(c) << ", " << b.y(row);
+      volume += b.v[size_t(row) * b.nx + c] * b.cell_area();
+    }
+  EXPECT_NEAR(volume, 400 * kV, 1e-6);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -84,6 +85,29 @@ std::vector<std::string> parse_products(const std::string& csv) {
 }
 
 namespace {
+
+// The eroded particles a run's outflow.csv lists (release entrained or bed_failure): id and
+// whether by bed failure. Nothing without the file.
+std::vector<std::pair<uint32_t, bool>> eroded_outflow(const std::string& run_dir) {
+  std::vector<std::pair<uint32_t, bool>> out;
+  std::ifstream f(fs::path(run_dir) / "outflow.csv");
+  std::string line;
+  if (!f || !std::getline(f, line)) return out;
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  const auto col = [&](const char* n) { return size_t(std::find(head.begin(), head.end(), n) - head.begin()); };
+  const size_t ci = col("id"), cr = col("release");
+  if (ci == head.size() || cr == head.size()) return out;
+  while (std::getline(f, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) c.push_back(v);
+    if (c.size() != head.size() || (c[cr] != "entrained" && c[cr] != "bed_failure")) continue;
+    out.emplace_back(uint32_t(std::strtoul(c[ci].c_str(), nullptr, 10)), c[cr] == "bed_failure");
+  }
+  return out;
+}
 
 using detail::gdal_error;
 using detail::gdal_init;
@@ -402,13 +426,22 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       // that which left the run (outflow.csv lists it).
       const float per = float(dp * dp * dp / grid.cell_area());
       // Its group says how it left: entrained by the flow, or bed failure (BedRelease).
-      if (wants("erosion-depth") || wants("bed-failure-depth"))
+      if (wants("erosion-depth") || wants("bed-failure-depth")) {
+        std::vector<uint8_t> here(bed_cell.size(), 0);
+        auto add = [&](uint32_t id, bool failed) {
+          const long c = bed_cell[id];
+          Raster& r = failed ? failure : erosion;
+          if (c >= 0 && r.v[size_t(c)] != kNodata) r.v[size_t(c)] += per;
+        };
         for (size_t i = 0; i < p.size(); ++i) {
           if (p.kind[i] != uint8_t(Kind::fluid) || p.id[i] >= bed_cell.size()) continue;
-          const long c = bed_cell[p.id[i]];
-          Raster& r = p.group[i] == uint8_t(BedRelease::failed) ? failure : erosion;
-          if (c >= 0 && r.v[size_t(c)] != kNodata) r.v[size_t(c)] += per;
+          here[p.id[i]] = 1;
+          add(p.id[i], p.group[i] == uint8_t(BedRelease::failed));
         }
+        // Eroded flow that left the run (outflow.csv) lowered the bed too.
+        for (const auto& [id, failed] : eroded_outflow(run_dir))
+          if (id < bed_cell.size() && !here[id]) add(id, failed);
+      }
     }
     log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");
   });

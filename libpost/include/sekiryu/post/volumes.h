@@ -20,10 +20,13 @@ struct VolumeOptions {
 };
 
 // One snapshot's row: time_s, fluid_m3, source_m3, entrained_m3, bed_failure_m3, bed_held_m3, moving_m3,
-// deposited_m3, left_m3, then fluid_<name>_m3 per material. `columns` names them. left_m3: the
-// fluid and held bed of the first snapshot (`initial`, m3) that this one lacks, taken out by
-// outflow; 0 when `initial` < 0.
-std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o, double initial = -1);
+// deposited_m3, left_m3, then fluid_<name>_m3 and then left_<name>_m3 per material. `columns` names
+// them. left: the fluid and held bed of the first snapshot (`initial`, per material, m3:
+// mass_volume_by_material) that this one lacks, taken out by outflow; 0 without `initial`.
+std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o,
+                               const std::vector<double>* initial = nullptr);
+// Fluid and held bed per material (m3).
+std::vector<double> mass_volume_by_material(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o);
 std::vector<std::string> volume_columns(const VolumeOptions& o);
 
 // The volume series as a stage of one pass over a run (process.h): a row per snapshot. With no
@@ -39,7 +42,7 @@ class VolumeSeries : public Stage {
   VolumeOptions o_;
   std::vector<std::string>* warnings_;
   Table table_;
-  double initial_ = 0;  // m3 of fluid and held bed in the first snapshot
+  std::vector<double> initial_;  // m3 of fluid and held bed per material in the first snapshot
 };
 
 // VolumeSeries over every snapshot of a run folder. Throws InputError on no or bad snapshots.
