@@ -45,9 +45,10 @@ size_t estimate_particles(const Dtm& dtm, const Polygon* area, const std::vector
   return n > 1e18 ? size_t(1e18) : size_t(std::ceil(n));
 }
 
-Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources, const GenerateOptions& o,
+Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& sources, const GenerateOptions& given,
                const std::vector<ErosionZone>& zones, const std::vector<Structure>& structures,
                const std::vector<Boulder>& boulders) {
+  const GenerateOptions& o = given;
   check_inputs(dtm, area, sources, o, zones, structures);
   if (const size_t est = estimate_particles(dtm, area, sources, o, zones); est > o.max_particles)
     throw InputError(too_many(est, o, dtm.file));
@@ -79,10 +80,38 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
       if (auto z = dtm.elevation(x, y)) zs[size_t(j * nxc + i)] = *z;
     }
   }
+  // The slope of the lattice surface per column (central differences, one-sided at edges).
+  std::vector<float> slope(ncols, 0.0f);
+  double steepest = 0;
+  for (int64_t j = 0; j < nyc; ++j)
+    for (int64_t i = 0; i < nxc; ++i) {
+      const double z = zs[size_t(j * nxc + i)];
+      if (std::isnan(z)) continue;
+      auto d = [&](int64_t a0, int64_t b0, int64_t a1, int64_t b1) {
+        auto at = [&](int64_t a, int64_t b) {
+          return a < 0 || b < 0 || a >= nxc || b >= nyc ? nan : zs[size_t(b * nxc + a)];
+        };
+        const double lo = at(a0, b0), hi = at(a1, b1);
+        if (!std::isnan(lo) && !std::isnan(hi)) return (hi - lo) / (2 * dp);
+        if (!std::isnan(hi)) return (hi - z) / dp;
+        if (!std::isnan(lo)) return (z - lo) / dp;
+        return 0.0;
+      };
+      const double gx = d(i - 1, j, i + 1, j), gy = d(i, j - 1, i, j + 1);
+      slope[size_t(j * nxc + i)] = float(std::atan(std::sqrt(gx * gx + gy * gy)));
+      steepest = std::max(steepest, double(slope[size_t(j * nxc + i)]));
+    }
+  // Layers per column: `layers`, or more where the slope thins them normal to the surface.
+  auto layers_at = [&](size_t c) {
+    if (o.min_normal_layers <= 0) return o.layers;
+    return std::max(o.layers, int(std::ceil(o.min_normal_layers / std::cos(double(slope[c])) - 1e-9)));
+  };
   const Lattice lat{dtm, area, dp, i0, j0, nxc, nyc, ncols, zs};
 
   Model m;
   m.dp = dp;
+  m.layers = o.layers;
+  m.steepest_slope_deg = steepest * 180 / M_PI;
 
   // Structures: per column the particle count above the ground and whether only the roof is
   // drawn (inside a building, more than `layers` columns from its walls).
@@ -127,7 +156,9 @@ Model generate(const Dtm& dtm, const Polygon* area, const std::vector<Source>& s
         const size_t cn = size_t(b * nxc + a);
         if (!std::isnan(zs[cn])) drop = std::max(drop, z - top_b(cn));
       }
-      const int32_t n = o.layers + int32_t(std::floor(drop / dp + 1e-9));
+      const int layers = std::min(layers_at(c), 50);
+      m.max_layers = std::max(m.max_layers, layers);
+      const int32_t n = layers + int32_t(std::floor(drop / dp + 1e-9));
       ncol[c] = n;
       nb += size_t(n);
     }

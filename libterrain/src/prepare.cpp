@@ -239,7 +239,9 @@ nlohmann::json summary(const PrepareOptions& o, const Dtm& dtm, const Model& m, 
   if (!dtm.reprojected_from.empty())
     s["dtm_reprojected"] = {{"from", dtm.reprojected_from}, {"to", dtm.crs_name}, {"resolution_m", dtm.geotransform[1]}};
   s["dp"] = o.dp;
-  s["layers"] = o.layers;
+  s["layers"] = m.layers;
+  s["max_layers"] = m.max_layers;
+  s["steepest_slope_deg"] = m.steepest_slope_deg;
   s["crs"] = dtm.crs_name.empty() ? dtm.crs_wkt : dtm.crs_name;
   s["crs_wkt"] = dtm.crs_wkt;
   s["geotransform"] = dtm.geotransform;
@@ -398,6 +400,12 @@ PrepareResult prepare(const PrepareOptions& o) {
                                 detail::num(mt.phi), " deg, cohesion ", detail::num(mt.cohesion), " Pa");
       if (mt.saturated) info.strength += ", saturated";
       g.materials.push_back(info);
+      // An elastoplastic material's yield reads the walls' pressure, which only extrapolated walls
+      // give (docs/rheology.md); they do not stiffen as a particle closes in, so the terrain must
+      // be as thick as the kernel's reach normal to its local slope: 3 dp (ceil(2h/dp) - 1 at
+      // h = sqrt(3) dp), as a box wall. With 3 layers stacked vertically a settling deposit went
+      // through a 30-36 degree gully at dp 0.5 m; with 5 it did not (docs/accuracy.md).
+      if (mt.rheology == RheologyKind::elastoplastic) g.min_normal_layers = 4;
     }
   // Boundaries take the first source's density, so wall and flow particles weigh alike.
   g.rho0 = mp ? g.materials[size_t(sources.front().material)].rho0 : kRho0;
@@ -417,6 +425,7 @@ PrepareResult prepare(const PrepareOptions& o) {
   t.domain_note = "terrain bounding box; z from below the deepest layer to above the highest mass; the flow leaves "
                   "through every face and off the terrain (outflow.csv)";
   t.outflow = true;
+  t.extrapolated_walls = g.min_normal_layers > 0;
   t.crs = dtm.crs_name.empty() ? dtm.crs_wkt : dtm.crs_name;
   t.geotransform = dtm.geotransform;
   t.materials = mp;

@@ -83,6 +83,7 @@ SceneConfig scene_config(const SceneText& t) {
   s.viscosity.alpha = kPreparedAlpha;
   s.domain.min = Vec3d{t.domain_min[0], t.domain_min[1], t.domain_min[2]};
   s.domain.max = Vec3d{t.domain_max[0], t.domain_max[1], t.domain_max[2]};
+  if (t.extrapolated_walls) s.walls.pressure = WallPressure::extrapolated;
   if (t.outflow) {
     s.domain.outflow.fill(true);
     s.domain.terrain_outflow = true;

@@ -31,6 +31,7 @@ struct SceneText {
   std::array<double, 3> domain_min{}, domain_max{};
   std::string domain_note;
   bool outflow = false;             // a DTM scene: the flow leaves through every face and off the terrain
+  bool extrapolated_walls = false;  // walls.pressure: extrapolated (an elastoplastic material)
   std::optional<std::string> crs;   // georef, when the scene is georeferenced
   std::array<double, 6> geotransform{};
   std::vector<Motion> motions;

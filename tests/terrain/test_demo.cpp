@@ -120,6 +120,39 @@ TEST(GullyCatchment, PreparesItsThreeThousandCubicMetreSource) {
   EXPECT_GE(min_distance(p, o.dp, is_mass, is_wall), 0.5 * o.dp);
   std::printf("[ gully dp 2 ] %zu particles: %zu boundary, %zu fluid (%.1f m3)\n", p.size(), r.boundary, r.fluid,
               r.source_volume);
+  const nlohmann::json j = nlohmann::json::parse(slurp(r.summary_file));
+  EXPECT_EQ(j["layers"], 3);
+  EXPECT_EQ(j["max_layers"], 3);  // a viscoplastic material: DBC walls, the layers asked for
+  EXPECT_EQ(s.walls.pressure, WallPressure::dbc);
+}
+
+// An elastoplastic material: extrapolated walls (its yield reads their pressure) and, as they do
+// not stiffen, terrain at least 4 dp thick normal to the slope in every column: layers =
+// ceil(4 / cos(slope)), 5 on any slope up to 36.9 degrees (5 held a settling deposit on this
+// gully at dp 0.5 m where 3 let it through, docs/accuracy.md).
+TEST(GullyCatchment, AnElastoplasticSourceGetsExtrapolatedWallsThickOnTheSlopes) {
+  const auto dir = fresh_dir("gully_ep");
+  PrepareOptions o;
+  o.dtm = (kGully / "dtm.tif").string();
+  o.area = (kGully / "area.geojson").string();
+  o.sources = {(kGully / "source.geojson").string()};
+  o.materials = (kGully / "materials-elastoplastic.yaml").string();
+  o.dp = 2.0;
+  o.zeta = 10;
+  o.t_end = 1;
+  o.out = (dir / "gully").string();
+  const PrepareResult r = prepare(o);
+  const nlohmann::json j = nlohmann::json::parse(slurp(r.summary_file));
+  const double steepest = j["steepest_slope_deg"].get<double>();
+  EXPECT_GT(steepest, 43.0);  // the gully's top, its 35-degree sides and the roughness
+  EXPECT_EQ(j["max_layers"].get<int>(), int(std::ceil(4 / std::cos(steepest * kPi / 180) - 1e-9)));
+  const SceneConfig s = load_scene(r.scene_file);
+  EXPECT_EQ(s.walls.pressure, WallPressure::extrapolated);
+  // Every terrain column holds at least 4 layers (5 where it slopes at all): more particles than
+  // the 3-layer HBP preparation of the same terrain, whose count is 44,805 boundary particles.
+  EXPECT_GT(r.boundary, size_t(44805) * 5 / 3);
+  const ParticleSet p = build_particles(s);
+  EXPECT_GE(min_distance(p, o.dp, is_mass, is_wall), 0.5 * o.dp);
 }
 
 }  // namespace

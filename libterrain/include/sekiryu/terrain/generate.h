@@ -71,6 +71,10 @@ struct MaterialInfo {
 struct GenerateOptions {
   double dp = 0;                 // m
   int layers = 3;                // terrain boundary layers (>= 1); also building wall and roof thickness
+  // > 0: raise each column's terrain layers so that the boundary there is at least this many dp
+  // thick normal to the local slope (layers cos theta >= this), for walls that do not stiffen as a
+  // particle closes in (walls.pressure: extrapolated). Model::max_layers reports the most used.
+  double min_normal_layers = 0;
   double rho0 = 1000, gamma = 7, g = 9.81;  // rho0: boundaries, and the fluid without materials
   double zeta = 20;              // c0 = zeta sqrt(g * deepest source + bed column)
   std::vector<MaterialInfo> materials;  // empty: one phase of rho0
@@ -138,6 +142,9 @@ struct Model {
   std::vector<StructureReport> structures;
   std::vector<BoulderReport> boulders;
   double dp = 0, c0 = 0;
+  int layers = 0;                 // GenerateOptions::layers
+  int max_layers = 0;             // the most terrain layers of a column (raised on slopes: min_normal_layers)
+  double steepest_slope_deg = 0;  // of the lattice surface in the computation area
   size_t boundary = 0, fluid = 0, bed = 0, moving = 0;  // boundary: fixed, structures included
   size_t structure = 0;         // of `boundary`: dam and building particles
   size_t boulder = 0;           // of `boundary`: boulder particles
