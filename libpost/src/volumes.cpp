@@ -35,10 +35,11 @@ std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, cons
   const double v = std::pow(m.dp, m.dimension);
   const size_t nmat = std::max<size_t>(o.names.size(), 1);
   double fluid = 0, entrained = 0, failed = 0, bed = 0, moving = 0;
-  std::vector<double> by(nmat, 0.0);
+  std::vector<double> by(nmat, 0.0), mass_by(nmat, 0.0);  // fluid; fluid and held bed
   const double rest2 = o.rest_speed * o.rest_speed;
   for (size_t i = 0; i < p.size(); ++i) {
     const uint8_t k = p.kind[i], mat = p.material[i];
+    if ((k == uint8_t(Kind::bed) || k == uint8_t(Kind::fluid)) && mat < nmat) mass_by[mat] += v;
     if (k == uint8_t(Kind::bed)) {
       bed += v;
       continue;
@@ -53,10 +54,8 @@ std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, cons
   // Particles only ever leave (outflow): what the first snapshot held and this one lacks has left.
   std::vector<double> left_by(nmat, 0.0);
   double left = 0;
-  if (initial) {
-    const std::vector<double> now = mass_volume_by_material(p, m, o);
-    for (size_t k = 0; k < nmat && k < initial->size(); ++k) left += left_by[k] = (*initial)[k] - now[k];
-  }
+  if (initial)
+    for (size_t k = 0; k < nmat && k < initial->size(); ++k) left += left_by[k] = (*initial)[k] - mass_by[k];
   std::vector<double> row = {m.time, fluid, fluid - entrained - failed, entrained, failed, bed, moving, fluid - moving, left};
   row.insert(row.end(), by.begin(), by.end());
   row.insert(row.end(), left_by.begin(), left_by.end());

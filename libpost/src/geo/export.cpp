@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -27,6 +26,7 @@
 #include "sekiryu/post/vtk_writer.h"
 #include "sekiryu/post/volumes.h"
 #include "sekiryu/sim/engine.h"
+#include "sekiryu/sim/run.h"
 #include "sekiryu/sim/snapshot_io.h"
 
 namespace sekiryu::post {
@@ -85,29 +85,6 @@ std::vector<std::string> parse_products(const std::string& csv) {
 }
 
 namespace {
-
-// The eroded particles a run's outflow.csv lists (release entrained or bed_failure): id and
-// whether by bed failure. Nothing without the file.
-std::vector<std::pair<uint32_t, bool>> eroded_outflow(const std::string& run_dir) {
-  std::vector<std::pair<uint32_t, bool>> out;
-  std::ifstream f(fs::path(run_dir) / "outflow.csv");
-  std::string line;
-  if (!f || !std::getline(f, line)) return out;
-  std::vector<std::string> head;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
-  const auto col = [&](const char* n) { return size_t(std::find(head.begin(), head.end(), n) - head.begin()); };
-  const size_t ci = col("id"), cr = col("release");
-  if (ci == head.size() || cr == head.size()) return out;
-  while (std::getline(f, line)) {
-    std::vector<std::string> c;
-    std::stringstream ss(line);
-    for (std::string v; std::getline(ss, v, ',');) c.push_back(v);
-    if (c.size() != head.size() || (c[cr] != "entrained" && c[cr] != "bed_failure")) continue;
-    out.emplace_back(uint32_t(std::strtoul(c[ci].c_str(), nullptr, 10)), c[cr] == "bed_failure");
-  }
-  return out;
-}
 
 using detail::gdal_error;
 using detail::gdal_init;
@@ -439,8 +416,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
           add(p.id[i], p.group[i] == uint8_t(BedRelease::failed));
         }
         // Eroded flow that left the run (outflow.csv) lowered the bed too.
-        for (const auto& [id, failed] : eroded_outflow(run_dir))
-          if (id < bed_cell.size() && !here[id]) add(id, failed);
+        for (const OutflowRow& r : read_outflow_csv((fs::path(run_dir) / "outflow.csv").string()))
+          if ((r.release == "entrained" || r.release == "bed_failure") && r.id < bed_cell.size() && !here[r.id])
+            add(r.id, r.release == "bed_failure");
       }
     }
     log("read " + snaps[k] + " (t = " + std::to_string(meta.time) + " s, " + std::to_string(p.size()) + " particles)");

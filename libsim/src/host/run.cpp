@@ -1,11 +1,13 @@
 #include "sekiryu/sim/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
 #include <stdexcept>
@@ -13,6 +15,29 @@
 #include "sekiryu/sim/snapshot_io.h"
 
 namespace sekiryu {
+
+std::vector<OutflowRow> read_outflow_csv(const std::string& path) {
+  std::vector<OutflowRow> rows;
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) return rows;
+  auto fields = [](const std::string& s) {
+    std::vector<std::string> f;
+    std::stringstream ss(s);
+    for (std::string v; std::getline(ss, v, ',');) f.push_back(v);
+    return f;
+  };
+  const std::vector<std::string> head = fields(line);
+  auto col = [&](const char* n) { return size_t(std::find(head.begin(), head.end(), n) - head.begin()); };
+  const size_t ct = col("time_s"), ci = col("id"), cm = col("material"), cr = col("release");
+  if (ct == head.size() || ci == head.size() || cm == head.size() || cr == head.size()) return rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = fields(line);
+    if (f.size() != head.size()) continue;
+    rows.push_back({std::strtod(f[ct].c_str(), nullptr), uint32_t(std::strtoul(f[ci].c_str(), nullptr, 10)), f[cm], f[cr], line});
+  }
+  return rows;
+}
 
 RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks) {
   namespace fs = std::filesystem;
@@ -106,28 +131,21 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   auto material_name = [&](uint8_t m) { return scene.materials.empty() ? std::string("fluid") : scene.materials[m].name; };
   if (scene.domain.any_outflow()) {
     const fs::path op = fs::path(opt.out_dir) / "outflow.csv";
-    const char* header = "time_s,id,material,kind,release,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg";
     // A restart keeps the rows from before its checkpoint (the checkpoint still holds the
     // particles stamped with its own time) and counts them; the run then lists the rest.
-    std::vector<std::string> kept;
-    if (!opt.restart.empty() && fs::exists(op)) {
-      std::ifstream in(op);
-      std::string line;
-      std::getline(in, line);
-      while (std::getline(in, line)) {
-        const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
-        if (c3 == std::string::npos || !(std::strtod(line.c_str(), nullptr) < resumed_meta.time)) continue;
-        const std::string mat = line.substr(c2 + 1, c3 - c2 - 1);
+    std::vector<OutflowRow> kept;
+    if (!opt.restart.empty())
+      for (OutflowRow& r : read_outflow_csv(op.string())) {
+        if (!(r.time < resumed_meta.time)) continue;
         for (size_t m = 0; m < left_volume.size(); ++m)
-          if (material_name(uint8_t(m)) == mat) left_volume[m] += pvol;
+          if (material_name(uint8_t(m)) == r.material) left_volume[m] += pvol;
         ++left_count;
-        kept.push_back(line);
+        kept.push_back(std::move(r));
       }
-    }
     outflow_csv.open(op, std::ios::trunc);
     if (!outflow_csv) throw std::runtime_error("cannot write " + op.string());
-    outflow_csv << header << '\n';
-    for (const std::string& line : kept) outflow_csv << line << '\n';
+    outflow_csv << kOutflowCsvHeader << '\n';
+    for (const OutflowRow& r : kept) outflow_csv << r.line << '\n';
     outflow_csv.precision(10);
   }
   auto outflow = [&] {

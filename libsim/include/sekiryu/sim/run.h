@@ -3,6 +3,7 @@
 // simulated time, progress every wall second) around Engine::step.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "sekiryu/sim/engine.h"
 
@@ -42,5 +43,18 @@ struct RunResult {
 };
 
 RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks);
+
+// RUN/outflow.csv, which run_scene writes with outflow (docs/products.md, "Outflow"): its header,
+// and per row what its readers use (the restart, the erosion rasters) with the row's text.
+inline constexpr const char* kOutflowCsvHeader =
+    "time_s,id,material,kind,release,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,reason,volume_m3,mass_kg";
+struct OutflowRow {
+  double time = 0;
+  uint32_t id = 0;
+  std::string material, release;  // release: none, entrained, bed_failure
+  std::string line;
+};
+// Empty without the file; rows that do not have the header's fields are skipped.
+std::vector<OutflowRow> read_outflow_csv(const std::string& path);
 
 }  // namespace sekiryu
