@@ -32,10 +32,11 @@ endfunction()
 
 sekiryu_test(unit_tests unit/test_scene.cpp unit/test_scene_schema.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp
                         unit/test_engine_modes.cpp unit/test_run_errors.cpp unit/test_particles_file.cpp
-                        unit/test_gauges.cpp unit/test_outflow.cpp)
+                        unit/test_gauges.cpp unit/test_outflow.cpp unit/test_cell_index.cpp)
 target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES} sekiryu_test_cases)
 sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_rheology_laws.cpp)
+target_link_libraries(kernel_tests PRIVATE OpenMP::OpenMP_CXX)  # the neighbour test runs the CPU backend's loops
 sekiryu_test(validation_tests validation/test_hydrostatic.cpp validation/test_dambreak2d.cpp
                               validation/test_poiseuille.cpp validation/test_precision.cpp
                               validation/test_rheology.cpp validation/test_implicit_viscosity.cpp)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <cub/device/device_radix_sort.cuh>
+#include <cub/device/device_scan.cuh>
 #include <cuda_runtime.h>
 
 namespace sekiryu::detail {
@@ -108,6 +109,16 @@ struct CudaBackend {
     SK_CUDA(cub::DeviceRadixSort::SortPairs(temp_.data(), have, keys, keys_alt_.data(), vals_.data(),
                                             perm, int(n), 0, bits));
     SK_CUDA(cudaMemcpyAsync(keys, keys_alt_.data(), size_t(n) * sizeof(uint32_t), cudaMemcpyDeviceToDevice));
+  }
+  // a[k] <- sum of a[0..k), in place (CUB scans in place when input and output are one array):
+  // the cell index's column offsets.
+  void exclusive_scan(uint32_t* a, uint32_t n) {
+    if (n == 0) return;
+    size_t need = 0;
+    SK_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, need, a, a, int(n)));
+    if (temp_.size() < need) temp_.resize(need);
+    size_t have = temp_.size();
+    SK_CUDA(cub::DeviceScan::ExclusiveSum(temp_.data(), have, a, a, int(n)));
   }
   size_t scratch_bytes() const { return keys_alt_.bytes() + vals_.bytes() + temp_.bytes() + partial_.bytes(); }
 

@@ -58,6 +58,16 @@ struct CpuBackend {
     for (uint32_t i = 0; i < n; ++i) tmp_[i] = keys[perm[i]];
     std::memcpy(keys, tmp_.data(), size_t(n) * sizeof(uint32_t));
   }
+  // a[k] <- sum of a[0..k), in place: serial, since it runs over the grid's columns, a pass that
+  // costs little next to the particle loops.
+  static void exclusive_scan(uint32_t* a, uint32_t n) {
+    uint32_t s = 0;
+    for (uint32_t k = 0; k < n; ++k) {
+      const uint32_t v = a[k];
+      a[k] = s;
+      s += v;
+    }
+  }
   size_t scratch_bytes() const { return (count_.capacity() + tmp_.capacity()) * sizeof(uint32_t); }
 
   template <class T>

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sekiryu/sim/engine.h"
+#include "cell_index.h"
 #include "passes.h"
 #include "rheology/yield.h"
 
@@ -203,7 +204,7 @@ class EngineT final : public Engine {
   size_t device_bytes() const override {
     size_t b = x_.bytes() + y_.bytes() + z_.bytes() + vel_.bytes() + rho_.bytes() + id_.bytes() +
                kind_.bytes() + group_.bytes() + material_.bytes() + mu_.bytes() + yield_.bytes() + deposit_.bytes() + acc_.bytes() + drho_.bytes() + vsig_.bytes() +
-               key_.bytes() + perm_.bytes() + tmp_.bytes() + cbegin_.bytes() + vel_m1_.bytes() +
+               key_.bytes() + perm_.bytes() + tmp_.bytes() + cells_.bytes() + vel_m1_.bytes() +
                rho_m1_.bytes() + vel0_.bytes() +
                rho0_.bytes() + tau_.bytes() + wall_vel_.bytes() + stress_.bytes() + imp_r_.bytes() +
                imp_d_.bytes() + imp_q_.bytes() + imp_diag_.bytes();
@@ -331,8 +332,7 @@ class EngineT final : public Engine {
     // One scratch buffer serves every reorder: 8 bytes (a double) per particle is the widest
     // component that moves alone; Vec3f moves as 12 bytes, so size for the larger.
     tmp_.resize(size_t(n_) * 3);
-    const uint32_t nc = uint32_t(d_.ncell[0]) * uint32_t(d_.ncell[1]) * uint32_t(d_.ncell[2]);
-    cbegin_.resize(size_t(nc) + 1);
+    cells_.set_columns(uint32_t(d_.ncell[0]) * uint32_t(d_.ncell[1]));
     // Module fields exist only when the scene enables the module.
     if (scene_.integrator.kind == IntegratorKind::verlet) {
       vel_m1_.resize(n_); rho_m1_.resize(n_);
@@ -450,7 +450,7 @@ class EngineT final : public Engine {
     g.reach = scene_.neighbours.cells_per_support;
     g.cx = g.lx / g.nx; g.cy = g.ly / g.ny; g.cz = g.lz / g.nz;
     g.px = scene_.domain.periodic[0]; g.py = scene_.domain.periodic[1]; g.pz = scene_.domain.periodic[2];
-    g.cbegin = cbegin_.data();
+    cells_.attach(g);
     return g;
   }
 
@@ -462,15 +462,17 @@ class EngineT final : public Engine {
   }
 
   void sort_and_reorder() {
-    B::for_each(n_, KeyPass{pview(), gview(), key_.data(), floor_.empty() ? nullptr : floor_.data(), float(2 * d_.h)});
-    const uint32_t nc = gview().ncells();
+    // The z cells ride in the reorder scratch: it is free until the sort's gathers.
+    uint32_t* iz = tmp_.data();
+    B::for_each(n_, KeyPass{pview(), gview(), key_.data(), iz, floor_.empty() ? nullptr : floor_.data(), float(2 * d_.h)});
+    const uint32_t nc = cells_.compact(backend_, n_, key_.data(), iz);
     backend_.sort(key_.data(), perm_.data(), n_, nc);
     if (n_ > 0 && B::read(key_.data() + (n_ - 1)) >= nc) {
       reorder_all();  // keep the state consistent for the report
       if (!scene_.domain.any_outflow()) throw SimulationError(describe_bad_particle());
       // The flagged particles sort last: [first, n_). Remove them, or stop on one that may not leave.
-      B::for_each(nc + 1, CellBeginPass{key_.data(), cbegin_.data(), n_});
-      const uint32_t first = B::read(cbegin_.data() + nc);
+      cells_.build(key_.data(), n_);
+      const uint32_t first = cells_.end_of_cells();
       take_leaving(first);
       n_ = first;
       return;
@@ -548,6 +550,16 @@ class EngineT final : public Engine {
     B::upload(floor_.data(), floor_host_.data(), floor_host_.size());
   }
 
+  CellIndexReport cell_index() const override {
+    CellIndexReport r;
+    r.cells = cells_.cells();
+    r.columns = size_t(d_.ncell[0]) * size_t(d_.ncell[1]);
+    r.bytes = cells_.bytes();
+    r.dense_cells = double(r.columns) * double(d_.ncell[2]);
+    r.dense_bytes = 4.0 * (r.dense_cells + 1);
+    return r;
+  }
+
   std::vector<OutflowEvent> take_outflow() override {
     std::vector<OutflowEvent> e;
     e.swap(outflow_);
@@ -570,10 +582,7 @@ class EngineT final : public Engine {
     if (scene_.integrator.kind == IntegratorKind::verlet) { reorder(vel_m1_); reorder(rho_m1_); }
   }
 
-  void build_cells() {
-    const uint32_t nc = gview().ncells();
-    B::for_each(nc + 1, CellBeginPass{key_.data(), cbegin_.data(), n_});
-  }
+  void build_cells() { cells_.build(key_.data(), n_); }
 
   void compute_forces() {
     dispatch_physics(scene_, [this](auto k, auto v, auto d, auto r) {
@@ -700,7 +709,8 @@ class EngineT final : public Engine {
   RheoView rv_{};
   Buf<Vec3f> acc_;
   Buf<float> drho_, vsig_;
-  Buf<uint32_t> key_, perm_, cbegin_;
+  Buf<uint32_t> key_, perm_;
+  CellIndex<B> cells_;
   Buf<uint32_t> tmp_;  // reorder scratch, 12 bytes per particle
   Buf<Vec3f> vel_m1_;  // verlet
   Buf<float> rho_m1_;

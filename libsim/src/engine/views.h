@@ -14,7 +14,8 @@ namespace sekiryu::detail {
 
 constexpr int kMaxMotions = 16;
 
-// Uniform cell grid over the domain, cells >= 2h; periodic axes wrap.
+// Uniform cells over the domain, cells >= 2h; periodic axes wrap. Only the cells between each
+// (ix, iy) column's lowest and highest occupied cell are indexed (cell_index.h).
 struct GridView {
   double ox, oy, oz;        // domain minimum
   double cx, cy, cz;        // cell size per axis
@@ -22,14 +23,15 @@ struct GridView {
   int nx, ny, nz;
   int reach;                // cells scanned on each side (cells are 2h / reach)
   bool px, py, pz;          // periodic
-  // cbegin[k] = first sorted particle with key >= k, for k in [0, ncells]: cell k holds
-  // [cbegin[k], cbegin[k+1]), and a run of consecutive cells is one range.
+  // Column c = ix + nx iy indexes its z cells [zlo[c], zlo[c] + off[c + 1] - off[c]) as the
+  // compact cells off[c] + iz - zlo[c]; compact cell k holds the sorted particles
+  // [cbegin[k], cbegin[k + 1]), so a run of z cells in one column is one range.
+  const uint32_t* zlo;
+  const uint32_t* off;
   const uint32_t* cbegin;
 
-  SK_HD uint32_t ncells() const { return uint32_t(nx) * uint32_t(ny) * uint32_t(nz); }
-  SK_HD uint32_t key(int ix, int iy, int iz) const {
-    return uint32_t(ix) + uint32_t(nx) * (uint32_t(iy) + uint32_t(ny) * uint32_t(iz));
-  }
+  SK_HD uint32_t ncols() const { return uint32_t(nx) * uint32_t(ny); }
+  SK_HD uint32_t column(int ix, int iy) const { return uint32_t(ix) + uint32_t(nx) * uint32_t(iy); }
   SK_HD static int axis_cell(double x, double o, double c, int n) {
     const int i = int(floor((x - o) / c));
     return i < 0 ? -1 : (i >= n ? n : i);
@@ -50,29 +52,34 @@ template <class F>
 SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
   const int r = g.reach;
   const int zr = g.nz > 1 ? r : 0, yr = g.ny > 1 ? r : 0, xr = g.nx > 1 ? r : 0;
-  for (int dz = -zr; dz <= zr; ++dz) {
-    int kz = iz + dz;
-    if (kz < 0 || kz >= g.nz) {
-      if (!g.pz) continue;
-      kz = (kz + g.nz) % g.nz;
+  const int z0 = iz - zr, z1 = iz + zr;
+  const bool zwrap = g.pz && (z0 < 0 || z1 >= g.nz);
+  for (int dy = -yr; dy <= yr; ++dy) {
+    int ky = iy + dy;
+    if (ky < 0 || ky >= g.ny) {
+      if (!g.py) continue;
+      ky = (ky + g.ny) % g.ny;
     }
-    for (int dy = -yr; dy <= yr; ++dy) {
-      int ky = iy + dy;
-      if (ky < 0 || ky >= g.ny) {
-        if (!g.py) continue;
-        ky = (ky + g.ny) % g.ny;
+    for (int dx = -xr; dx <= xr; ++dx) {
+      int kx = ix + dx;
+      if (kx < 0 || kx >= g.nx) {
+        if (!g.px) continue;
+        kx = (kx + g.nx) % g.nx;
       }
-      // The x-neighbours of a row are contiguous in key order: one range per row when
-      // x does not wrap.
-      const int x0 = ix - xr, x1 = ix + xr;
-      if (!g.px || (x0 >= 0 && x1 < g.nx)) {
-        const int a = x0 < 0 ? 0 : x0, b = x1 >= g.nx ? g.nx - 1 : x1;
-        const uint32_t s = g.cbegin[g.key(a, ky, kz)], e = g.cbegin[g.key(b, ky, kz) + 1];
+      const uint32_t c = g.column(kx, ky);
+      const uint32_t o = g.off[c], m = g.off[c + 1] - o;
+      if (m == 0) continue;
+      const int lo = int(g.zlo[c]), hi = lo + int(m) - 1;
+      if (!zwrap) {
+        const int a = z0 > lo ? z0 : lo, b = z1 < hi ? z1 : hi;
+        if (a > b) continue;
+        const uint32_t s = g.cbegin[o + uint32_t(a - lo)], e = g.cbegin[o + uint32_t(b - lo) + 1];
         for (uint32_t j = s; j < e; ++j) f(j);
       } else {
-        for (int dx = -xr; dx <= xr; ++dx) {
-          const int kx = (ix + dx + g.nx) % g.nx;
-          const uint32_t k = g.key(kx, ky, kz);
+        for (int dz = -zr; dz <= zr; ++dz) {
+          const int kz = (iz + dz + g.nz) % g.nz;
+          if (kz < lo || kz > hi) continue;
+          const uint32_t k = o + uint32_t(kz - lo);
           for (uint32_t j = g.cbegin[k], e = g.cbegin[k + 1]; j < e; ++j) f(j);
         }
       }

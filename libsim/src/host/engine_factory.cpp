@@ -128,10 +128,13 @@ Derived derive(const SceneConfig& s, const ParticleSet& p) {
       if (a == 0) d.domain_max.x = newmax; else if (a == 1) d.domain_max.y = newmax; else d.domain_max.z = newmax;
     }
   }
-  const double cells = double(d.ncell[0]) * d.ncell[1] * d.ncell[2];
-  if (cells > 2.0e9) {
+  // The cell index holds the occupied run of each (x, y) column: the columns bound its size, not
+  // the domain's volume (cell_index.h).
+  const double columns = double(d.ncell[0]) * d.ncell[1];
+  if (columns > 2.0e9) {
     std::ostringstream os;
-    os << s.file << ": the domain needs " << cells << " cells of 2h; reduce the domain or raise dp";
+    os << s.file << ": the domain needs " << columns << " columns of cells of 2h / neighbours.cells_per_support"
+       << " in x and y (at most 2e9); reduce the domain or raise dp";
     throw InputError(os.str());
   }
   check_gauges_in_domain(s.gauges, d.domain_min, d.domain_max, s.dimension, s.file);

@@ -233,8 +233,18 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
           " before viscosity.implicit_tolerance; raise the iterations or lower viscosity.implicit_cap_coef");
     }
   };
+  // The cell index follows the particles: its size now, against a dense grid over the domain.
+  auto cell_line = [&](double t) {
+    if (engine->steps() == 0) return;
+    const Engine::CellIndexReport c = engine->cell_index();
+    char line[240];
+    std::snprintf(line, sizeof line, "t = %.4g s: cell index: %zu cells in %zu columns, %.3g MB (a dense grid: %.4g MB, %.2g%%)",
+                  t, c.cells, c.columns, double(c.bytes) / 1e6, c.dense_bytes / 1e6, 100.0 * double(c.bytes) / c.dense_bytes);
+    log(line);
+  };
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
     outflow();
+    cell_line(m.time);
     outflow_line(m.time);
     entrainment(p, m.time);
     cap_share(m.time);

@@ -92,6 +92,14 @@ class Engine {
     OutflowReason reason{};
   };
   virtual std::vector<OutflowEvent> take_outflow() = 0;
+  // The cell index after the last step (docs/ARCHITECTURE.md, "Cells"): the cells it holds (each
+  // (x, y) column's run between its lowest and highest occupied cell), its bytes, and the bytes
+  // of a dense grid over the domain's bounding box (4 bytes a cell) for comparison.
+  struct CellIndexReport {
+    size_t cells = 0, columns = 0, bytes = 0;
+    double dense_cells = 0, dense_bytes = 0;
+  };
+  virtual CellIndexReport cell_index() const = 0;
 };
 const char* outflow_reason_name(Engine::OutflowReason r);  // "xmin", ..., "off_terrain", "below_terrain"
 

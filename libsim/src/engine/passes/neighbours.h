@@ -1,19 +1,19 @@
 #pragma once
-// Cell keys, cell ranges, the sort's gathers and the cell of a position.
+// Column keys, the sort's gathers and the cell of a position.
 #include "../views.h"
 
 namespace sekiryu::detail {
 
-// Cell key per particle; particles outside the domain or with non-finite state get key
-// ncells, which sorts last, so one read after the sort tells whether the run must stop.
-// Key ncells: outside the domain, not finite, or (terrain outflow, `floor` set) a fluid particle
+// Column key per particle (ix + nx iy) and its z cell, for the cell index (cell_index.h).
+// Key ncols: outside the domain, not finite, or (terrain outflow, `floor` set) a fluid particle
 // over a column without terrain or more than `below` under its lowest fixed boundary particle
 // (NaN floor: no terrain there). They sort last; the engine removes or reports them.
 struct KeyPass {
   ParticlesView p;
   GridView g;
   uint32_t* key;
-  const float* floor = nullptr;  // per (ix, iy) column, terrain outflow only
+  uint32_t* iz;
+  const float* floor = nullptr;  // per column, terrain outflow only
   float below = 0;
   SK_HD void operator()(uint32_t i) const {
     const double x = p.x[i], y = p.y[i], z = p.z[i];
@@ -21,29 +21,14 @@ struct KeyPass {
     const float r = p.rho[i];
     const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(v.x) &&
                         std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(r);
-    const int ix = finite ? GridView::axis_cell(x, g.ox, g.cx, g.nx) : -1;
-    const int iy = finite ? GridView::axis_cell(y, g.oy, g.cy, g.ny) : -1;
-    const int iz = finite ? GridView::axis_cell(z, g.oz, g.cz, g.nz) : -1;
-    bool inside = ix >= 0 && ix < g.nx && iy >= 0 && iy < g.ny && iz >= 0 && iz < g.nz;
+    const int cx = finite ? GridView::axis_cell(x, g.ox, g.cx, g.nx) : -1;
+    const int cy = finite ? GridView::axis_cell(y, g.oy, g.cy, g.ny) : -1;
+    const int cz = finite ? GridView::axis_cell(z, g.oz, g.cz, g.nz) : -1;
+    bool inside = cx >= 0 && cx < g.nx && cy >= 0 && cy < g.ny && cz >= 0 && cz < g.nz;
     if (inside && floor && p.kind[i] == uint8_t(Kind::fluid))
-      inside = z >= double(floor[size_t(iy) * size_t(g.nx) + size_t(ix)]) - double(below);  // false on NaN
-    key[i] = inside ? g.key(ix, iy, iz) : g.ncells();
-  }
-};
-
-// cbegin[k] = first i with key[i] >= k, for k in [0, ncells]: a binary search per cell, so the
-// work is even across threads however sparse the grid is.
-struct CellBeginPass {
-  const uint32_t* key;
-  uint32_t* cbegin;
-  uint32_t n;
-  SK_HD void operator()(uint32_t k) const {
-    uint32_t lo = 0, hi = n;
-    while (lo < hi) {
-      const uint32_t mid = lo + (hi - lo) / 2;
-      if (key[mid] < k) lo = mid + 1; else hi = mid;
-    }
-    cbegin[k] = lo;
+      inside = z >= double(floor[g.column(cx, cy)]) - double(below);  // false on NaN
+    key[i] = inside ? g.column(cx, cy) : g.ncols();
+    iz[i] = inside ? uint32_t(cz) : 0u;
   }
 };
 
