@@ -57,7 +57,7 @@ Indexed check(Cloud& c, GridView g, double h) {
   const uint32_t n = uint32_t(c.size());
   std::vector<uint32_t> key(n), iz(n), perm(n);
   CpuBackend be;
-  CellIndex<CpuBackend> index(g.ncols());
+  CellIndex<CpuBackend> index(g.ncols(), uint32_t(g.nz));
   CpuBackend::for_each(n, KeyPass{c.view(), g, key.data(), iz.data()});
   const uint32_t ncells = index.compact(be, n, key.data(), iz.data());
   be.sort(key.data(), perm.data(), n, ncells);
@@ -198,7 +198,7 @@ TEST(CellIndex, ExtentsDoNotDependOnParticleOrder) {
     const uint32_t n = uint32_t(o.size());
     std::vector<uint32_t> key(n), iz(n), perm(n);
     CpuBackend be;
-    CellIndex<CpuBackend> index(g.ncols());
+    CellIndex<CpuBackend> index(g.ncols(), uint32_t(g.nz));
     CpuBackend::for_each(n, KeyPass{o.view(), g, key.data(), iz.data()});
     index.compact(be, n, key.data(), iz.data());
     std::vector<std::pair<uint32_t, uint32_t>> kc;  // (original particle, compact cell)
@@ -216,6 +216,25 @@ TEST(CellIndex, ExtentsDoNotDependOnParticleOrder) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(a, s);
   EXPECT_GT(a.first, 0u);
+}
+
+// A grid of more than 2^32 cells in all (two columns 2^31 cells tall): runs that fit are indexed
+// as on any grid, and runs that would wrap the 32-bit offsets stop the run with a message.
+TEST(CellIndex, RunsPastTheThirtyTwoBitRangeStopWithAMessage) {
+  const uint32_t nz = 1u << 31, ncols = 2;
+  CpuBackend be;
+  CellIndex<CpuBackend> index(ncols, nz);
+  std::vector<uint32_t> key = {0, 0, 1, 1, ncols}, iz = {5, 9, 1u << 30, (1u << 30) + 2, 0};
+  EXPECT_EQ(index.compact(be, 5, key.data(), iz.data()), 5u + 3u);
+  EXPECT_EQ(key, (std::vector<uint32_t>{0, 4, 5, 7, 8}));  // the leaving particle gets the sentinel
+  key = {0, 0, 1, 1};
+  iz = {0, nz - 1, 0, nz - 1};
+  try {
+    index.compact(be, 4, key.data(), iz.data());
+    FAIL() << "4,294,967,296 cells were indexed in 32 bits";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("4294967296 cells"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -18,7 +18,7 @@
 
 #include "sekiryu/sim/engine.h"  // SimulationError
 
-#include "passes/neighbours.h"  // FillPass
+#include "passes/neighbours.h"
 #include "views.h"
 
 namespace sekiryu::detail {
@@ -41,6 +41,16 @@ SK_HD void atomic_max_u32(uint32_t* a, uint32_t v) {
   }
 #endif
 }
+
+struct ColumnResetPass {
+  uint32_t* zlo;
+  uint32_t* top;
+  uint32_t ncols;
+  SK_HD void operator()(uint32_t c) const {
+    if (c < ncols) zlo[c] = 0xffffffffu;
+    top[c] = 0;
+  }
+};
 
 // Each column's lowest z cell (zlo) and highest plus one (top). Only a particle whose
 // predecessor is in another column or higher can hold its column's minimum first in array
@@ -110,10 +120,11 @@ class CellIndex {
   template <class T> using Buf = typename B::template Buffer<T>;
 
  public:
-  explicit CellIndex(uint32_t ncols = 0) { set_columns(ncols); }
+  explicit CellIndex(uint32_t ncols = 0, uint32_t nz = 1) { set_columns(ncols, nz); }
 
-  void set_columns(uint32_t ncols) {
+  void set_columns(uint32_t ncols, uint32_t nz) {
     ncols_ = ncols;
+    fits_32_ = double(ncols) * double(nz) < double(std::numeric_limits<uint32_t>::max());
     zlo_.resize(ncols);
     off_.resize(size_t(ncols) + 1);
   }
@@ -121,19 +132,21 @@ class CellIndex {
   // key: column per particle (ncols: leaving); iz: z cell. Rewrites key as compact cells and
   // returns the number of cells, which is also the key of every leaving particle.
   uint32_t compact(B& be, uint32_t n, uint32_t* key, const uint32_t* iz) {
-    B::for_each(ncols_, FillPass<uint32_t>{zlo_.data(), std::numeric_limits<uint32_t>::max()});
     // off_ holds each column's top, then its cell count, then (scanned in place) its offset.
-    B::for_each(ncols_ + 1, FillPass<uint32_t>{off_.data(), 0u});
+    B::for_each(ncols_ + 1, ColumnResetPass{zlo_.data(), off_.data(), ncols_});
     B::for_each(n, ColumnExtentPass{key, iz, zlo_.data(), off_.data(), n, ncols_});
     B::for_each(ncols_ + 1, ColumnCountPass{zlo_.data(), off_.data(), ncols_});
-    // The cells summed wide first: 32-bit offsets would wrap silently.
-    const uint64_t total = be.reduce(ncols_, uint64_t(0), CountOf{off_.data()}, Sum64{});
-    if (total >= std::numeric_limits<uint32_t>::max())
-      throw SimulationError("the cell index needs " + std::to_string(total) +
-                            " cells (over 4.29e9): particles spread over too tall a range of the grid's columns");
+    // 32-bit offsets would wrap silently past 4.29e9 cells: only a grid with that many cells in
+    // all can get there, and only such a grid pays for the wide sum first.
+    if (!fits_32_) {
+      const uint64_t total = be.reduce(ncols_, uint64_t(0), CountOf{off_.data()}, Sum64{});
+      if (total >= std::numeric_limits<uint32_t>::max())
+        throw SimulationError("the cell index needs " + std::to_string(total) +
+                              " cells (over 4.29e9): particles spread over too tall a range of the grid's columns");
+    }
     be.exclusive_scan(off_.data(), ncols_ + 1);
     B::for_each(n, CompactKeyPass{key, iz, zlo_.data(), off_.data(), ncols_});
-    ncells_ = uint32_t(total);
+    ncells_ = B::read(off_.data() + ncols_);
     return ncells_;
   }
 
@@ -156,6 +169,7 @@ class CellIndex {
 
  private:
   uint32_t ncols_ = 0, ncells_ = 0;
+  bool fits_32_ = true;  // the whole grid has fewer than 2^32 - 1 cells: no run of columns can overflow
   Buf<uint32_t> zlo_, off_, cbegin_;
 };
 

@@ -332,7 +332,7 @@ class EngineT final : public Engine {
     // One scratch buffer serves every reorder: 8 bytes (a double) per particle is the widest
     // component that moves alone; Vec3f moves as 12 bytes, so size for the larger.
     tmp_.resize(size_t(n_) * 3);
-    cells_.set_columns(uint32_t(d_.ncell[0]) * uint32_t(d_.ncell[1]));
+    cells_.set_columns(uint32_t(d_.ncell[0]) * uint32_t(d_.ncell[1]), uint32_t(d_.ncell[2]));
     // Module fields exist only when the scene enables the module.
     if (scene_.integrator.kind == IntegratorKind::verlet) {
       vel_m1_.resize(n_); rho_m1_.resize(n_);
