@@ -35,6 +35,7 @@ nlohmann::json case_json(const bench::BenchCase& r) {
   j["device_bytes"] = r.device_bytes;
   j["cell_index_bytes"] = r.cell_index_bytes;
   j["dense_cell_bytes"] = r.dense_cell_bytes;
+  j["awake_share"] = r.awake_share;
   j["mean_dt_s"] = r.mean_dt_s;
   j["time_to_solution_s"] = r.time_to_solution_s;
   j["t_solution_s"] = r.t_solution_s;
@@ -54,13 +55,14 @@ nlohmann::json case_json(const bench::BenchCase& r) {
 
 int bench_main(BenchArgs a) {
   a.o.device = parse_device(a.device);
-  std::printf("%-12s %-6s %10s %9s %12s %8s %9s %9s %10s %7s %7s %7s %7s\n", "settings", "device", "particles",
-              "dp(m)", "p-steps/s", "B/part", "cells(MB)", "dense(MB)", "TtS(s)", "sort%", "nbr%", "force%", "integ%");
+  std::printf("%-12s %-6s %10s %9s %12s %8s %9s %9s %10s %7s %7s %7s %7s %7s\n", "settings", "device", "particles",
+              "dp(m)", "p-steps/s", "B/part", "cells(MB)", "dense(MB)", "TtS(s)", "sort%", "nbr%", "force%", "integ%", "swept%");
   const bench::BenchResult res = bench::run(a.o, [](const bench::BenchCase& r) {
     const PhaseTimes& f = r.phase_fraction;
-    std::printf("%-12s %-6s %10zu %9.5f %12.4g %8.1f %9.3g %9.3g %10.4g %7.1f %7.1f %7.1f %7.1f\n", r.settings.c_str(),
+    std::printf("%-12s %-6s %10zu %9.5f %12.4g %8.1f %9.3g %9.3g %10.4g %7.1f %7.1f %7.1f %7.1f %7.1f\n", r.settings.c_str(),
                 r.device.c_str(), r.particles, r.dp, r.particle_steps_per_s, r.bytes_per_particle,
-                double(r.cell_index_bytes) / 1e6, r.dense_cell_bytes / 1e6, r.time_to_solution_s, 100 * f.sort, 100 * f.neighbours, 100 * f.forces, 100 * f.integrate);
+                double(r.cell_index_bytes) / 1e6, r.dense_cell_bytes / 1e6, r.time_to_solution_s, 100 * f.sort, 100 * f.neighbours, 100 * f.forces, 100 * f.integrate,
+                100 * r.awake_share);
     std::fflush(stdout);
   });
   if (!a.json.empty()) {

@@ -115,6 +115,45 @@ struct Sum64 {
   SK_HD uint64_t operator()(uint64_t a, uint64_t b) const { return a + b; }
 };
 
+// Activity, in two passes: the cells that hold a fluid particle (deposited fluid counts too: a
+// superset of the neighbours the passes use, so no particle that would sum a term skips its
+// sweep), then each such cell marks every held cell within reach (races write the same 1), from
+// its first particle's position: once per cell, not per particle.
+struct FluidCellPass {
+  const uint8_t* kind;
+  const uint32_t* key;
+  uint8_t* fluid;
+  SK_HD void operator()(uint32_t i) const {
+    if (kind[i] == uint8_t(Kind::fluid)) fluid[key[i]] = 1;
+  }
+};
+struct NearFluidPass {
+  ParticlesView p;
+  GridView g;
+  const uint8_t* fluid;
+  uint8_t* near;
+  SK_HD void operator()(uint32_t k) const {
+    if (!fluid[k]) return;
+    const uint32_t j = g.cbegin[k];
+    int ix, iy, iz;
+    cell_of(g, p.x[j], p.y[j], p.z[j], ix, iy, iz);
+    auto mark = [&](uint32_t ka, uint32_t kb) SK_INLINE_LAMBDA {
+      for (uint32_t c = ka; c <= kb; ++c) near[c] = 1;
+    };
+    for_each_cell_run(g, ix, iy, iz, mark);
+  }
+};
+
+// Particles that sweep their neighbours this step: all but the sleeping fixed boundary.
+struct AwakeOf {
+  GridView g;
+  const uint8_t* kind;
+  SK_HD uint32_t operator()(uint32_t i) const { return asleep(g, kind[i], i) ? 0u : 1u; }
+};
+struct SumU32 {
+  SK_HD uint32_t operator()(uint32_t a, uint32_t b) const { return a + b; }
+};
+
 template <class B>
 class CellIndex {
   template <class T> using Buf = typename B::template Buffer<T>;
@@ -157,6 +196,24 @@ class CellIndex {
     B::for_each(ncells_ + 1, CellBeginPass{key, cbegin_.data(), n});
   }
 
+  // Activity: which held cells are within reach of a fluid particle (g: this step's index, the
+  // particles sorted by it).
+  void mark_near(const ParticlesView& p, const GridView& g, const uint32_t* key, uint32_t n) {
+    if (near_.size() < cbegin_.size()) {
+      near_.resize(cbegin_.size());
+      fluid_.resize(cbegin_.size());
+    }
+    B::for_each(ncells_, FillPass<uint8_t>{near_.data(), uint8_t(0)});
+    B::for_each(ncells_, FillPass<uint8_t>{fluid_.data(), uint8_t(0)});
+    B::for_each(n, FluidCellPass{p.kind, key, fluid_.data()});
+    B::for_each(ncells_, NearFluidPass{p, g, fluid_.data(), near_.data()});
+  }
+  const uint8_t* near() const { return near_.empty() ? nullptr : near_.data(); }
+  // Particles that swept their neighbours in the last step (g with this index's near attached).
+  size_t awake(const GridView& g, const uint8_t* kind, uint32_t n, B& be) const {
+    return be.reduce(n, 0u, AwakeOf{g, kind}, SumU32{});
+  }
+
   uint32_t cells() const { return ncells_; }
   // The first particle of the leaving ones (the sentinel's cell): valid after build.
   uint32_t end_of_cells() const { return B::read(cbegin_.data() + ncells_); }
@@ -165,12 +222,13 @@ class CellIndex {
     g.off = off_.data();
     g.cbegin = cbegin_.data();
   }
-  size_t bytes() const { return zlo_.bytes() + off_.bytes() + cbegin_.bytes(); }
+  size_t bytes() const { return zlo_.bytes() + off_.bytes() + cbegin_.bytes() + near_.bytes() + fluid_.bytes(); }
 
  private:
   uint32_t ncols_ = 0, ncells_ = 0;
   bool fits_32_ = true;  // the whole grid has fewer than 2^32 - 1 cells: no run of columns can overflow
   Buf<uint32_t> zlo_, off_, cbegin_;
+  Buf<uint8_t> near_, fluid_;  // activity only: cells near a fluid particle, cells holding one
 };
 
 }  // namespace sekiryu::detail

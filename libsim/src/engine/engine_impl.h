@@ -451,6 +451,10 @@ class EngineT final : public Engine {
     g.cx = g.lx / g.nx; g.cy = g.ly / g.ny; g.cz = g.lz / g.nz;
     g.px = scene_.domain.periodic[0]; g.py = scene_.domain.periodic[1]; g.pz = scene_.domain.periodic[2];
     cells_.attach(g);
+    if (scene_.neighbours.activity) {
+      g.near = cells_.near();
+      g.pkey = key_.data();
+    }
     return g;
   }
 
@@ -550,6 +554,11 @@ class EngineT final : public Engine {
     B::upload(floor_.data(), floor_host_.data(), floor_host_.size());
   }
 
+  size_t awake() override {
+    if (!scene_.neighbours.activity || !cells_.near()) return n_;
+    return cells_.awake(gview(), kind_.data(), n_, backend_);
+  }
+
   CellIndexReport cell_index() const override {
     CellIndexReport r;
     r.cells = cells_.cells();
@@ -582,7 +591,10 @@ class EngineT final : public Engine {
     if (scene_.integrator.kind == IntegratorKind::verlet) { reorder(vel_m1_); reorder(rho_m1_); }
   }
 
-  void build_cells() { cells_.build(key_.data(), n_); }
+  void build_cells() {
+    cells_.build(key_.data(), n_);
+    if (scene_.neighbours.activity) cells_.mark_near(pview(), gview(), key_.data(), n_);
+  }
 
   void compute_forces() {
     dispatch_physics(scene_, [this](auto k, auto v, auto d, auto r) {

@@ -29,6 +29,10 @@ struct GridView {
   const uint32_t* zlo;
   const uint32_t* off;
   const uint32_t* cbegin;
+  // Activity (null when off): near[k] = 1 where compact cell k is within reach of a cell holding a
+  // fluid particle; pkey[i] = sorted particle i's compact cell.
+  const uint8_t* near;
+  const uint32_t* pkey;
 
   SK_HD uint32_t ncols() const { return uint32_t(nx) * uint32_t(ny); }
   SK_HD uint32_t column(int ix, int iy) const { return uint32_t(ix) + uint32_t(nx) * uint32_t(iy); }
@@ -47,9 +51,10 @@ struct GridView {
 };
 static_assert(std::is_trivially_copyable_v<GridView>);
 
-// Calls f(j) for every particle j in the (2 reach + 1)^d cells around cell (ix, iy, iz).
+// Calls f(ka, kb) for every run [ka, kb] of held compact cells among the (2 reach + 1)^d cells
+// around cell (ix, iy, iz): one run per neighbour column unless z wraps.
 template <class F>
-SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
+SK_HD void for_each_cell_run(const GridView& g, int ix, int iy, int iz, F& f) {
   const int r = g.reach;
   const int zr = g.nz > 1 ? r : 0, yr = g.ny > 1 ? r : 0, xr = g.nx > 1 ? r : 0;
   const int z0 = iz - zr, z1 = iz + zr;
@@ -72,19 +77,31 @@ SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
       const int lo = int(g.zlo[c]), hi = lo + int(m) - 1;
       if (!zwrap) {
         const int a = z0 > lo ? z0 : lo, b = z1 < hi ? z1 : hi;
-        if (a > b) continue;
-        const uint32_t s = g.cbegin[o + uint32_t(a - lo)], e = g.cbegin[o + uint32_t(b - lo) + 1];
-        for (uint32_t j = s; j < e; ++j) f(j);
+        if (a <= b) f(o + uint32_t(a - lo), o + uint32_t(b - lo));
       } else {
         for (int dz = -zr; dz <= zr; ++dz) {
           const int kz = (iz + dz + g.nz) % g.nz;
-          if (kz < lo || kz > hi) continue;
-          const uint32_t k = o + uint32_t(kz - lo);
-          for (uint32_t j = g.cbegin[k], e = g.cbegin[k + 1]; j < e; ++j) f(j);
+          if (kz >= lo && kz <= hi) f(o + uint32_t(kz - lo), o + uint32_t(kz - lo));
         }
       }
     }
   }
+}
+
+// Calls f(j) for every particle j in the (2 reach + 1)^d cells around cell (ix, iy, iz).
+template <class F>
+SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
+  auto run = [&](uint32_t ka, uint32_t kb) SK_INLINE_LAMBDA {
+    for (uint32_t j = g.cbegin[ka], e = g.cbegin[kb + 1]; j < e; ++j) f(j);
+  };
+  for_each_cell_run(g, ix, iy, iz, run);
+}
+
+// Activity (neighbours.activity): a fixed boundary particle whose cell is within reach of no
+// cell holding a fluid particle finds no fluid in its sweeps, and every term it would sum there
+// needs one, so it skips them.
+SK_HD bool asleep(const GridView& g, uint8_t kind, uint32_t i) {
+  return g.near && kind == uint8_t(Kind::boundary_fixed) && !g.near[g.pkey[i]];
 }
 
 struct ParticlesView {

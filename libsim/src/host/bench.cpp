@@ -81,6 +81,7 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
   r.device_bytes = e->device_bytes();
   r.cell_index_bytes = e->cell_index().bytes;
   r.dense_cell_bytes = e->cell_index().dense_bytes;
+  r.awake_share = double(e->awake()) / n;
   r.mean_dt_s = mean_dt;
   r.time_to_solution_s = per_step * a.t_solution / mean_dt;
   r.t_solution_s = a.t_solution;

@@ -233,7 +233,8 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
           " before viscosity.implicit_tolerance; raise the iterations or lower viscosity.implicit_cap_coef");
     }
   };
-  // The cell index follows the particles: its size now, against a dense grid over the domain.
+  // The cell index and the activity follow the particles: the index's size against a dense grid
+  // over the domain, and the share of particles that swept their neighbours in the last step.
   auto cell_line = [&](double t) {
     if (engine->steps() == 0) return;
     const Engine::CellIndexReport c = engine->cell_index();
@@ -241,6 +242,12 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     std::snprintf(line, sizeof line, "t = %.4g s: cell index: %zu cells in %zu columns, %.3g MB (a dense grid: %.4g MB, %.2g%%)",
                   t, c.cells, c.columns, double(c.bytes) / 1e6, c.dense_bytes / 1e6, 100.0 * double(c.bytes) / c.dense_bytes);
     log(line);
+    if (scene.neighbours.activity) {
+      const size_t awake = engine->awake(), n = engine->size();
+      std::snprintf(line, sizeof line, "t = %.4g s: activity: %zu of %zu particles swept their neighbours (%.3g%%)", t, awake, n,
+                    n ? 100.0 * double(awake) / double(n) : 0.0);
+      log(line);
+    }
   };
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
     outflow();

@@ -334,6 +334,8 @@ const std::vector<Key<NeighbourConfig>>& neighbours_keys() {
   static const std::vector<Key<NeighbourConfig>> keys = {
       int_key<&NeighbourConfig::cells_per_support>("cells_per_support", "—", {.lo = 1, .hi = 3}, "", "", false, false,
               "Cells of 2h / this value; each particle scans (2 n + 1)^d cells. 2 tests about 40% fewer candidate pairs than 1 (faster on CPU and GPU, docs/performance.md) at the cost of 8x more cells"),
+      bool_key<&NeighbourConfig::activity>("activity", "",
+              "Fixed boundary particles (terrain, walls, dams) with no fluid particle in their neighbour cells skip the neighbour sweeps of the step: everything they would compute there is zero, so results are identical (bit for bit) with it off; the cost of a terrain far from the flow falls to one read per particle. The run log and `sekiryu bench` report the share of particles processed. `false` sweeps every particle (a check)"),
   };
   return keys;
 }

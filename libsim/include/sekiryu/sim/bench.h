@@ -35,6 +35,7 @@ struct BenchCase {
   size_t device_bytes = 0;
   size_t cell_index_bytes = 0;  // the compact cell index after the last step (in device_bytes)
   double dense_cell_bytes = 0;  // a dense grid over the domain's bounding box, for comparison
+  double awake_share = 1;       // neighbours.activity: particles that swept their neighbours, last step
   double mean_dt_s = 0, time_to_solution_s = 0, t_solution_s = 0, build_particles_s = 0;
   int cells_per_support = 0;
   PhaseTimes phase_s_per_step;  // sort, neighbours, forces, integrate

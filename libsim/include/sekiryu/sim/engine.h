@@ -100,6 +100,9 @@ class Engine {
     double dense_cells = 0, dense_bytes = 0;
   };
   virtual CellIndexReport cell_index() const = 0;
+  // Activity (neighbours.activity): the particles that swept their neighbours in the last step
+  // (all but the fixed boundary particles with no fluid in their neighbour cells); size() when off.
+  virtual size_t awake() = 0;
 };
 const char* outflow_reason_name(Engine::OutflowReason r);  // "xmin", ..., "off_terrain", "below_terrain"
 

@@ -167,6 +167,9 @@ struct Motion {
 // (2 cells_per_support + 1)^d cells. Finer cells test fewer candidate pairs.
 struct NeighbourConfig {
   int cells_per_support = 2;
+  // Fixed boundary particles with no fluid particle in their neighbour cells skip the neighbour
+  // sweeps: what they would compute there is exactly zero (docs/ARCHITECTURE.md, "Activity").
+  bool activity = true;
 };
 
 struct DomainConfig {

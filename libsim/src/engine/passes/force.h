@@ -24,6 +24,12 @@ struct ForcePass {
   RheoView rv;           // R only
   SK_HD void operator()(uint32_t i) const {
     const uint8_t kind_i = p.kind[i];
+    if (asleep(g, kind_i, i)) {  // what the sweep below gives a boundary particle with no fluid near
+      out.acc[i] = Vec3f{0, 0, 0};
+      out.drho[i] = 0.0f;
+      out.vsig[i] = 0.0f;
+      return;
+    }
     // fluid: moving fluid; held: a bed particle or a deposited one (they do not move)
     bool held_i = false;
     if constexpr (R) held_i = kind_i == uint8_t(Kind::bed) || is_deposited(rv, kind_i, i);

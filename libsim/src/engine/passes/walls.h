@@ -29,6 +29,10 @@ struct WallVelocityPass {
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     Vec3f sv{0, 0, 0};
     float sw = 0;
+    if (asleep(g, p.kind[i], i)) {  // no fluid near: the empty sums
+      out[i] = sph::wall_velocity(vi, sv, sw);
+      return;
+    }
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       if (p.kind[j] != uint8_t(Kind::fluid)) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
@@ -59,6 +63,10 @@ struct WallPressurePass {
     if (!is_boundary(p.kind[i])) return;
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     float sp = 0, sw = 0;
+    if (asleep(g, p.kind[i], i)) {  // no fluid near: the empty sums
+      p.rho[i] = f.eos.density(sph::wall_pressure(sp, sw));
+      return;
+    }
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       if (p.kind[j] != uint8_t(Kind::fluid)) return;
       const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
