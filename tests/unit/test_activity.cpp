@@ -10,15 +10,21 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
 #include <functional>
 
 #include "sekiryu/sim/cases.h"
 #include "sekiryu/sim/engine.h"
+#include "sekiryu/sim/run.h"
 #include "support/device_param.h"
 #include "support/sim_helpers.h"
 
 namespace sekiryu {
 namespace {
+
+using ActivityMode = ::sekiryu::Activity;  // the test suite below is named Activity too
 
 struct Sample {
   ParticleSet p;
@@ -26,7 +32,7 @@ struct Sample {
 };
 
 Sample run(SceneConfig s, bool activity, Device dev, long steps) {
-  s.neighbours.activity = activity;
+  s.neighbours.activity = activity ? ActivityMode::on : ActivityMode::off;
   auto e = make_engine(s, build_particles(s), dev);
   Sample r;
   for (long k = 0; k < steps; ++k) {
@@ -65,6 +71,21 @@ void expect_identical(const char* name, const SceneConfig& s, Device dev, long s
 
 SEKIRYU_DEVICE_TEST_SUITE(Activity);
 
+// auto: on only where fixed boundary particles are most of the scene. The dam break's are a
+// quarter (its water fills the tank's walls: activity would cost more than it saves there).
+TEST_P(Activity, AutoIsOffOnTheDamBreakOnOnAFloorMostlyDry) {
+  const SceneConfig s = dambreak3d_scene(0.0085, true);  // the benchmark's 171 k particles
+  ASSERT_EQ(s.neighbours.activity, ActivityMode::automatic);
+  EXPECT_FALSE(make_engine(s, build_particles(s), device())->activity());
+  SceneConfig f = dambreak3d_scene(0.03, true);  // a coarse column on a floor four times the tank's area
+  f.boundaries.front().max.x *= 4;  // the tank
+  f.boundaries.front().max.y *= 4;
+  f.domain.max = Vec3d{f.domain.max->x * 4, f.domain.max->y * 4, f.domain.max->z};
+  const ParticleSet p = build_particles(f);
+  ASSERT_GT(2 * p.count(Kind::boundary_fixed), p.size());
+  EXPECT_TRUE(make_engine(f, p, device())->activity());
+}
+
 TEST_P(Activity, DamBreakIsTheAllActiveRunBitForBit) {
   expect_identical("dam break (dualsphysics settings)", dambreak3d_scene(0.03, true), device(), 300);
   expect_identical("dam break (defaults)", dambreak3d_scene(0.03, false), device(), 200);
@@ -78,6 +99,35 @@ TEST_P(Activity, ErosionAndGranularAreTheAllActiveRunBitForBit) {
   SceneConfig g = granular_dambreak3d_scene(0.03);
   g.domain.min = Vec3d{-0.1, -0.1, -0.1};  // three wall layers of 0.03 m reach below the case's -0.05 m
   expect_identical("granular column (walls.pressure extrapolated)", g, device(), 200, false);  // still standing
+}
+
+// The run log reports, at every snapshot after the start, the cell index against a dense grid
+// and the share of particles that swept; with activity off, only the cell index.
+TEST(ActivityLog, EverySnapshotReportsTheIndexAndTheShare) {
+  for (bool activity : {true, false}) {
+    SceneConfig s = dambreak3d_scene(0.04, true);
+    s.neighbours.activity = activity ? ActivityMode::on : ActivityMode::off;
+    s.t_end = 0.02;
+    s.output.every = 0.01;
+    RunOptions o;
+    o.out_dir = (std::filesystem::temp_directory_path() / (activity ? "sekiryu_activity_log_on" : "sekiryu_activity_log_off")).string();
+    std::filesystem::remove_all(o.out_dir);
+    o.device = Device::cpu;
+    std::vector<std::string> log;
+    RunHooks hooks;
+    hooks.log = [&](const std::string& l) { log.push_back(l); };
+    ASSERT_TRUE(run_scene(s, o, hooks).ok);
+    size_t index_lines = 0, share_lines = 0;
+    for (const std::string& l : log) {
+      index_lines += l.find(": cell index: ") != std::string::npos && l.find("(a dense grid: ") != std::string::npos;
+      if (l.find(": activity: ") != std::string::npos) {
+        ++share_lines;
+        EXPECT_NE(l.find("particles swept their neighbours ("), std::string::npos) << l;
+      }
+    }
+    EXPECT_EQ(index_lines, 2u);  // t = 0.01 s and 0.02 s
+    EXPECT_EQ(share_lines, activity ? 2u : 0u);
+  }
 }
 
 }  // namespace

@@ -64,6 +64,10 @@ TEST_P(CellIndexField, TwoKmTerrainHoldsUnderATenthOfTheDenseGrid) {
   EXPECT_GT(c.cells, c.columns / 2);  // the terrain fills most columns
   EXPECT_LT(double(c.bytes), 0.1 * c.dense_bytes);
   EXPECT_LE(c.bytes, e->device_bytes());  // counted in the engine's memory
+  // neighbours.activity auto: the terrain is most of the particles, so it is on, and only the
+  // terrain under and around the source sweeps.
+  EXPECT_TRUE(e->activity());
+  EXPECT_LT(double(e->awake()), 0.01 * double(e->size())) << e->awake() << " of " << e->size();
 }
 
 }  // namespace

@@ -116,6 +116,8 @@ class EngineT final : public Engine {
   EngineT(const SceneConfig& scene, const ParticleSet& ps, Device dev)
       : scene_(scene), d_(derive(scene, ps)), run_(run_constants(scene, d_)), dev_(dev), n_(uint32_t(ps.size())) {
     id_end_ = n_ ? ps.id[n_ - 1] + 1 : 0;
+    const Activity a = scene_.neighbours.activity;
+    activity_ = a == Activity::on || (a == Activity::automatic && 2 * ps.count(Kind::boundary_fixed) > ps.size());
     allocate();
     upload(ps);
     if (scene_.domain.terrain_outflow) {
@@ -451,7 +453,7 @@ class EngineT final : public Engine {
     g.cx = g.lx / g.nx; g.cy = g.ly / g.ny; g.cz = g.lz / g.nz;
     g.px = scene_.domain.periodic[0]; g.py = scene_.domain.periodic[1]; g.pz = scene_.domain.periodic[2];
     cells_.attach(g);
-    if (scene_.neighbours.activity) {
+    if (activity_) {
       g.near = cells_.near();
       g.pkey = key_.data();
     }
@@ -554,8 +556,9 @@ class EngineT final : public Engine {
     B::upload(floor_.data(), floor_host_.data(), floor_host_.size());
   }
 
+  bool activity() const override { return activity_; }
   size_t awake() override {
-    if (!scene_.neighbours.activity || !cells_.near()) return n_;
+    if (!activity_ || !cells_.near()) return n_;
     return cells_.awake(gview(), kind_.data(), n_, backend_);
   }
 
@@ -593,7 +596,7 @@ class EngineT final : public Engine {
 
   void build_cells() {
     cells_.build(key_.data(), n_);
-    if (scene_.neighbours.activity) cells_.mark_near(pview(), gview(), key_.data(), n_);
+    if (activity_) cells_.mark_near(pview(), gview(), key_.data(), n_);
   }
 
   void compute_forces() {
@@ -695,6 +698,7 @@ class EngineT final : public Engine {
   SceneConfig scene_;
   Derived d_;
   uint32_t id_end_ = 0;  // one past the largest id (ids stay unique as particles leave)
+  bool activity_ = false;  // neighbours.activity, resolved (auto: most particles fixed boundary)
   std::vector<OutflowEvent> outflow_;  // taken out since the last take_outflow()
   std::vector<float> floor_host_;      // terrain outflow: the floor per grid column, as floor_
   Buf<float> floor_;

@@ -242,7 +242,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     std::snprintf(line, sizeof line, "t = %.4g s: cell index: %zu cells in %zu columns, %.3g MB (a dense grid: %.4g MB, %.2g%%)",
                   t, c.cells, c.columns, double(c.bytes) / 1e6, c.dense_bytes / 1e6, 100.0 * double(c.bytes) / c.dense_bytes);
     log(line);
-    if (scene.neighbours.activity) {
+    if (engine->activity()) {
       const size_t awake = engine->awake(), n = engine->size();
       std::snprintf(line, sizeof line, "t = %.4g s: activity: %zu of %zu particles swept their neighbours (%.3g%%)", t, awake, n,
                     n ? 100.0 * double(awake) / double(n) : 0.0);

@@ -334,8 +334,8 @@ const std::vector<Key<NeighbourConfig>>& neighbours_keys() {
   static const std::vector<Key<NeighbourConfig>> keys = {
       int_key<&NeighbourConfig::cells_per_support>("cells_per_support", "—", {.lo = 1, .hi = 3}, "", "", false, false,
               "Cells of 2h / this value; each particle scans (2 n + 1)^d cells. 2 tests about 40% fewer candidate pairs than 1 (faster on CPU and GPU, docs/performance.md) at the cost of 8x more cells"),
-      bool_key<&NeighbourConfig::activity>("activity", "",
-              "Fixed boundary particles (terrain, walls, dams) with no fluid particle in their neighbour cells skip the neighbour sweeps of the step: everything they would compute there is zero, so results are identical (bit for bit) with it off; the cost of a terrain far from the flow falls to one read per particle. The run log and `sekiryu bench` report the share of particles processed. `false` sweeps every particle (a check)"),
+      name_key<&NeighbourConfig::activity, kActivities>("activity", "", "",
+              "Fixed boundary particles (terrain, walls, dams) with no fluid particle in their neighbour cells skip the step's neighbour sweeps: everything they would compute there is zero, so results are identical, bit for bit, whichever is chosen. `on` pays where the fixed boundary is most of the scene (a terrain far from the flow: 1.6x faster on the gully at dp 0.5 m, docs/performance.md) and costs a few percent where the flow fills its walls (the dam break); `auto` turns it on when fixed boundary particles are more than half the particles; `off` sweeps every particle. The run log and `sekiryu bench` report the share of particles that swept"),
   };
   return keys;
 }

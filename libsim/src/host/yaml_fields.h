@@ -197,6 +197,7 @@ inline constexpr Name<PairMean> kPairMeans[] = {{"harmonic", PairMean::harmonic}
                                          {"arithmetic", PairMean::arithmetic}};
 inline constexpr Name<WallVelocity> kWallVelocities[] = {{"own", WallVelocity::own},
                                                   {"extrapolated", WallVelocity::extrapolated}};
+inline constexpr Name<Activity> kActivities[] = {{"auto", Activity::automatic}, {"on", Activity::on}, {"off", Activity::off}};
 inline constexpr Name<WallPressure> kWallPressures[] = {{"dbc", WallPressure::dbc},
                                                  {"extrapolated", WallPressure::extrapolated}};
 inline constexpr Name<DensityDiffusionKind> kDiffusions[] = {{"none", DensityDiffusionKind::none},

@@ -100,8 +100,10 @@ class Engine {
     double dense_cells = 0, dense_bytes = 0;
   };
   virtual CellIndexReport cell_index() const = 0;
-  // Activity (neighbours.activity): the particles that swept their neighbours in the last step
-  // (all but the fixed boundary particles with no fluid in their neighbour cells); size() when off.
+  // Activity (neighbours.activity): whether it is on (auto resolved), and the particles that swept
+  // their neighbours in the last step (all but the fixed boundary particles with no fluid in their
+  // neighbour cells; size() when off).
+  virtual bool activity() const = 0;
   virtual size_t awake() = 0;
 };
 const char* outflow_reason_name(Engine::OutflowReason r);  // "xmin", ..., "off_terrain", "below_terrain"

@@ -25,6 +25,7 @@ enum class PairMean : uint8_t { harmonic, geometric, arithmetic };
 // The velocity a wall particle shows the viscous terms: its own (DBC), or extrapolated from the
 // fluid beside it so that no-slip holds on the wall surface, half a spacing out (Adami et al. 2012).
 enum class WallVelocity : uint8_t { own, extrapolated };
+enum class Activity : uint8_t { automatic, on, off };
 // dbc: wall density integrated by continuity (clamped at rho0); extrapolated: set from the fluid
 // around each wall particle (Adami, Hu & Adams 2012).
 enum class WallPressure : uint8_t { dbc, extrapolated };
@@ -168,8 +169,9 @@ struct Motion {
 struct NeighbourConfig {
   int cells_per_support = 2;
   // Fixed boundary particles with no fluid particle in their neighbour cells skip the neighbour
-  // sweeps: what they would compute there is exactly zero (docs/ARCHITECTURE.md, "Activity").
-  bool activity = true;
+  // sweeps: what they would compute there is exactly zero (docs/ARCHITECTURE.md, "One time step").
+  // auto: on when fixed boundary particles are most of the scene (terrain), where it pays.
+  Activity activity = Activity::automatic;
 };
 
 struct DomainConfig {
