@@ -310,7 +310,10 @@ class EngineT final : public Engine {
                                  float(scene_.viscosity.cs), float(scene_.viscosity.ci)});
     }
     if constexpr (R) B::for_each(n_, RheologyPass<K>{pv, g, fp_, k, rheo_view()});
-    B::for_each(n_, ForcePass<K, V, D, R>{pv, g, fout(), fp_, k, tau_.data(), rheo_view()});
+    if (activity_)
+      B::for_each(n_, ForcePass<K, V, D, R, true>{pv, g, fout(), fp_, k, tau_.data(), rheo_view()});
+    else
+      B::for_each(n_, ForcePass<K, V, D, R, false>{pv, g, fout(), fp_, k, tau_.data(), rheo_view()});
   }
 
  private:

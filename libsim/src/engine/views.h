@@ -88,13 +88,46 @@ SK_HD void for_each_cell_run(const GridView& g, int ix, int iy, int iz, F& f) {
   }
 }
 
-// Calls f(j) for every particle j in the (2 reach + 1)^d cells around cell (ix, iy, iz).
+// Calls f(j) for every particle j in the (2 reach + 1)^d cells around cell (ix, iy, iz). The
+// column walk of for_each_cell_run written out again, without its callback: this is the force
+// pass's inner loop, kept as the one measured (docs/performance.md, "Cell index").
 template <class F>
 SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
-  auto run = [&](uint32_t ka, uint32_t kb) SK_INLINE_LAMBDA {
-    for (uint32_t j = g.cbegin[ka], e = g.cbegin[kb + 1]; j < e; ++j) f(j);
-  };
-  for_each_cell_run(g, ix, iy, iz, run);
+  const int r = g.reach;
+  const int zr = g.nz > 1 ? r : 0, yr = g.ny > 1 ? r : 0, xr = g.nx > 1 ? r : 0;
+  const int z0 = iz - zr, z1 = iz + zr;
+  const bool zwrap = g.pz && (z0 < 0 || z1 >= g.nz);
+  for (int dy = -yr; dy <= yr; ++dy) {
+    int ky = iy + dy;
+    if (ky < 0 || ky >= g.ny) {
+      if (!g.py) continue;
+      ky = (ky + g.ny) % g.ny;
+    }
+    for (int dx = -xr; dx <= xr; ++dx) {
+      int kx = ix + dx;
+      if (kx < 0 || kx >= g.nx) {
+        if (!g.px) continue;
+        kx = (kx + g.nx) % g.nx;
+      }
+      const uint32_t c = g.column(kx, ky);
+      const uint32_t o = g.off[c], m = g.off[c + 1] - o;
+      if (m == 0) continue;
+      const int lo = int(g.zlo[c]), hi = lo + int(m) - 1;
+      if (!zwrap) {
+        const int a = z0 > lo ? z0 : lo, b = z1 < hi ? z1 : hi;
+        if (a > b) continue;
+        const uint32_t s = g.cbegin[o + uint32_t(a - lo)], e = g.cbegin[o + uint32_t(b - lo) + 1];
+        for (uint32_t j = s; j < e; ++j) f(j);
+      } else {
+        for (int dz = -zr; dz <= zr; ++dz) {
+          const int kz = (iz + dz + g.nz) % g.nz;
+          if (kz < lo || kz > hi) continue;
+          const uint32_t k = o + uint32_t(kz - lo);
+          for (uint32_t j = g.cbegin[k], e = g.cbegin[k + 1]; j < e; ++j) f(j);
+        }
+      }
+    }
+  }
 }
 
 // Activity (neighbours.activity): a fixed boundary particle whose cell is within reach of no

@@ -13,7 +13,10 @@ namespace sekiryu::detail {
 // R (rheology): per-material mass and EOS, the viscous term with each particle's effective
 // viscosity (Morris form with the pair viscosity of rheology.h), and held bed particles (Kind::bed): they do not move but
 // run the stability test of 3.15 on the force they would feel (docs/rheology.md).
-template <class K, ViscosityKind V, DensityDiffusionKind D, bool R>
+// A (activity on): a fixed boundary particle with no fluid near skips its sweep. A compile-time
+// switch: the check alone, never true, cost the H200 8-10% of the dam break's rate at 1-4 M
+// particles, so a scene without activity runs the loop without it.
+template <class K, ViscosityKind V, DensityDiffusionKind D, bool R, bool A>
 struct ForcePass {
   ParticlesView p;
   GridView g;
@@ -24,11 +27,13 @@ struct ForcePass {
   RheoView rv;           // R only
   SK_HD void operator()(uint32_t i) const {
     const uint8_t kind_i = p.kind[i];
-    if (asleep(g, kind_i, i)) {  // what the sweep below gives a boundary particle with no fluid near
-      out.acc[i] = Vec3f{0, 0, 0};
-      out.drho[i] = 0.0f;
-      out.vsig[i] = 0.0f;
-      return;
+    if constexpr (A) {
+      if (asleep(g, kind_i, i)) {  // what the sweep below gives a boundary particle with no fluid near
+        out.acc[i] = Vec3f{0, 0, 0};
+        out.drho[i] = 0.0f;
+        out.vsig[i] = 0.0f;
+        return;
+      }
     }
     // fluid: moving fluid; held: a bed particle or a deposited one (they do not move)
     bool held_i = false;
