@@ -15,5 +15,5 @@ if [ "${SEKIRYU_SKIP_ASAN:-0}" != 1 ]; then
   # The asan build runs the short variants (test::quick(): SEKIRYU_SANITIZE defines SEKIRYU_TEST_QUICK)
   # and leaves out the long validation cases.
   OMP_NUM_THREADS=1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "Hydrostatic|DamBreak2D|Poiseuille|Precision|Rheology[IE]|BedStability|Granular"
+    ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "Hydrostatic|DamBreak2D|Poiseuille|Precision|Rheology[IE]|BedStability|Granular|TerrainHolds"
 fi
