@@ -90,7 +90,8 @@ SK_HD void for_each_cell_run(const GridView& g, int ix, int iy, int iz, F& f) {
 
 // Calls f(j) for every particle j in the (2 reach + 1)^d cells around cell (ix, iy, iz). The
 // column walk of for_each_cell_run written out again, without its callback: this is the force
-// pass's inner loop, kept as the one measured (docs/performance.md, "Cell index").
+// pass's inner loop, and this form is the one measured on the GPU (docs/performance.md, "Cell
+// index"); the callback form was not, and an extra level in this loop has cost before.
 template <class F>
 SK_HD void for_each_candidate(const GridView& g, int ix, int iy, int iz, F& f) {
   const int r = g.reach;
