@@ -64,7 +64,7 @@ void expect_identical(const char* name, const SceneConfig& s, Device dev, long s
   EXPECT_DOUBLE_EQ(off.share_last, 1.0);
   // The column fills a quarter of the tank's length: most of the tank's walls are asleep at first.
   EXPECT_LT(on.share_first, 0.8) << name;
-  if (spreads) {
+  if (spreads && !test::quick()) {  // the sanitizer build's quarter run ends before the front spreads
     EXPECT_GT(on.share_last, on.share_first) << name << ": the flow spread, so more of the tank woke";
   }
 }
