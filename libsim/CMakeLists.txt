@@ -10,6 +10,7 @@ add_library(sekiryu_sim
   src/host/scene_write.cpp
   src/host/geometry.cpp
   src/host/engine_factory.cpp
+  src/host/inflow.cpp
   src/host/snapshot_io.cpp
   src/host/run.cpp
   src/host/cases.cpp

@@ -33,7 +33,7 @@ endfunction()
 sekiryu_test(unit_tests unit/test_scene.cpp unit/test_scene_schema.cpp unit/test_snapshot_io.cpp unit/test_vtk_writer.cpp
                         unit/test_engine_modes.cpp unit/test_run_errors.cpp unit/test_particles_file.cpp
                         unit/test_gauges.cpp unit/test_outflow.cpp unit/test_cell_index.cpp
-                        unit/test_activity.cpp)
+                        unit/test_activity.cpp unit/test_inflow.cpp)
 target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES} sekiryu_test_cases)
 sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_rheology_laws.cpp)

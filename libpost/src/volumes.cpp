@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 std::vector<std::string> volume_columns(const VolumeOptions& o) {
   std::vector<std::string> c = {"time_s",      "fluid_m3",  "source_m3",   "entrained_m3", "bed_failure_m3",
-                                "bed_held_m3", "moving_m3", "deposited_m3", "left_m3"};
+                                "bed_held_m3", "moving_m3", "deposited_m3", "left_m3",   "inflow_m3"};
   const size_t n = std::max<size_t>(o.names.size(), 1);
   auto name = [&](size_t k) { return k < o.names.size() && !o.names[k].empty() ? o.names[k] : "material" + std::to_string(k); };
   for (size_t k = 0; k < n; ++k) c.push_back("fluid_" + name(k) + "_m3");
@@ -51,12 +51,15 @@ std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, cons
     if (mat < nmat) by[mat] += v;
     if (norm2(to_double(p.vel[i])) >= rest2) moving += v;
   }
-  // Particles only ever leave (outflow): what the first snapshot held and this one lacks has left.
+  // Particles enter only through inlets (the snapshot's inflow, per material) and leave only by
+  // outflow: what the first snapshot held and the inlets fed, less what this one holds, has left.
   std::vector<double> left_by(nmat, 0.0);
-  double left = 0;
+  double left = 0, inflow = 0;
+  for (size_t k = 0; k < m.inflow.size(); ++k) inflow += m.inflow[k];
   if (initial)
-    for (size_t k = 0; k < nmat && k < initial->size(); ++k) left += left_by[k] = (*initial)[k] - mass_by[k];
-  std::vector<double> row = {m.time, fluid, fluid - entrained - failed, entrained, failed, bed, moving, fluid - moving, left};
+    for (size_t k = 0; k < nmat && k < initial->size(); ++k)
+      left += left_by[k] = (*initial)[k] + (k < m.inflow.size() ? m.inflow[k] : 0.0) - mass_by[k];
+  std::vector<double> row = {m.time, fluid, fluid - entrained - failed, entrained, failed, bed, moving, fluid - moving, left, inflow};
   row.insert(row.end(), by.begin(), by.end());
   row.insert(row.end(), left_by.begin(), left_by.end());
   return row;

@@ -66,12 +66,12 @@ TEST(Volumes, SourceEntrainedBedAndDeposit) {
   const Table t = volume_series(run.dir.string(), {}, &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   const std::vector<std::string> cols = {"time_s",    "fluid_m3",     "source_m3",       "entrained_m3", "bed_failure_m3",
-                                         "bed_held_m3", "moving_m3", "deposited_m3", "left_m3", "fluid_debris_m3", "fluid_bed_m3",
+                                         "bed_held_m3", "moving_m3", "deposited_m3", "left_m3", "inflow_m3", "fluid_debris_m3", "fluid_bed_m3",
                                          "left_debris_m3", "left_bed_m3"};
   EXPECT_EQ(t.columns, cols);
   ASSERT_EQ(t.rows.size(), 2u);
-  const std::vector<double> r0 = {0, 800 * kV, 800 * kV, 0, 0, 1600 * kV, 800 * kV, 0, 0, 800 * kV, 0, 0, 0};
-  const std::vector<double> r1 = {1, 1200 * kV, 800 * kV, 400 * kV, 0, 1200 * kV, 400 * kV, 800 * kV, 0, 800 * kV, 400 * kV, 0, 0};
+  const std::vector<double> r0 = {0, 800 * kV, 800 * kV, 0, 0, 1600 * kV, 800 * kV, 0, 0, 0, 800 * kV, 0, 0, 0};
+  const std::vector<double> r1 = {1, 1200 * kV, 800 * kV, 400 * kV, 0, 1200 * kV, 400 * kV, 800 * kV, 0, 0, 800 * kV, 400 * kV, 0, 0};
   for (size_t c = 0; c < cols.size(); ++c) {
     EXPECT_NEAR(t.rows[0][c], r0[c], 1e-12) << cols[c];
     EXPECT_NEAR(t.rows[1][c], r1[c], 1e-12) << cols[c];
@@ -113,7 +113,7 @@ TEST(Volumes, ErosionDepthRasterAndFilesFromExport) {
   std::getline(csv, row0);
   std::getline(csv, row1);
   EXPECT_EQ(header,
-            "time_s,fluid_m3,source_m3,entrained_m3,bed_failure_m3,bed_held_m3,moving_m3,deposited_m3,left_m3,fluid_debris_m3,fluid_bed_m3,"
+            "time_s,fluid_m3,source_m3,entrained_m3,bed_failure_m3,bed_held_m3,moving_m3,deposited_m3,left_m3,inflow_m3,fluid_debris_m3,fluid_bed_m3,"
             "left_debris_m3,left_bed_m3");
   EXPECT_EQ(row1.substr(0, 2), "1,");
   std::ifstream h5(run.tmp.path / "out/volumes.h5", std::ios::binary);

@@ -494,5 +494,46 @@ TEST(Scene, WallVelocityParses) {
   EXPECT_EQ(s.viscosity.wall_velocity, WallVelocity::extrapolated);
   EXPECT_TRUE(s.viscosity.renormalise);
 }
+// Inlets (docs/scene.md, "inlets"): every key checked with its line.
+TEST(Scene, InletsParseAndRefuseBadInput) {
+  const std::string base = "dp: 0.01\ntime: {end: 1}\ninlets:\n";  // lines 1-3
+  const SceneConfig s = parse_scene(base +
+                                        "  - name: upper\n"
+                                        "    from: [0, 1]\n"
+                                        "    to: [0, 3]\n"
+                                        "    direction: [1, 0.1]\n"
+                                        "    speed: 2.5\n"
+                                        "    hydrograph: [[0, 0], [10, 40], [60, 0]]\n",
+                                    "mem.yaml");
+  ASSERT_EQ(s.inlets.size(), 1u);  // an inlet-fed scene needs no fluid box
+  const Inlet& in = s.inlets[0];
+  EXPECT_EQ(in.name, "upper");
+  EXPECT_EQ(in.from.y, 1.0);
+  EXPECT_EQ(in.to.y, 3.0);
+  EXPECT_EQ(in.direction.y, 0.1);
+  EXPECT_EQ(in.speed, 2.5);
+  ASSERT_EQ(in.hydrograph.size(), 3u);
+  EXPECT_EQ(in.hydrograph[1][1], 40.0);
+  // It reads back through the writer.
+  const SceneConfig r = parse_scene(write_scene(s), "written.yaml");
+  ASSERT_EQ(r.inlets.size(), 1u);
+  EXPECT_EQ(r.inlets[0].hydrograph, in.hydrograph);
+  EXPECT_EQ(r.inlets[0].direction.x, 1.0);
+
+  const std::string one = "  - name: a\n    from: [0, 1]\n    to: [0, 3]\n";  // lines 4-6
+  expect_error(base + one + "    hydrograph: [[0, 1], [5, 2], [5, 3]]\n", {"mem.yaml:7:", "inlets[0].hydrograph[2]", "does not follow"});
+  expect_error(base + one + "    hydrograph: [[0, -1]]\n", {"inlets[0].hydrograph[0]", "negative"});
+  expect_error(base + one + "    hydrograph: [[0, 1, 2]]\n", {"inlets[0].hydrograph[0]", "[t, Q]"});
+  expect_error(base + one, {"inlets[0].hydrograph", "required"});
+  expect_error(base + one + "    hydrograph: [[0, 1]]\n    speed: 0\n", {"mem.yaml:8:", "inlets[0].speed", "out of range"});
+  expect_error(base + one + "    hydrograph: [[0, 1]]\n    direction: [0, 2]\n", {"inlets[0].direction", "along the section"});
+  expect_error(base + one + "    hydrograph: [[0, 1]]\n    material: mud\n", {"inlets[0].material", "no materials"});
+  expect_error(base + "  - name: a\n    from: [0, 1]\n    to: [0, 1]\n    hydrograph: [[0, 1]]\n", {"mem.yaml:6:", "inlets[0].to", "no width"});
+  expect_error(base + "  - name: a\n    from: [0, 1, 2]\n", {"inlets[0].from", "[x, y]"});
+  expect_error(base + one + "    hydrograph: [[0, 1]]\n" + one + "    hydrograph: [[0, 1]]\n", {"inlets[1].name", "duplicate"});
+  expect_error("dimension: 2\n" + base + "  - name: a\n    from: [0.5, 0]\n    to: [0.7, 0]\n    hydrograph: [[0, 1]]\n",
+               {"inlets[0].to", "2-D"});
+}
+
 }  // namespace
 }  // namespace sekiryu

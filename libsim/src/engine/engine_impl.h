@@ -12,6 +12,7 @@
 
 #include "sekiryu/sim/engine.h"
 #include "cell_index.h"
+#include "inflow.h"
 #include "passes.h"
 #include "rheology/yield.h"
 
@@ -116,6 +117,12 @@ class EngineT final : public Engine {
   EngineT(const SceneConfig& scene, const ParticleSet& ps, Device dev)
       : scene_(scene), d_(derive(scene, ps)), run_(run_constants(scene, d_)), dev_(dev), n_(uint32_t(ps.size())) {
     id_end_ = n_ ? ps.id[n_ - 1] + 1 : 0;
+    inflow_ = plan_inflow(scene_, d_, ps);
+    inflow_id0_ = id_end_;
+    crossed_.assign(inflow_.slabs.size(), 0);
+    inflow_volume_.assign(inflow_.empty() ? 0 : std::max<size_t>(1, scene_.materials.size()), 0.0);
+    // Buffers hold what the inlets feed by the end time; the loops run over the n_ present.
+    cap_ = n_ + uint32_t(inflow_.particles);
     const Activity a = scene_.neighbours.activity;
     activity_ = a == Activity::on || (a == Activity::automatic && 2 * ps.count(Kind::boundary_fixed) > ps.size());
     allocate();
@@ -134,6 +141,7 @@ class EngineT final : public Engine {
   }
 
   void step() override {
+    feed();  // a fresh run's first step: the inlets' buffers
     auto t0 = clock();
     sort_and_reorder();
     auto t1 = lap(t0, times_.sort);
@@ -170,6 +178,7 @@ class EngineT final : public Engine {
     time_ += dt;
     dt_ = dt;
     ++steps_;
+    feed();
   }
 
   double time() const override { return time_; }
@@ -180,10 +189,26 @@ class EngineT final : public Engine {
   Device device() const override { return dev_; }
   void set_profiling(bool on) override { profile_ = on; }
   void synchronize() const override { B::sync(); }
-  void resume_at(double t, long steps, double dt) override {
+  void resume_at(double t, long steps, double dt, uint32_t first_inflow_id) override {
     time_ = t;
     steps_ = steps;
     dt_ = dt;  // the elastoplastic stress's first advance covers the step before the checkpoint
+    // A checkpoint after a step holds every slab due by its time, and those at the section are
+    // fluid (feed() runs at the end of each step); the initial one (step 0) holds none yet.
+    inflow_id0_ = first_inflow_id;
+    if (steps > 0) {
+      std::fill(inflow_volume_.begin(), inflow_volume_.end(), 0.0);
+      next_slab_ = 0;
+      for (size_t k = 0; k < inflow_.slabs.size() && inflow_.slabs[k].t_emit <= t; ++k) {
+        const InflowSlab& sl = inflow_.slabs[k];
+        next_slab_ = k + 1;
+        crossed_[k] = sl.t_cross <= t;
+        if (crossed_[k]) inflow_volume_[inflow_.inlets[sl.inlet].material] += sl.count * inflow_.particle_volume;
+      }
+      first_open_ = 0;
+      while (first_open_ < next_slab_ && crossed_[first_open_]) ++first_open_;
+      if (id_end_ < inflow_id0_) id_end_ = inflow_id0_;
+    }
     fresh_start_ = true;
     // The deposition state is not in the snapshot: rebuilt from the velocities (a source still
     // at rest behind a gate would count as deposited too: restart such a scene from before its
@@ -200,6 +225,7 @@ class EngineT final : public Engine {
     m.rho0 = scene_.eos.rho0; m.mass = d_.mass; m.dimension = scene_.dimension;
     m.scene = scene_.name; m.scene_file = scene_.file;
     m.run = run_;
+    m.inflow = inflow_volume_;
     return m;
   }
 
@@ -331,31 +357,32 @@ class EngineT final : public Engine {
   }
 
   void allocate() {
-    for (auto* b : {&x_, &y_, &z_}) b->resize(n_);
-    vel_.resize(n_); rho_.resize(n_); id_.resize(n_); kind_.resize(n_); group_.resize(n_);
-    acc_.resize(n_); drho_.resize(n_); vsig_.resize(n_); key_.resize(n_); perm_.resize(n_);
+    const uint32_t n = cap_;
+    for (auto* b : {&x_, &y_, &z_}) b->resize(n);
+    vel_.resize(n); rho_.resize(n); id_.resize(n); kind_.resize(n); group_.resize(n);
+    acc_.resize(n); drho_.resize(n); vsig_.resize(n); key_.resize(n); perm_.resize(n);
     // One scratch buffer serves every reorder: 8 bytes (a double) per particle is the widest
     // component that moves alone; Vec3f moves as 12 bytes, so size for the larger.
-    tmp_.resize(size_t(n_) * 3);
+    tmp_.resize(size_t(n) * 3);
     cells_.set_columns(uint32_t(d_.ncell[0]) * uint32_t(d_.ncell[1]), uint32_t(d_.ncell[2]));
     // Module fields exist only when the scene enables the module.
     if (scene_.integrator.kind == IntegratorKind::verlet) {
-      vel_m1_.resize(n_); rho_m1_.resize(n_);
+      vel_m1_.resize(n); rho_m1_.resize(n);
     } else {
-      vel0_.resize(n_); rho0_.resize(n_);
+      vel0_.resize(n); rho0_.resize(n);
     }
-    if (scene_.viscosity.kind == ViscosityKind::laminar_sps) tau_.resize(n_);
-    if (scene_.viscosity.wall_velocity == WallVelocity::extrapolated) wall_vel_.resize(n_);
+    if (scene_.viscosity.kind == ViscosityKind::laminar_sps) tau_.resize(n);
+    if (scene_.viscosity.wall_velocity == WallVelocity::extrapolated) wall_vel_.resize(n);
     if (scene_.rheology_enabled()) {
-      material_.resize(n_);
-      mu_.resize(n_);
-      if (scene_.has_erodible() || scene_.has_deposition()) yield_.resize(n_);
-      if (scene_.has_elastoplastic()) stress_.resize(n_);  // filled by upload()
+      material_.resize(n);
+      mu_.resize(n);
+      if (scene_.has_erodible() || scene_.has_deposition()) yield_.resize(n);
+      if (scene_.has_elastoplastic()) stress_.resize(n);  // filled by upload()
       if (scene_.viscosity.implicit) {
-        imp_r_.resize(n_); imp_d_.resize(n_); imp_q_.resize(n_); imp_diag_.resize(n_);
+        imp_r_.resize(n); imp_d_.resize(n); imp_q_.resize(n); imp_diag_.resize(n);
       }
       if (scene_.has_deposition()) {
-        deposit_.resize(n_);
+        deposit_.resize(n);
         B::for_each(n_, FillPass<uint8_t>{deposit_.data(), 0});
       }
     }
@@ -542,6 +569,65 @@ class EngineT final : public Engine {
     outflow_.insert(outflow_.end(), out.begin(), out.end());
   }
 
+  // Inlets: the slabs due by now join at the tail as buffer particles (moving boundary, the inlet's
+  // motion slot); those that reached their section turn fluid and count as fed.
+  void feed() {
+    if (inflow_.empty()) return;
+    std::vector<Vec3d> pos;
+    std::vector<float> rho;
+    std::vector<uint32_t> ids;
+    std::vector<uint8_t> grp, mat;
+    std::vector<Vec3f> vel;
+    for (; next_slab_ < inflow_.slabs.size() && inflow_.slabs[next_slab_].t_emit <= time_; ++next_slab_) {
+      const InflowSlab& sl = inflow_.slabs[next_slab_];
+      const InletPlan& ip = inflow_.inlets[sl.inlet];
+      slab_particles(inflow_, sl, time_, pos, rho);
+      for (uint32_t k = 0; k < sl.count; ++k) {
+        ids.push_back(inflow_id0_ + sl.offset + k);
+        grp.push_back(ip.group);
+        mat.push_back(ip.material);
+        vel.push_back(ip.velocity);
+      }
+    }
+    if (const uint32_t m = uint32_t(pos.size()); m > 0) {
+      if (size_t(n_) + m > cap_)
+        throw SimulationError("stopped at t = " + std::to_string(time_) + " s: the inlets have fed what the buffers hold "
+                              "(sized for the scene's time.end = " + std::to_string(scene_.t_end) + " s); run to time.end at most");
+      std::vector<double> c(m);
+      for (int a = 0; a < 3; ++a) {
+        for (uint32_t i = 0; i < m; ++i) c[i] = component(pos[i], a);
+        B::upload((a == 0 ? x_ : a == 1 ? y_ : z_).data() + n_, c.data(), m);
+      }
+      B::upload(vel_.data() + n_, vel.data(), m);
+      B::upload(rho_.data() + n_, rho.data(), m);
+      B::upload(id_.data() + n_, ids.data(), m);
+      std::vector<uint8_t> kind(m, uint8_t(Kind::boundary_moving));
+      B::upload(kind_.data() + n_, kind.data(), m);
+      B::upload(group_.data() + n_, grp.data(), m);
+      if (!material_.empty()) B::upload(material_.data() + n_, mat.data(), m);
+      if (!deposit_.empty()) B::for_each(m, FillPass<uint8_t>{deposit_.data() + n_, 0});
+      if (!stress_.empty()) B::for_each(m, FillPass<sph::Sym3>{stress_.data() + n_, sph::Sym3{0, 0, 0, 0, 0, 0}});
+      if (scene_.integrator.kind == IntegratorKind::verlet) {
+        B::copy(vel_m1_.data() + n_, vel_.data() + n_, m);
+        B::copy(rho_m1_.data() + n_, rho_.data() + n_, m);
+      }
+      n_ += m;
+      id_end_ = std::max(id_end_, ids.back() + 1);
+    }
+    const sph::Tait buffer = sph::Tait::make(inflow_.rho_buffer, float(d_.c0), float(scene_.eos.gamma));
+    for (size_t k = first_open_; k < next_slab_; ++k) {
+      const InflowSlab& sl = inflow_.slabs[k];
+      if (crossed_[k] || sl.t_cross > time_) continue;
+      crossed_[k] = 1;
+      const InletPlan& ip = inflow_.inlets[sl.inlet];
+      const uint32_t lo = inflow_id0_ + sl.offset;
+      const sph::Tait fluid = sph::Tait::make(ip.rho_fluid, float(d_.c0), float(scene_.eos.gamma));
+      B::for_each(n_, InflowConvertPass{kind_.data(), group_.data(), rho_.data(), id_.data(), lo, lo + sl.count, buffer, fluid});
+      inflow_volume_[ip.material] += sl.count * inflow_.particle_volume;
+    }
+    while (first_open_ < next_slab_ && crossed_[first_open_]) ++first_open_;
+  }
+
   // The terrain under each (ix, iy) grid column: the lowest fixed boundary particle's z, NaN where
   // the column holds none (off the terrain).
   void make_terrain_floor(const ParticleSet& ps) {
@@ -664,6 +750,7 @@ class EngineT final : public Engine {
       const double tm = time_ + 0.5 * dt;
       sp.motion_vel[m] = (tm >= mo.t_start && tm < mo.t_end) ? to_float(mo.velocity) : Vec3f{0, 0, 0};
     }
+    for (const InletPlan& ip : inflow_.inlets) sp.motion_vel[ip.group] = ip.velocity;  // a buffer never stops
     return sp;
   }
 
@@ -701,6 +788,13 @@ class EngineT final : public Engine {
   SceneConfig scene_;
   Derived d_;
   uint32_t id_end_ = 0;  // one past the largest id (ids stay unique as particles leave)
+  InflowPlan inflow_;                  // inlets: what they feed, when and where
+  uint32_t inflow_id0_ = 0;            // the first id the inlets hand out
+  size_t next_slab_ = 0;               // slabs emitted: [0, next_slab_)
+  size_t first_open_ = 0;              // the first emitted slab not yet at its section
+  std::vector<uint8_t> crossed_;       // per slab: turned fluid
+  std::vector<double> inflow_volume_;  // per material: fed across the sections
+  uint32_t cap_ = 0;                   // the buffers' particles: n_ and what the inlets will feed
   bool activity_ = false;  // neighbours.activity, resolved (auto: most particles fixed boundary)
   std::vector<OutflowEvent> outflow_;  // taken out since the last take_outflow()
   std::vector<float> floor_host_;      // terrain outflow: the floor per grid column, as floor_

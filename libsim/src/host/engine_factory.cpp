@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "../engine/factory.h"
+#include "../engine/inflow.h"
 #include "sekiryu/sim/engine.h"
 
 namespace sekiryu {
@@ -38,9 +39,11 @@ std::string cuda_device_name() {
 double sound_speed(const SceneConfig& s, double fluid_zmin, double fluid_zmax) {
   if (s.eos.c0 > 0) return s.eos.c0;
   const double g = std::sqrt(norm2(s.gravity));
-  const double href =
-      s.eos.h_ref > 0 ? s.eos.h_ref : (fluid_zmax >= fluid_zmin ? fluid_zmax - fluid_zmin + s.dp : 0.0);
-  const double c0 = s.eos.zeta * std::sqrt(g * href);
+  double href = s.eos.h_ref > 0 ? s.eos.h_ref : (fluid_zmax >= fluid_zmin ? fluid_zmax - fluid_zmin + s.dp : 0.0);
+  // Inlets: the reference height covers the deepest inflow too, and c0 is at least ten times the
+  // fastest inflow (WCSPH's 1% density variation at Mach 0.1).
+  if (s.eos.h_ref <= 0) href = std::max(href, detail::inlet_depth_max(s));
+  const double c0 = std::max(s.eos.zeta * std::sqrt(g * href), 10.0 * detail::inlet_speed_max(s));
   if (!(c0 > 0))
     throw InputError(s.file + ": eos.c0 cannot be derived (gravity " + std::to_string(g) +
                      " m/s2, reference height " + std::to_string(href) +

@@ -93,8 +93,8 @@ ParticleSet build_particles(const SceneConfig& s) {
         throw InputError(s.particles_file + ": particle " + std::to_string(i) +
                          " is a bed particle (kind 3) but its material is not erodible in " + s.file);
     }
-    if (p.count(Kind::fluid) + p.count(Kind::bed) == 0)
-      throw InputError(s.particles_file + ": holds no fluid particle");
+    if (s.inlets.empty() && p.count(Kind::fluid) + p.count(Kind::bed) == 0)
+      throw InputError(s.particles_file + ": holds no fluid particle (and the scene has no inlet to feed one)");
     return p;
   }
   const double dp = s.dp;
@@ -170,7 +170,7 @@ ParticleSet build_particles(const SceneConfig& s) {
       fz_lo = std::min(fz_lo, p.pos[n].z);
       fz_hi = std::max(fz_hi, p.pos[n].z);
     }
-  if (p.count(Kind::fluid) + p.count(Kind::bed) == 0)
+  if (!s.fluid.empty() && p.count(Kind::fluid) + p.count(Kind::bed) == 0)
     throw InputError(s.file + ": the fluid boxes hold no lattice point at dp = " + std::to_string(dp) +
                      " m (or all coincide with boundary points)");
   const double c0 = sound_speed(s, fz_lo, fz_hi);

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "sekiryu/sim/snapshot_io.h"
+#include "../engine/inflow.h"
 
 namespace sekiryu {
 
@@ -47,12 +48,15 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   ParticleSet resumed;
   SnapshotMeta resumed_meta;
   SceneConfig sc = scene;
+  sc.t_end = t_end;  // what the inlets feed, by the end time the run goes to
   // Snapshots name their scene by absolute path, so products can find its georef from anywhere.
   if (!sc.file.empty() && fs::exists(sc.file)) sc.file = fs::absolute(sc.file).lexically_normal().string();
   if (!opt.restart.empty()) {
     resumed = read_snapshot(opt.restart, &resumed_meta);
     // Outflow takes particles out: a checkpoint then holds fewer than the scene builds.
-    const bool count_ok = scene.domain.any_outflow() ? resumed.size() <= built.size() : resumed.size() == built.size();
+    // Inlets add particles.
+    const bool count_ok = !scene.inlets.empty() || (scene.domain.any_outflow() ? resumed.size() <= built.size()
+                                                                                : resumed.size() == built.size());
     if (!count_ok || resumed_meta.dp != scene.dp || resumed_meta.scene != scene.name)
       throw InputError(opt.restart + ": snapshot of scene '" + resumed_meta.scene + "' with " +
                        std::to_string(resumed.size()) + " particles at dp " + std::to_string(resumed_meta.dp) +
@@ -66,7 +70,8 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   }
   const ParticleSet& initial = opt.restart.empty() ? built : resumed;
   auto engine = make_engine(sc, initial, opt.device);
-  if (!opt.restart.empty()) engine->resume_at(resumed_meta.time, resumed_meta.step, resumed_meta.dt);
+  if (!opt.restart.empty())
+    engine->resume_at(resumed_meta.time, resumed_meta.step, resumed_meta.dt, built.size() ? built.id.back() + 1 : 0);
   const fs::path snapdir = fs::path(opt.out_dir) / "snapshots";
   fs::create_directories(snapdir);
 
@@ -249,8 +254,46 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
       log(line);
     }
   };
+  // Inlets: the volume fed across the sections by each snapshot (inflow.csv, the log), beside
+  // the hydrographs' own integral, which it follows to the last slab (dp / speed of discharge).
+  std::ofstream inflow_csv;
+  if (!scene.inlets.empty()) {
+    const fs::path ip = fs::path(opt.out_dir) / "inflow.csv";
+    const bool fresh = opt.restart.empty() || !fs::exists(ip);
+    std::vector<std::string> kept;
+    if (!fresh) {  // the rows up to the checkpoint
+      std::ifstream in(ip);
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line))
+        if (std::strtod(line.c_str(), nullptr) <= resumed_meta.time * (1 + 1e-12)) kept.push_back(line);
+    }
+    inflow_csv.open(ip, std::ios::trunc);
+    if (!inflow_csv) throw std::runtime_error("cannot write " + ip.string());
+    inflow_csv << "time_s,fed_m3,hydrograph_m3";
+    for (size_t k = 0; k < std::max<size_t>(1, scene.materials.size()); ++k) inflow_csv << ",fed_" << material_name(uint8_t(k)) << "_m3";
+    inflow_csv << '\n';
+    for (const std::string& l : kept) inflow_csv << l << '\n';
+    inflow_csv.precision(10);
+  }
+  auto inflow = [&](const SnapshotMeta& m) {
+    if (!inflow_csv.is_open()) return;
+    double fed = 0, planned = 0;
+    for (double v : m.inflow) fed += v;
+    for (const Inlet& in : scene.inlets) planned += detail::inlet_volume(in, m.time);
+    inflow_csv << m.time << ',' << fed << ',' << planned;
+    for (size_t k = 0; k < std::max<size_t>(1, scene.materials.size()); ++k) inflow_csv << ',' << (k < m.inflow.size() ? m.inflow[k] : 0.0);
+    inflow_csv << '\n' << std::flush;
+    if (m.time <= 0) return;
+    char line[200];
+    const char* unit = scene.dimension == 3 ? "m3" : "m2";
+    std::snprintf(line, sizeof line, "t = %.4g s: inflow: %.4g %s fed through %zu inlet%s (hydrograph: %.4g %s)", m.time, fed, unit,
+                  scene.inlets.size(), scene.inlets.size() == 1 ? "" : "s", planned, unit);
+    log(line);
+  };
   auto write = [&](const ParticleSet& p, const SnapshotMeta& m) {
     outflow();
+    inflow(m);
     cell_line(m.time);
     outflow_line(m.time);
     entrainment(p, m.time);

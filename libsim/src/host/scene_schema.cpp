@@ -178,6 +178,16 @@ bool point_gauge(const GaugeConfig& g) { return g.type == GaugeKind::point; }
 bool section_gauge(const GaugeConfig& g) { return g.type == GaugeKind::section; }
 bool not_point_gauge(const GaugeConfig& g) { return g.type != GaugeKind::point; }
 std::string material_name_text(const Material& m) { return yaml_quote(m.name); }
+std::string inlet_name_text(const Inlet& i) { return yaml_quote(i.name); }
+std::string inlet_material_text(const Inlet& i) { return i.material.empty() ? std::string() : yaml_quote(i.material); }
+std::string inlet_from_text(const Inlet& i) { return xy_text(i.from); }
+std::string inlet_to_text(const Inlet& i) { return xy_text(i.to); }
+std::string inlet_direction_text(const Inlet& i) { return norm2(i.direction) > 0 ? xy_text(i.direction) : std::string(); }
+std::string inlet_hydrograph_text(const Inlet& i) {
+  std::string v;
+  for (const auto& p : i.hydrograph) v += (v.empty() ? "[" : ", [") + num(p[0]) + ", " + num(p[1]) + "]";
+  return "[" + v + "]";
+}
 std::string particles_text(const SceneConfig& s) { return s.particles_file.empty() ? std::string() : yaml_quote(s.particles_file); }
 
 }  // namespace
@@ -192,6 +202,7 @@ std::string yaml_quote(const std::string& s) {
 }
 
 std::string vec_text(const Vec3d& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+std::string xy_text(const Vec3d& v) { return "[" + num(v.x) + ", " + num(v.y) + "]"; }
 
 const std::vector<Key<SceneConfig>>& top_keys() {
   static const std::vector<Key<SceneConfig>> keys = {
@@ -224,6 +235,8 @@ const std::vector<Key<SceneConfig>>& top_keys() {
       custom_key<SceneConfig>("georef", "mapping", "", "", "absent", false, nullptr, "Where x, y sit on the Earth; see `georef` below"),
       custom_key<SceneConfig>("gauges", "list", "", "", "empty", false, nullptr,
               "Measuring points, walls and sections, checked with the scene and evaluated by the products (`sekiryu export`, `sekiryu gauges`), never by the solver; `gauges[i]` below"),
+      custom_key<SceneConfig>("inlets", "list", "", "", "empty", false, nullptr,
+              "Hydrograph inlets: material fed through a cross-section of the terrain at a discharge Q(t), `inlets[i]` below"),
   };
   return keys;
 }
@@ -441,6 +454,27 @@ const std::vector<Key<GaugeConfig>>& gauge_keys() {
               &gauge_min_text, "Lower corner of the box: a wall gauge's particles (put it around the fluid-facing layer), a section's extent (e.g. a channel's cross-section)")),
       when(&not_point_gauge, custom_key<GaugeConfig>("max", "vector", "m", "`wall`, `section`; ≥ `min`", "wall: **required**; section: unbounded", false,
               &gauge_max_text, "Upper corner of the box (as `min`)")),
+  };
+  return keys;
+}
+
+// Read by read_inlets (scene_yaml.cpp): points are [x, y], and the section's rules cross keys.
+const std::vector<Key<Inlet>>& inlet_keys() {
+  static const std::vector<Key<Inlet>> keys = {
+      custom_key<Inlet>("name", "string", "—", "non-empty, unique", "", true, &inlet_name_text,
+              "Names the inlet in messages"),
+      custom_key<Inlet>("material", "string", "—", "a `name` from `materials`", "the first material", false, &inlet_material_text,
+              "What flows in"),
+      custom_key<Inlet>("from", "[x, y]", "m", "inside the domain, over the terrain", "**required**", false, &inlet_from_text,
+              "One end of the cross-section the flow enters through (2-D: the section's x, y = 0)"),
+      custom_key<Inlet>("to", "[x, y]", "m", "3-D: ≠ `from`; 2-D: omit (or = `from`)", "**required** in 3-D", false, &inlet_to_text,
+              "The other end. The flow enters over the section's full width, in columns dp apart"),
+      custom_key<Inlet>("direction", "[x, y]", "—", "non-zero; not along the section", "the section's normal, downhill", false,
+              &inlet_direction_text, "Horizontal direction of the inflow; it runs parallel to the terrain (the mean slope under the inlet)"),
+      num_key<&Inlet::speed>("speed", "m/s", kPositive, "", "", false, false,
+              "Speed of the inflow along the terrain; with Q it sets the depth Q / (speed x width)"),
+      custom_key<Inlet>("hydrograph", "list of [t, Q]", "s, m³/s (2-D: m²/s)", "≥ 1 point; t ≥ 0, increasing; Q ≥ 0", "**required**", false,
+              &inlet_hydrograph_text, "Discharge through the section over time, linear between the points and 0 before the first and after the last"),
   };
   return keys;
 }

@@ -49,6 +49,7 @@ const std::vector<Key<BoundaryBox>>& boundary_keys();
 const std::vector<Key<Motion>>& motion_keys();
 const std::vector<Key<Material>>& material_keys();
 const std::vector<Key<GaugeConfig>>& gauge_keys();
+const std::vector<Key<Inlet>>& inlet_keys();
 
 template <class S>
 std::vector<std::string_view> key_names(const std::vector<Key<S>>& keys) {
@@ -77,5 +78,6 @@ const char* name_in(const Name<T> (&names)[N], T v) {
 // A string as a single-quoted YAML scalar (any text reads back unchanged).
 std::string yaml_quote(const std::string& s);
 std::string vec_text(const Vec3d& v);
+std::string xy_text(const Vec3d& v);  // [x, y]
 
 }  // namespace sekiryu::scene_io

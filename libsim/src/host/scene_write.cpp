@@ -110,6 +110,7 @@ std::string table_of(const std::string& id) {
   if (id == "motions[i]") return table(motion_keys(), Motion{});
   if (id == "materials[i]") return table(material_keys(), Material{});
   if (id == "gauges[i]") return table(gauge_keys(), GaugeConfig{});
+  if (id == "inlets[i]") return table(inlet_keys(), Inlet{});
   return {};
 }
 
@@ -135,6 +136,7 @@ std::string write_scene(const SceneConfig& s, const SceneWriteOptions& o) {
   w.list("fluid", fluid_keys(), s.fluid);
   w.list("boundaries", boundary_keys(), s.boundaries);
   w.list("gauges", gauge_keys(), s.gauges);
+  w.list("inlets", inlet_keys(), s.inlets);
   return w.str();
 }
 

@@ -158,6 +158,65 @@ int material_index(const Field& f, const SceneConfig& s, std::string& name) {
   f.fail("unknown material " + show(f.node) + "; defined: " + known);
 }
 
+// [x, y]: a point or a direction in plan. In 2-D (the x-z plane) y must be 0.
+Vec3d read_xy(const Field& f, int dim) {
+  std::vector<double> v;
+  bool ok = f.node.IsSequence();
+  if (ok)
+    for (const auto& e : f.node) ok = parse(e, v.emplace_back()) && ok;
+  if (!ok || v.size() != 2) f.fail("expected a list of 2 numbers [x, y], got " + show(f.node));
+  if (dim == 2 && v[1] != 0.0) f.fail("in 2-D the model is the x-z plane, so y must be 0, got " + show(f.node));
+  return {v[0], v[1], 0.0};
+}
+
+void read_inlets(const Field& list, SceneConfig& s) {
+  const int dim = s.dimension;
+  for (const Field& item : items(list)) {
+    const Map m(item, key_names(inlet_keys()));
+    Inlet& in = s.inlets.emplace_back();
+    in.line = item.where();
+    const Field name = m.need("name");
+    read(name, in.name);
+    for (std::size_t j = 0; j + 1 < s.inlets.size(); ++j)
+      if (s.inlets[j].name == in.name)
+        name.fail("duplicate inlet name " + show(name.node) + ", already used by inlets[" + std::to_string(j) + "]");
+    read_keys(m, inlet_keys(), in, dim);
+    in.material_index = material_index(m["material"], s, in.material);
+    in.from = read_xy(m.need("from"), dim);
+    const Field to = m["to"];
+    if (dim == 3) {
+      in.to = read_xy(m.need("to"), dim);
+      if (norm2(in.to - in.from) == 0) to.fail("the section has no width: to = from = " + show(to.node));
+    } else {
+      in.to = to.present() ? read_xy(to, dim) : in.from;
+      if (in.to.x != in.from.x) to.fail("in 2-D the section is the vertical at from's x; omit to (or repeat from)");
+    }
+    if (const Field dir = m["direction"]; dir.present()) {
+      in.direction = read_xy(dir, dim);
+      if (!(norm2(in.direction) > 0)) dir.fail("a zero direction has none, got " + show(dir.node));
+      const Vec3d w = in.to - in.from;
+      if (dim == 3 && std::abs(w.x * in.direction.y - w.y * in.direction.x) < 1e-3 * std::sqrt(norm2(w) * norm2(in.direction)))
+        dir.fail(show(dir.node) + " runs along the section from -> to; the inflow must cross it");
+    }
+    const Field hg = m.need("hydrograph");
+    if (!hg.node.IsSequence() || hg.node.size() == 0) hg.fail("expected a list of [t, Q] points, got " + show(hg.node));
+    for (std::size_t k = 0; k < hg.node.size(); ++k) {
+      const Field pt{hg.file, hg.key + "[" + std::to_string(k) + "]", hg.node[k], line_of(hg.node[k], hg.line)};
+      std::array<double, 2> v{};
+      bool ok = pt.node.IsSequence() && pt.node.size() == 2 && parse(pt.node[0], v[0]) && parse(pt.node[1], v[1]);
+      if (!ok) pt.fail("expected [t, Q] (two numbers: s, m3/s), got " + show(pt.node));
+      if (v[0] < 0) pt.fail("t = " + num(v[0]) + " s is negative");
+      if (v[1] < 0) pt.fail("Q = " + num(v[1]) + " is negative (an inlet only feeds)");
+      if (!in.hydrograph.empty() && !(v[0] > in.hydrograph.back()[0]))
+        pt.fail("t = " + num(v[0]) + " s does not follow the previous point's " + num(in.hydrograph.back()[0]) + " s");
+      in.hydrograph.push_back(v);
+    }
+  }
+  if (s.inlets.size() + s.motions.size() > 16)
+    list.fail("motions and inlets share 16 slots: " + std::to_string(s.motions.size()) + " motions and " +
+              std::to_string(s.inlets.size()) + " inlets");
+}
+
 SceneConfig build(const Field& top) {
   SceneConfig s;
   s.file = top.file;
@@ -257,7 +316,8 @@ SceneConfig build(const Field& top) {
                        "artificial viscosity alpha)");
 
   const bool from_file = !s.particles_file.empty();
-  const Field fluid = from_file ? root["fluid"] : root.need("fluid");
+  const bool fed = root["inlets"].present();  // an inlet-fed scene may start without fluid
+  const Field fluid = from_file || fed ? root["fluid"] : root.need("fluid");
   if (from_file && (fluid.present() || root["boundaries"].present()))
     root["particles"].fail("a scene takes its particles either from a file or from fluid/boundaries boxes, not both");
   for (const Field& item : items(fluid)) {
@@ -268,7 +328,7 @@ SceneConfig build(const Field& top) {
     b.material_index = material_index(m["material"], s, b.material);
     read_keys(m, fluid_keys(), b, dim);
   }
-  if (s.fluid.empty() && !from_file) fluid.fail("at least one fluid box is required, got " + show(fluid.node));
+  if (s.fluid.empty() && !from_file && !fed) fluid.fail("at least one fluid box is required, got " + show(fluid.node));
 
   // Motions first, so that boundaries can refer to them.
   for (const Field& item : items(root["motions"])) {
@@ -308,6 +368,7 @@ SceneConfig build(const Field& top) {
     }
   }
   read_gauges(root["gauges"], dim, s.gauges);
+  read_inlets(root["inlets"], s);
   return s;
 }
 

@@ -19,7 +19,8 @@ namespace {
 
 constexpr const char* kFormat = "sekiryu-snapshot-1";
 constexpr const char* kStress = "stress";  // optional dataset: elastoplastic materials only
-constexpr const char* kRun = "run";        // optional group: the run's constants (RunConstants)
+constexpr const char* kRun = "run";
+constexpr const char* kInflow = "inflow_m3";  // optional attribute: the volume fed by the inlets, per material        // optional group: the run's constants (RunConstants)
 constexpr size_t kChunkMin = 4096;          // smaller sets: chunk index and filter cost outweigh the gain
 constexpr size_t kChunkBytes = 512 * 1024;  // well inside HDF5's default 1 MiB chunk cache for partial reads
 
@@ -27,7 +28,8 @@ constexpr size_t kChunkBytes = 512 * 1024;  // well inside HDF5's default 1 MiB 
 #define SK_META_FIELDS(X) X(time) X(step) X(dt) X(dp) X(h) X(rho0) X(mass) X(dimension) X(scene) X(scene_file)
 // Catches most additions to SnapshotMeta that SK_META_FIELDS does not know about yet.
 // `run` (RunConstants) is written apart, as the group kRun.
-struct MetaMirror { double a; long b; double c, d, e, f, g; int i; std::string s, t; RunConstants r; };
+// `inflow` (optional) is the attribute kInflow.
+struct MetaMirror { double a; long b; double c, d, e, f, g; int i; std::string s, t; RunConstants r; std::vector<double> v; };
 static_assert(sizeof(SnapshotMeta) == sizeof(MetaMirror), "SnapshotMeta changed: update SK_META_FIELDS");
 
 // Errors travel as exceptions; HDF5's own stderr dump would only duplicate them. Restores
@@ -329,6 +331,7 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     SK_META_FIELDS(SK_PUT_META)
 #undef SK_PUT_META
     if (meta.run.present) write_run(c, f, meta.run);
+    if (!meta.inflow.empty()) put_array(c, f, kInflow, meta.inflow.data(), meta.inflow.size());
 #define SK_PUT_FIELD(m, T, C, unit, desc) write_field<T, C>(c, f, #m, p.m, unit, desc);
     SEKIRYU_PARTICLE_FIELDS(SK_PUT_FIELD)
 #undef SK_PUT_FIELD
@@ -375,6 +378,14 @@ ParticleSet read_snapshot(const std::string& path, SnapshotMeta* meta) {
     SK_META_FIELDS(SK_GET_META)
 #undef SK_GET_META
     m.run = read_run(c, f);
+    if (c.check(H5Aexists(f, kInflow), "H5Aexists", kInflow) > 0) {
+      Handle a(c.check(H5Aopen(f, kInflow, H5P_DEFAULT), "H5Aopen", kInflow), H5Aclose);
+      Handle space(c.check(H5Aget_space(a), "H5Aget_space", kInflow), H5Sclose);
+      const hssize_t nv = H5Sget_simple_extent_npoints(space);
+      if (nv < 1 || nv > 255) c.fail(std::string("attribute '") + kInflow + "' holds " + std::to_string(nv) + " values, expected 1 to 255");
+      m.inflow.resize(size_t(nv));
+      get_array(c, f, kInflow, m.inflow.data(), hsize_t(nv));
+    }
     *meta = std::move(m);
   }
   return p;

@@ -20,7 +20,7 @@ struct VolumeOptions {
 };
 
 // One snapshot's row: time_s, fluid_m3, source_m3, entrained_m3, bed_failure_m3, bed_held_m3, moving_m3,
-// deposited_m3, left_m3, then fluid_<name>_m3 and then left_<name>_m3 per material. `columns` names
+// deposited_m3, left_m3, inflow_m3 (fed by the scene's inlets), then fluid_<name>_m3 and then left_<name>_m3 per material. `columns` names
 // them. left: the fluid and held bed of the first snapshot (`initial`, per material, m3:
 // mass_volume_by_material) that this one lacks, taken out by outflow; 0 without `initial`.
 std::vector<double> volume_row(const ParticleSet& p, const SnapshotMeta& m, const VolumeOptions& o,

@@ -59,8 +59,9 @@ class Engine {
   virtual Device device() const = 0;
   virtual void synchronize() const = 0;         // wait for queued device work
   // Continue from a checkpoint taken at (time, steps) after a step of dt; the next step starts
-  // the integrator afresh (Verlet takes an Euler step).
-  virtual void resume_at(double time, long steps, double dt) = 0;
+  // the integrator afresh (Verlet takes an Euler step). first_inflow_id: the first id the scene's
+  // inlets hand out, one past the ids the scene itself builds (the checkpoint holds what they fed).
+  virtual void resume_at(double time, long steps, double dt, uint32_t first_inflow_id) = 0;
   virtual void set_profiling(bool on) = 0;       // per-phase timing (synchronises phases)
   virtual PhaseTimes phase_times() const = 0;
   virtual void reset_phase_times() = 0;

@@ -98,6 +98,9 @@ struct SnapshotMeta {
   std::string scene;   // scene name
   std::string scene_file;
   RunConstants run;
+  // Inlets (scene `inlets`): the volume each material has fed across its sections by this time
+  // (m3; m2 in 2-D). Empty in a scene without inlets.
+  std::vector<double> inflow;
 };
 
 }  // namespace sekiryu

@@ -218,6 +218,20 @@ struct GaugeConfig {
   std::string line;                 // "file:line" of the entry, for messages
 };
 
+// An inlet (docs/scene.md, "inlets"): a material fed into the scene through a cross-section of the
+// terrain at a prescribed discharge Q(t) (a hydrograph) and speed, for flows fed from upstream.
+struct Inlet {
+  std::string name;
+  std::string material;        // name in materials; empty: the first (or the scene's only phase)
+  int material_index = 0;      // resolved by the parser
+  Vec3d from{}, to{};          // m: the section's ends (x, y; z unused: the flow enters on the terrain)
+  Vec3d direction{};           // horizontal direction of the inflow; zero: the section's normal, downhill
+  double speed = 1.0;          // m/s, along the terrain
+  // (t s, Q m3/s; m2/s in 2-D): Q linear between the points, 0 before the first and after the last.
+  std::vector<std::array<double, 2>> hydrograph;
+  std::string line;            // "file:line" of the entry, for messages
+};
+
 struct SceneConfig {
   std::string file;         // where it came from (for messages)
   std::string text;         // the YAML it was parsed from (snapshots carry it)
@@ -260,6 +274,7 @@ struct SceneConfig {
   std::string particles_file;  // prepared particles (HDF5 snapshot format) instead of boxes
   Georef georef;
   std::vector<GaugeConfig> gauges;
+  std::vector<Inlet> inlets;
 };
 
 // Parses and validates a YAML scene. Throws InputError naming file, line, key and value.

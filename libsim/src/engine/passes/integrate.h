@@ -119,4 +119,22 @@ struct SymplecticCorrectPass {
   }
 };
 
+// Inlets (inflow.h): the buffer particles of one slab, ids [lo, hi), reached the section and turn
+// fluid, keeping the pressure they had as the buffer (the material's EOS may differ from the
+// boundary's).
+struct InflowConvertPass {
+  uint8_t* kind;
+  uint8_t* group;
+  float* rho;
+  const uint32_t* id;
+  uint32_t lo, hi;
+  sph::Tait buffer, fluid;
+  SK_HD void operator()(uint32_t i) const {
+    if (id[i] < lo || id[i] >= hi || kind[i] != uint8_t(Kind::boundary_moving)) return;
+    kind[i] = uint8_t(Kind::fluid);
+    group[i] = 0;
+    rho[i] = fluid.density(buffer.pressure(rho[i]));
+  }
+};
+
 }  // namespace sekiryu::detail
