@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "sekiryu/sim/bench.h"
+#include "sekiryu/sim/scene.h"
 
 namespace sekiryu::app {
 namespace {
@@ -17,6 +18,8 @@ namespace {
 struct BenchArgs {
   bench::BenchOptions o;
   std::string device = "auto", json;
+  std::string scene, out;  // --scene: a scene file to bench; --out: where --case catchment prepares
+  bool prepare_only = false;
 };
 
 nlohmann::json case_json(const bench::BenchCase& r) {
@@ -41,6 +44,21 @@ nlohmann::json case_json(const bench::BenchCase& r) {
   j["t_solution_s"] = r.t_solution_s;
   j["build_particles_s"] = r.build_particles_s;
   j["cells_per_support"] = r.cells_per_support;
+  j["source"] = r.source;
+  j["bed"] = r.bed;
+  if (r.run_to_s > 0) {
+    nlohmann::json run;
+    run["t_s"] = r.run_to_s;
+    run["wall_s"] = r.run_wall_s;
+    run["steps"] = r.run_steps;
+    run["particle_steps_per_s"] = r.run_particle_steps_per_s;
+    run["active_particle_steps_per_s"] = r.run_active_particle_steps_per_s;
+    run["device_bytes"] = r.run_device_bytes;
+    run["cell_index_bytes"] = r.run_cell_index_bytes;
+    run["activity"] = nlohmann::json::array();
+    for (const auto& a : r.activity) run["activity"].push_back({a[0], a[1]});
+    j["run"] = run;
+  }
   const PhaseTimes& s = r.phase_s_per_step;
   j["phase_s_per_step"] = {{"sort", s.sort},
                            {"neighbours", s.neighbours},
@@ -55,6 +73,29 @@ nlohmann::json case_json(const bench::BenchCase& r) {
 
 int bench_main(BenchArgs a) {
   a.o.device = parse_device(a.device);
+  if (a.o.scene_case == "catchment" && a.scene.empty()) {
+#ifdef SEKIRYU_HAVE_GEO
+    const double dp = a.o.dp > 0 ? a.o.dp : 0.3;
+    const std::string dir =
+        a.out.empty() ? (std::filesystem::temp_directory_path() / "sekiryu_bench_catchment").string() : a.out;
+    a.scene = prepare_catchment(dp, a.o.t_run > 0 ? a.o.t_run : 120.0, dir);
+    if (a.prepare_only) return 0;
+#else
+    throw InputError("bench --case catchment: this sekiryu was built without GDAL, which preparing the catchment needs; "
+                     "prepare it where GDAL is (`sekiryu bench --case catchment --dp DP --prepare-only --out DIR`) and "
+                     "bench it here with `--scene DIR/scene/scene.yaml`");
+#endif
+  }
+  a.o.on_run_sample = [](double t, double wall, double share) {
+    std::printf("  run: t = %.4g s after %.4g s wall, %.1f%% swept\n", t, wall, 100 * share);
+    std::fflush(stdout);
+  };
+  if (!a.scene.empty()) {
+    const SceneConfig sc = load_scene(a.scene);
+    a.o.dp = sc.dp;
+    if (a.o.scene_case != "catchment") a.o.scene_case = sc.name;
+    a.o.make_scene = [sc](double) { return bench::BenchScene{sc, build_particles(sc)}; };
+  }
   std::printf("%-12s %-6s %10s %9s %12s %8s %9s %9s %10s %7s %7s %7s %7s %7s\n", "settings", "device", "particles",
               "dp(m)", "p-steps/s", "B/part", "cells(MB)", "dense(MB)", "TtS(s)", "sort%", "nbr%", "force%", "integ%", "swept%");
   const bench::BenchResult res = bench::run(a.o, [](const bench::BenchCase& r) {
@@ -63,6 +104,14 @@ int bench_main(BenchArgs a) {
                 r.device.c_str(), r.particles, r.dp, r.particle_steps_per_s, r.bytes_per_particle,
                 double(r.cell_index_bytes) / 1e6, r.dense_cell_bytes / 1e6, r.time_to_solution_s, 100 * f.sort, 100 * f.neighbours, 100 * f.forces, 100 * f.integrate,
                 100 * r.awake_share);
+    if (r.run_to_s > 0) {
+      std::printf("  run to %.4g s: %.4g s wall, %ld steps, %.4g particle-steps/s (all), %.4g (those that swept), %.1f MB on the "
+                  "device, cell index %.3g MB; %zu source, %zu bed\n  swept share over time:",
+                  r.run_to_s, r.run_wall_s, r.run_steps, r.run_particle_steps_per_s, r.run_active_particle_steps_per_s,
+                  double(r.run_device_bytes) / 1e6, double(r.run_cell_index_bytes) / 1e6, r.source, r.bed);
+      for (const auto& s : r.activity) std::printf(" %.3g s %.1f%%;", s[0], 100 * s[1]);
+      std::printf("\n");
+    }
     std::fflush(stdout);
   });
   if (!a.json.empty()) {
@@ -97,8 +146,18 @@ std::function<int()> add_bench(CLI::App& app) {
   c->add_option("--case", a->o.scene_case,
                  "dambreak (water), erosion (HBP debris column over an erodible Drucker-Prager bed), granular "
                  "(the column as elastoplastic dry sand), granular-mui (the same with mu(I) friction) or "
-                 "granular-corrected (the sand with velocity_gradient: corrected)")
-      ->check(CLI::IsMember({"dambreak", "erosion", "granular", "granular-mui", "granular-corrected"}));
+                 "granular-corrected (the sand with velocity_gradient: corrected), or catchment (the field-size scene of "
+                 "docs/performance.md: a 1 km gully catchment with a source and an erodible bed, prepared at --dp, "
+                 "default 0.3 m; needs GDAL)")
+      ->check(CLI::IsMember({"dambreak", "erosion", "granular", "granular-mui", "granular-corrected", "catchment"}));
+  c->add_option("--scene", a->scene, "Bench this scene file instead of a built-in case (its dp; with --case catchment: the "
+                                     "catchment prepared before, e.g. on a machine with GDAL)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--t-run", a->o.t_run, "Also run a fresh engine to this simulated time (s): the time to solution measured, "
+                                       "with the share of particles that swept their neighbours over time")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--out", a->out, "--case catchment: prepare the catchment here (default: a folder in the temporary directory)");
+  c->add_flag("--prepare-only", a->prepare_only, "--case catchment: prepare the catchment into --out and stop");
   c->add_flag("--no-output", a->o.no_output, "Skip timing a snapshot write");
   c->add_option("--cells-per-support", a->o.cells_per_support, "Override neighbours.cells_per_support")
       ->check(CLI::Range(1, 3));

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -206,12 +207,19 @@ void write_gully_catchment(const GullyCatchment& d, const std::string& dir) {
     return std::min(d.fan_half_width + 14.0, 30.0 + (d.fan_half_width + 14.0 - 30.0) * (u - d.gully_end) / (d.fan_start - d.gully_end));
   };
   write_file(dir, "area.geojson", geojson(d.x0, d.y0, {{"computation area", corridor(2.5, d.length - 2.5, area_half), ""}}, false));
-  // The source: 60 x 16 m on the 36.5-33 degree scar, 3.125 m deep: 3,000 m3.
+  // The source: by default 60 x 16 m on the 36.5-33 degree scar, 3.125 m deep: 3,000 m3.
+  const double sw = d.source_half_width;
+  char props[128];
+  std::snprintf(props, sizeof props, "\"depth\": %.10g, \"material\": \"debris\"", d.source_depth);
   write_file(dir, "source.geojson",
-             geojson(d.x0, d.y0,
-                     {{"landslide", corridor(d.source_start, d.source_start + 60, [](double) { return 8.0; }),
-                       "\"depth\": 3.125, \"material\": \"debris\""}},
+             geojson(d.x0, d.y0, {{"landslide", corridor(d.source_start, d.source_start + d.source_length, [&](double) { return sw; }), props}},
                      false));
+  if (d.bed_depth > 0) {
+    const double bw = d.bed_half_width;
+    std::snprintf(props, sizeof props, "\"bed_depth\": %.10g, \"material\": \"channel-bed\"", d.bed_depth);
+    write_file(dir, "erosion.geojson",
+               geojson(d.x0, d.y0, {{"channel bed", corridor(d.bed_start, d.bed_end, [&](double) { return bw; }), props}}, false));
+  }
 }
 
 }  // namespace sekiryu::terrain

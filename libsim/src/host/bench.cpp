@@ -26,16 +26,19 @@ std::string cpu_model() {
 BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
   using clk = std::chrono::steady_clock;
   const bool granular = a.scene_case.rfind("granular", 0) == 0;
-  SceneConfig scene = a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp)
-                      : granular                ? granular_dambreak3d_scene(dp)
-                                                : dambreak3d_scene(dp, ds);
+  const auto tb = clk::now();
+  BenchScene made;
+  if (a.make_scene) made = a.make_scene(dp);
+  SceneConfig scene = a.make_scene                ? made.scene
+                      : a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp)
+                      : granular                  ? granular_dambreak3d_scene(dp)
+                                                  : dambreak3d_scene(dp, ds);
   if (a.scene_case == "granular-mui")  // the mu(I) branch (docs/rheology.md)
     for (Material& m : scene.materials) add_glass_bead_mu_i(m);
   if (a.scene_case == "granular-corrected")  // velocity_gradient: corrected (docs/scene.md)
     for (Material& m : scene.materials) m.velocity_gradient = VelocityGradient::corrected;
   if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
-  const auto tb = clk::now();
-  const ParticleSet p = build_particles(scene);
+  const ParticleSet p = a.make_scene ? std::move(made.particles) : build_particles(scene);
   const double build_s = std::chrono::duration<double>(clk::now() - tb).count();
   auto e = make_engine(scene, p, dev);
   for (long i = 0; i < a.warmup; ++i) e->step();
@@ -64,24 +67,55 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
   }
 
   const double n = double(e->size());
-  const double per_step = loop / double(a.steps);
-  const double mean_dt = sim / double(a.steps);
   BenchCase r;
-  r.settings = ds ? "dualsphysics" : "defaults";
-  r.scene_case = a.scene_case;
-  r.device = device_name(e->device());
-  r.dp = dp;
   r.particles = e->size();
-  r.fluid = p.count(Kind::fluid);
-  r.boundary = p.size() - p.count(Kind::fluid);
-  r.steps = a.steps;
-  r.loop_wall_s = loop;
-  r.particle_steps_per_s = n * double(a.steps) / loop;
-  r.bytes_per_particle = double(e->device_bytes()) / n;
   r.device_bytes = e->device_bytes();
   r.cell_index_bytes = e->cell_index().bytes;
   r.dense_cell_bytes = e->cell_index().dense_bytes;
   r.awake_share = double(e->awake()) / n;
+  if (a.t_run > 0) {
+    // A fresh engine from t = 0 to t_run; activity sampled every 50 steps (a count pass).
+    e.reset();
+    auto run = make_engine(scene, p, dev);
+    const auto tr = clk::now();
+    double active = 0;
+    const double every = a.t_run / 24;
+    double next = 0;
+    while (run->time() < a.t_run * (1 - 1e-12)) {
+      run->step();
+      if (run->steps() % 50 == 0 || run->time() >= next) {
+        const double share = double(run->awake()) / double(run->size());
+        if (run->steps() % 50 == 0) active += 50.0 * share * double(run->size());
+        if (run->time() >= next) {
+          r.activity.push_back({run->time(), share});
+          next += every;
+          if (a.on_run_sample) a.on_run_sample(run->time(), std::chrono::duration<double>(clk::now() - tr).count(), share);
+        }
+      }
+    }
+    run->synchronize();
+    r.run_wall_s = std::chrono::duration<double>(clk::now() - tr).count();
+    r.run_to_s = run->time();
+    r.run_steps = run->steps();
+    r.run_particle_steps_per_s = double(run->size()) * double(run->steps()) / r.run_wall_s;
+    r.run_active_particle_steps_per_s = active / r.run_wall_s;
+    r.run_device_bytes = run->device_bytes();
+    r.run_cell_index_bytes = run->cell_index().bytes;
+  }
+  const double per_step = loop / double(a.steps);
+  const double mean_dt = sim / double(a.steps);
+  r.settings = ds ? "dualsphysics" : "defaults";
+  r.scene_case = a.scene_case;
+  r.device = device_name(dev == Device::automatic ? (cuda_available() ? Device::cuda : Device::cpu) : dev);
+  r.dp = dp;
+  r.fluid = p.count(Kind::fluid);
+  r.source = p.count(Kind::fluid);
+  r.bed = p.count(Kind::bed);
+  r.boundary = p.size() - p.count(Kind::fluid);
+  r.steps = a.steps;
+  r.loop_wall_s = loop;
+  r.particle_steps_per_s = n * double(a.steps) / loop;
+  r.bytes_per_particle = double(r.device_bytes) / n;
   r.mean_dt_s = mean_dt;
   r.time_to_solution_s = per_step * a.t_solution / mean_dt;
   r.t_solution_s = a.t_solution;
@@ -103,7 +137,7 @@ BenchResult run(const BenchOptions& a, const std::function<void(const BenchCase&
   for (double n : a.particles) dps.push_back(dambreak3d_dp_for(n));
   if (dps.empty()) dps.push_back(0.0085);
   std::vector<bool> settings;
-  if (a.settings != "defaults" && a.scene_case == "dambreak") settings.push_back(true);
+  if (a.settings != "defaults" && a.scene_case == "dambreak" && !a.make_scene) settings.push_back(true);
   if (a.settings != "dualsphysics" || a.scene_case != "dambreak") settings.push_back(false);
 
   BenchResult res;

@@ -2,6 +2,7 @@
 // The benchmark (`sekiryu bench`): particle-steps per second, bytes per particle, phase split and
 // time to solution on the DualSPHysics dam break (or the erosion and granular columns), for one
 // or more sizes and settings. Host API; the CLI prints the rows and writes the JSON.
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -10,6 +11,13 @@
 #include "sekiryu/sim/engine.h"
 
 namespace sekiryu::bench {
+
+// A scene the caller makes (the CLI's `--case catchment`, from libterrain) in place of a built-in
+// case, at a dp.
+struct BenchScene {
+  SceneConfig scene;
+  ParticleSet particles;
+};
 
 struct BenchOptions {
   std::vector<double> particles;  // target sizes; with dp empty: the reference dp
@@ -21,6 +29,12 @@ struct BenchOptions {
   bool no_output = false;         // skip timing a snapshot write
   int cells_per_support = 0;      // > 0: overrides neighbours.cells_per_support
   std::string scene_case = "dambreak";  // "erosion": rheology + erodible bed; "granular": elastoplastic
+  std::function<BenchScene(double dp)> make_scene;  // set: this scene, named scene_case
+  // > 0: after the timed steps, a fresh engine runs to this simulated time: the time to solution
+  // measured, not extrapolated, with the activity share sampled along the way.
+  double t_run = 0;
+  // Sees each activity sample of the run to t_run as it is taken: (t s, wall s, share).
+  std::function<void(double, double, double)> on_run_sample;
 };
 
 // One size and setting. Phases in s per step from a second, synchronised pass.
@@ -41,6 +55,14 @@ struct BenchCase {
   PhaseTimes phase_s_per_step;  // sort, neighbours, forces, integrate
   double output_one_snapshot_s = -1;  // -1: not timed
   PhaseTimes phase_fraction;
+  size_t source = 0, bed = 0;   // fluid and held bed particles of the scene (fluid counts both)
+  // t_run > 0: the run to t_run (wall s, steps), its rate counting all particles and counting only
+  // those that swept their neighbours (sampled every 50 steps), and the share that swept over time.
+  double run_to_s = 0, run_wall_s = 0;
+  long run_steps = 0;
+  double run_particle_steps_per_s = 0, run_active_particle_steps_per_s = 0;
+  size_t run_device_bytes = 0, run_cell_index_bytes = 0;
+  std::vector<std::array<double, 2>> activity;  // (t s, share)
 };
 
 struct BenchResult {

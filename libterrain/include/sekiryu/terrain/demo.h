@@ -44,13 +44,18 @@ struct GullyCatchment {
   double counter_slope_start = 660;  // m in u
   double roughness = 1.0;            // m, peak amplitude of the roughness waves (sum of weights 1)
   double source_start = 110;         // m in u: the source covers 110-170 m (36.5-33 degrees)
+  double source_length = 60, source_half_width = 8, source_depth = 3.125;  // m: 3,000 m3
+  // An erodible bed along the axis (erosion.geojson, material `channel-bed`), from bed_start to
+  // bed_end in u, bed_half_width each side, bed_depth deep; none where bed_depth is 0.
+  double bed_start = 0, bed_end = 0, bed_half_width = 0, bed_depth = 0;
   double slope_deg(double u) const;      // thalweg angle
   double thalweg_drop(double u) const;   // m below z_top along the axis
   double axis_v(double u) const;         // m, the meandering axis
   double elevation(double u, double v) const;
 };
 
-// Writes dtm.tif, area.geojson and source.geojson into `dir`; materials.yaml is by hand.
+// Writes dtm.tif, area.geojson and source.geojson (and erosion.geojson with a bed) into `dir`;
+// materials.yaml is by hand.
 void write_gully_catchment(const GullyCatchment& d, const std::string& dir);
 
 }  // namespace sekiryu::terrain
