@@ -49,6 +49,7 @@ nlohmann::json case_json(const bench::BenchCase& r) {
   if (r.run_to_s > 0) {
     nlohmann::json run;
     run["t_s"] = r.run_to_s;
+    run["t_asked_s"] = r.t_run_asked;
     run["wall_s"] = r.run_wall_s;
     run["steps"] = r.run_steps;
     run["particle_steps_per_s"] = r.run_particle_steps_per_s;
@@ -105,9 +106,9 @@ int bench_main(BenchArgs a) {
                 double(r.cell_index_bytes) / 1e6, r.dense_cell_bytes / 1e6, r.time_to_solution_s, 100 * f.sort, 100 * f.neighbours, 100 * f.forces, 100 * f.integrate,
                 100 * r.awake_share);
     if (r.run_to_s > 0) {
-      std::printf("  run to %.4g s: %.4g s wall, %ld steps, %.4g particle-steps/s (all), %.4g (those that swept), %.1f MB on the "
+      std::printf("  run to %.4g s%s: %.4g s wall, %ld steps, %.4g particle-steps/s (all), %.4g (those that swept), %.1f MB on the "
                   "device, cell index %.3g MB; %zu source, %zu bed\n  swept share over time:",
-                  r.run_to_s, r.run_wall_s, r.run_steps, r.run_particle_steps_per_s, r.run_active_particle_steps_per_s,
+                  r.run_to_s, r.run_to_s < r.t_run_asked * (1 - 1e-9) ? " (stopped at the wall limit)" : "", r.run_wall_s, r.run_steps, r.run_particle_steps_per_s, r.run_active_particle_steps_per_s,
                   double(r.run_device_bytes) / 1e6, double(r.run_cell_index_bytes) / 1e6, r.source, r.bed);
       for (const auto& s : r.activity) std::printf(" %.3g s %.1f%%;", s[0], 100 * s[1]);
       std::printf("\n");
@@ -155,6 +156,8 @@ std::function<int()> add_bench(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--t-run", a->o.t_run, "Also run a fresh engine to this simulated time (s): the time to solution measured, "
                                        "with the share of particles that swept their neighbours over time")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--run-wall-limit", a->o.run_wall_limit, "Stop the --t-run run after this many wall seconds and report how far it got")
       ->check(CLI::PositiveNumber);
   c->add_option("--out", a->out, "--case catchment: prepare the catchment here (default: a folder in the temporary directory)");
   c->add_flag("--prepare-only", a->prepare_only, "--case catchment: prepare the catchment into --out and stop");

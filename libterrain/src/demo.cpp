@@ -112,10 +112,9 @@ double DemoCatchment::elevation(double u, double v) const {
   if (u > banks_fade_start) fade = std::max(0.0, 1 - (u - banks_fade_start) / (banks_fade_end - banks_fade_start));
   // On the fan a gentle convexity (0.5% per metre off the axis) spreads the flow.
   const double fan = (1 - fade) * 0.005 * std::abs(v - thalweg_v);
-  // The foot of the fan meets the opposite valley side, a parabola steepening to 60 degrees
-  // (22 m high), which keeps the flow on the terrain (built when a particle leaving the domain
-  // stopped the run; kept so that the demo's figures stay comparable).
-  const double rise = u > counter_slope_start ? 0.5 * counter_slope_end_tan * (u - counter_slope_start) *
+  // Optionally the foot of the fan meets an opposite valley side, a parabola steepening to 60
+  // degrees (22 m high from u = 175 m). The demo has none since outflow: the flow leaves the east edge.
+  const double rise = counter_slope_start > 0 && u > counter_slope_start ? 0.5 * counter_slope_end_tan * (u - counter_slope_start) *
                                                     (u - counter_slope_start) / (length - counter_slope_start)
                                               : 0.0;
   // Valley sides: where the channel's banks have faded the fan is held between slopes that

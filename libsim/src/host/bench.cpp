@@ -81,7 +81,8 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
     double active = 0;
     const double every = a.t_run / 24;
     double next = 0;
-    while (run->time() < a.t_run * (1 - 1e-12)) {
+    const auto wall = [&] { return std::chrono::duration<double>(clk::now() - tr).count(); };
+    while (run->time() < a.t_run * (1 - 1e-12) && !(a.run_wall_limit > 0 && wall() > a.run_wall_limit)) {
       run->step();
       if (run->steps() % 50 == 0 || run->time() >= next) {
         const double share = double(run->awake()) / double(run->size());
@@ -96,6 +97,7 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
     run->synchronize();
     r.run_wall_s = std::chrono::duration<double>(clk::now() - tr).count();
     r.run_to_s = run->time();
+    r.t_run_asked = a.t_run;
     r.run_steps = run->steps();
     r.run_particle_steps_per_s = double(run->size()) * double(run->steps()) / r.run_wall_s;
     r.run_active_particle_steps_per_s = active / r.run_wall_s;

@@ -33,6 +33,7 @@ struct BenchOptions {
   // > 0: after the timed steps, a fresh engine runs to this simulated time: the time to solution
   // measured, not extrapolated, with the activity share sampled along the way.
   double t_run = 0;
+  double run_wall_limit = 0;  // > 0: the run to t_run stops after this many wall seconds (it reports how far it got)
   // Sees each activity sample of the run to t_run as it is taken: (t s, wall s, share).
   std::function<void(double, double, double)> on_run_sample;
 };
@@ -58,7 +59,7 @@ struct BenchCase {
   size_t source = 0, bed = 0;   // fluid and held bed particles of the scene (fluid counts both)
   // t_run > 0: the run to t_run (wall s, steps), its rate counting all particles and counting only
   // those that swept their neighbours (sampled every 50 steps), and the share that swept over time.
-  double run_to_s = 0, run_wall_s = 0;
+  double run_to_s = 0, run_wall_s = 0, t_run_asked = 0;
   long run_steps = 0;
   double run_particle_steps_per_s = 0, run_active_particle_steps_per_s = 0;
   size_t run_device_bytes = 0, run_cell_index_bytes = 0;

@@ -1,6 +1,7 @@
 #pragma once
 // The demo catchment (data/demo-catchment): a generated, documented terrain with a steep
-// channel (30 degrees) opening through a 30 m transition onto a 5 degree fan, in UTM 32N.
+// channel (30 degrees) opening through a 30 m transition onto a 5 degree fan that runs off the
+// terrain's east edge, in UTM 32N.
 // Local coordinates: u east from the west edge, v south from the north edge (m).
 #include <string>
 
@@ -17,8 +18,10 @@ struct DemoCatchment {
   double bottom_width = 6;           // m, flat channel bottom
   double bank_slope = 0.6;           // dz / d(distance from the bottom's edge), upper channel
   double banks_fade_start = 110, banks_fade_end = 150;  // m in u: banks fade onto the fan
-  double counter_slope_start = 175;  // m in u: the opposite valley side, steepening to 60 degrees at the east edge
-  double counter_slope_end_tan = 1.7320508075688772;
+  // m in u: an opposite valley side from here, steepening to 60 degrees at the east edge; 0: none,
+  // the fan runs off the east edge and the flow leaves there (outflow).
+  double counter_slope_start = 0;
+  double counter_slope_end_tan = 1.7320508075688772;  // also the valley sides' steepest (60 degrees)
   double elevation(double u, double v) const;  // m
 };
 
