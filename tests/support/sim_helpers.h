@@ -3,6 +3,7 @@
 // locate a front. They read particles through the public API only.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -14,6 +15,21 @@
 #include "sph/kernels.h"
 
 namespace sekiryu::test {
+
+// An empty folder under the temporary directory for one device instance's run.
+inline std::string fresh_run_dir(const std::string& name, Device dev) {
+  const auto d = std::filesystem::temp_directory_path() / (name + "_" + device_name(dev));
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+// A run folder's snapshots (RUN/snapshots/snap_NNNN.h5), in order.
+inline std::vector<std::string> snapshot_files(const std::string& run_dir) {
+  std::vector<std::string> s;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(run_dir) / "snapshots")) s.push_back(e.path().string());
+  std::sort(s.begin(), s.end());
+  return s;
+}
 
 inline void run_until(Engine& e, double t) {
   while (e.time() < t - 1e-12) e.step();

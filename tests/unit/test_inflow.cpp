@@ -18,6 +18,7 @@
 #include "sekiryu/sim/run.h"
 #include "sekiryu/sim/snapshot_io.h"
 #include "support/device_param.h"
+#include "support/sim_helpers.h"
 
 namespace sekiryu {
 namespace {
@@ -69,18 +70,6 @@ double hydrograph_volume(const Inlet& in, double t) {
   return v;
 }
 
-std::string fresh_dir(const char* name, Device dev) {
-  const auto d = fs::temp_directory_path() / (std::string(name) + "_" + device_name(dev));
-  fs::remove_all(d);
-  return d.string();
-}
-
-std::vector<std::string> snapshots(const std::string& dir) {
-  std::vector<std::string> s;
-  for (const auto& e : fs::directory_iterator(fs::path(dir) / "snapshots")) s.push_back(e.path().string());
-  std::sort(s.begin(), s.end());
-  return s;
-}
 
 struct Left {
   double t;
@@ -107,7 +96,7 @@ TEST_P(Inflow, TheFedVolumeFollowsTheHydrograph) {
   const SceneConfig s = fed_floor(2.0);
   const size_t built = build_particles(s).size();
   RunOptions o;
-  o.out_dir = fresh_dir("sekiryu_test_inflow", device());
+  o.out_dir = test::fresh_run_dir("sekiryu_test_inflow", device());
   o.device = device();
   std::vector<std::string> log;
   RunHooks hooks;
@@ -120,7 +109,7 @@ TEST_P(Inflow, TheFedVolumeFollowsTheHydrograph) {
   std::set<uint32_t> fed_ids;  // every fluid id the run has seen, and those that left
   double worst_late = 0, worst_rho = 0;
   size_t checked = 0;
-  for (const std::string& path : snapshots(o.out_dir)) {
+  for (const std::string& path : test::snapshot_files(o.out_dir)) {
     SnapshotMeta m;
     const ParticleSet p = read_snapshot(path, &m);
     size_t fluid = 0;
@@ -176,19 +165,19 @@ TEST_P(Inflow, TheFedVolumeFollowsTheHydrograph) {
 TEST_P(Inflow, RestartAcrossTheInflowFeedsTheSameParticles) {
   const SceneConfig s = fed_floor(0.5);
   RunOptions a;
-  a.out_dir = fresh_dir("sekiryu_test_inflow_restart_a", device());
+  a.out_dir = test::fresh_run_dir("sekiryu_test_inflow_restart_a", device());
   a.device = device();
   ASSERT_TRUE(run_scene(s, a, {}).ok);
   // The checkpoint at 0.4 s, on the rise: ten more slabs are fed and turn fluid after it.
   RunOptions b = a;
-  b.out_dir = fresh_dir("sekiryu_test_inflow_restart_b", device());
+  b.out_dir = test::fresh_run_dir("sekiryu_test_inflow_restart_b", device());
   fs::create_directories(b.out_dir + "/snapshots");
   b.restart = b.out_dir + "/snapshots/snap_0004.h5";
   fs::copy_file(a.out_dir + "/snapshots/snap_0004.h5", b.restart);
   const RunResult rb = run_scene(s, b, {});
   ASSERT_TRUE(rb.ok) << rb.error;
   SnapshotMeta ma, mb;
-  const ParticleSet ea = read_snapshot(snapshots(a.out_dir).back(), &ma), eb = read_snapshot(snapshots(b.out_dir).back(), &mb);
+  const ParticleSet ea = read_snapshot(test::snapshot_files(a.out_dir).back(), &ma), eb = read_snapshot(test::snapshot_files(b.out_dir).back(), &mb);
   ASSERT_EQ(ea.size(), eb.size());
   EXPECT_EQ(ma.inflow, mb.inflow);
   double worst = 0;

@@ -17,6 +17,7 @@
 #include "sekiryu/sim/run.h"
 #include "sekiryu/sim/snapshot_io.h"
 #include "support/device_param.h"
+#include "support/sim_helpers.h"
 
 namespace sekiryu {
 namespace {
@@ -51,11 +52,6 @@ SceneConfig floor_end(bool terrain_outflow) {
   return s;
 }
 
-std::string fresh_dir(const char* name, Device dev) {
-  const auto d = fs::temp_directory_path() / (std::string(name) + "_" + device_name(dev));
-  fs::remove_all(d);
-  return d.string();
-}
 
 struct Row {
   double t, x, z;
@@ -81,12 +77,6 @@ std::vector<Row> read_outflow(const std::string& dir) {
   return rows;
 }
 
-std::string last_snapshot(const std::string& dir) {
-  std::vector<std::string> s;
-  for (const auto& e : fs::directory_iterator(fs::path(dir) / "snapshots")) s.push_back(e.path().string());
-  std::sort(s.begin(), s.end());
-  return s.back();
-}
 
 // Each removed id once, and the removed plus the last snapshot's ids are the initial ones.
 void expect_every_particle_accounted(const std::vector<Row>& rows, const ParticleSet& last, size_t initial) {
@@ -102,7 +92,7 @@ TEST_P(Outflow, FlowOffTheTerrainLeavesAndTheRunGoesOn) {
   const SceneConfig s = floor_end(true);
   const ParticleSet p0 = build_particles(s);
   RunOptions o;
-  o.out_dir = fresh_dir("sekiryu_test_outflow_terrain", device());
+  o.out_dir = test::fresh_run_dir("sekiryu_test_outflow_terrain", device());
   o.device = device();
   std::vector<std::string> log;
   RunHooks hooks;
@@ -111,7 +101,7 @@ TEST_P(Outflow, FlowOffTheTerrainLeavesAndTheRunGoesOn) {
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_GE(r.time, s.t_end);
   const std::vector<Row> rows = read_outflow(o.out_dir);
-  const ParticleSet last = read_snapshot(last_snapshot(o.out_dir));
+  const ParticleSet last = read_snapshot(test::snapshot_files(o.out_dir).back());
   std::printf("  %zu of %zu fluid particles left, the first at t = %.3f s; %zu remain\n", rows.size(),
               p0.count(Kind::fluid), rows.empty() ? 0.0 : rows.front().t, last.count(Kind::fluid));
   // A 0.2 m column's front runs at about 2 sqrt(g H) = 2.8 m/s: off the 0.3 m floor well before 0.5 s.
@@ -142,7 +132,7 @@ TEST_P(Outflow, ThroughAMarkedFaceOnlyAnyOtherStops) {
   const SceneConfig s = floor_end(false);
   const ParticleSet p0 = build_particles(s);
   RunOptions o;
-  o.out_dir = fresh_dir("sekiryu_test_outflow_face", device());
+  o.out_dir = test::fresh_run_dir("sekiryu_test_outflow_face", device());
   o.device = device();
   SceneConfig longer = s;
   longer.t_end = 0.7;
@@ -151,7 +141,7 @@ TEST_P(Outflow, ThroughAMarkedFaceOnlyAnyOtherStops) {
   ASSERT_TRUE(r.ok) << r.error;
   const std::vector<Row> rows = read_outflow(o.out_dir);
   ASSERT_FALSE(rows.empty());
-  expect_every_particle_accounted(rows, read_snapshot(last_snapshot(o.out_dir)), p0.size());
+  expect_every_particle_accounted(rows, read_snapshot(test::snapshot_files(o.out_dir).back()), p0.size());
   for (const Row& row : rows) {
     EXPECT_EQ(row.reason, "zmin");
     EXPECT_LT(row.z, -0.4);
@@ -160,7 +150,7 @@ TEST_P(Outflow, ThroughAMarkedFaceOnlyAnyOtherStops) {
   // The same run with xmax marked instead: the first particle through the floor stops the run.
   SceneConfig other = longer;
   other.domain.outflow = {false, true, false, false, false, false};
-  o.out_dir = fresh_dir("sekiryu_test_outflow_stop", device());
+  o.out_dir = test::fresh_run_dir("sekiryu_test_outflow_stop", device());
   const RunResult stop = run_scene(other, o, {});
   ASSERT_FALSE(stop.ok);
   EXPECT_NE(stop.error.find("left the domain"), std::string::npos) << stop.error;
@@ -172,7 +162,7 @@ TEST_P(Outflow, RestartAcrossTheOutflowTakesOutTheSameParticles) {
   SceneConfig s = floor_end(true);
   s.t_end = 0.3;
   RunOptions a;
-  a.out_dir = fresh_dir("sekiryu_test_outflow_restart_a", device());
+  a.out_dir = test::fresh_run_dir("sekiryu_test_outflow_restart_a", device());
   a.device = device();
   ASSERT_TRUE(run_scene(s, a, {}).ok);
   const std::vector<Row> ra = read_outflow(a.out_dir);
@@ -187,7 +177,7 @@ TEST_P(Outflow, RestartAcrossTheOutflowTakesOutTheSameParticles) {
   ASSERT_GT(ra.size(), before);
   EXPECT_EQ(pm.size() + before, build_particles(s).size());
   RunOptions b = a;
-  b.out_dir = fresh_dir("sekiryu_test_outflow_restart_b", device());
+  b.out_dir = test::fresh_run_dir("sekiryu_test_outflow_restart_b", device());
   fs::create_directories(b.out_dir + "/snapshots");
   b.restart = b.out_dir + "/snapshots/snap_0004.h5";
   fs::copy_file(mid, b.restart);
@@ -208,7 +198,7 @@ TEST_P(Outflow, RestartAcrossTheOutflowTakesOutTheSameParticles) {
   ASSERT_EQ(rc.size(), ra.size());
   for (size_t k = 0; k < rc.size(); ++k) EXPECT_EQ(rc[k].id, ra[k].id) << k;
   // The same end state, particle by particle (by id).
-  const ParticleSet ea = read_snapshot(last_snapshot(a.out_dir)), eb = read_snapshot(last_snapshot(b.out_dir));
+  const ParticleSet ea = read_snapshot(test::snapshot_files(a.out_dir).back()), eb = read_snapshot(test::snapshot_files(b.out_dir).back());
   ASSERT_EQ(ea.size(), eb.size());
   double worst = 0;
   for (size_t i = 0; i < ea.size(); ++i) {
