@@ -134,7 +134,7 @@ int bench_main(BenchArgs a) {
 
 std::function<int()> add_bench(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  auto* c = app.add_subcommand("bench", "Benchmark the 3-D dam break (DualSPHysics' first example)");
+  auto* c = app.add_subcommand("bench", "Benchmark the 3-D dam break (DualSPHysics' first example), a rheology case, the field catchment or a scene");
   c->add_option("--particles", a->o.particles, "Target sizes, e.g. 1e6 4e6 (dp is refined to fit)");
   c->add_option("--dp", a->o.dp, "Particle spacing (m); default 0.0085 = 171 k particles")->check(CLI::PositiveNumber);
   c->add_option("--settings", a->o.settings, "dualsphysics, defaults or both")
