@@ -104,7 +104,8 @@ TEST(TerrainInlet, ASurgeFedIntoTheGullyFollowsItsHydrographAndRunsDownhill) {
   if (!::sekiryu::test::quick()) {
     EXPECT_LT(last_gap, 0.02);
   }
-  EXPECT_GT(mean_x, 10.0) << "the inflow did not run downhill (east) from its section";
+  // By 8 s the surge's centre is 30 m down the channel; by the sanitizer build's 3 s, 9 m.
+  EXPECT_GT(mean_x, ::sekiryu::test::quick() ? 5.0 : 10.0) << "the inflow did not run downhill (east) from its section";
   EXPECT_GT(upstream, -dp) << "inflow upstream of its section";
   EXPECT_LT(deepest, dp) << "an inflow particle passed the first terrain layer";
   EXPECT_LT(worst_rho, 0.10);
