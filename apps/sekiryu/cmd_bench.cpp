@@ -44,7 +44,7 @@ nlohmann::json case_json(const bench::BenchCase& r) {
   j["t_solution_s"] = r.t_solution_s;
   j["build_particles_s"] = r.build_particles_s;
   j["cells_per_support"] = r.cells_per_support;
-  j["source"] = r.source;
+  j["source"] = r.fluid;
   j["bed"] = r.bed;
   if (r.run_to_s > 0) {
     nlohmann::json run;
@@ -109,7 +109,7 @@ int bench_main(BenchArgs a) {
       std::printf("  run to %.4g s%s: %.4g s wall, %ld steps, %.4g particle-steps/s (all), %.4g (those that swept), %.1f MB on the "
                   "device, cell index %.3g MB; %zu source, %zu bed\n  swept share over time:",
                   r.run_to_s, r.run_to_s < r.t_run_asked * (1 - 1e-9) ? " (stopped at the wall limit)" : "", r.run_wall_s, r.run_steps, r.run_particle_steps_per_s, r.run_active_particle_steps_per_s,
-                  double(r.run_device_bytes) / 1e6, double(r.run_cell_index_bytes) / 1e6, r.source, r.bed);
+                  double(r.run_device_bytes) / 1e6, double(r.run_cell_index_bytes) / 1e6, r.fluid, r.bed);
       for (const auto& s : r.activity) std::printf(" %.3g s %.1f%%;", s[0], 100 * s[1]);
       std::printf("\n");
     }

@@ -250,4 +250,21 @@ inline void expect_refused(const PrepareCase& c, const std::string& must_contain
   expect_no_temporary(c.dir);
 }
 
+// The gully catchment (data/gully-catchment) with its HBP source, as `sekiryu prepare` takes it
+// (3 terrain layers), at dp to t_end with zeta 10 and snapshots every 0.5 s, into `out`.
+inline PrepareOptions gully_options(double dp, double t_end, const fs::path& out) {
+  const fs::path g = fs::path(SEKIRYU_DATA_DIR) / "gully-catchment";
+  PrepareOptions o;
+  o.dtm = (g / "dtm.tif").string();
+  o.area = (g / "area.geojson").string();
+  o.sources = {(g / "source.geojson").string()};
+  o.materials = (g / "materials.yaml").string();
+  o.dp = dp;
+  o.zeta = 10;
+  o.t_end = t_end;
+  o.output_every = 0.5;
+  o.out = out.string();
+  return o;
+}
+
 }  // namespace sekiryu::terrain::test

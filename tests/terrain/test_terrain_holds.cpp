@@ -22,23 +22,14 @@ namespace sekiryu::terrain {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kGully = fs::path(SEKIRYU_DATA_DIR) / "gully-catchment";
 
 class TerrainHolds : public ::testing::TestWithParam<double> {};
 
 TEST_P(TerrainHolds, AFastGullyFlowStaysAboveTheFirstLayer) {
   const double dp = GetParam();
   const auto dir = test::fresh_dir("terrain_holds");
-  PrepareOptions o;
-  o.dtm = (kGully / "dtm.tif").string();
-  o.area = (kGully / "area.geojson").string();
-  o.sources = {(kGully / "source.geojson").string()};
-  o.materials = (kGully / "materials.yaml").string();
-  o.dp = dp;
-  o.zeta = 10;
-  o.t_end = ::sekiryu::test::quick() ? 2 : 8;  // the front reaches the 30-degree reach by 8 s
-  o.output_every = 0.5;
-  o.out = (dir / "scene").string();
+  // the front reaches the 30-degree reach by 8 s
+  const PrepareOptions o = test::gully_options(dp, ::sekiryu::test::quick() ? 2 : 8, dir / "scene");
   const PrepareResult pr = prepare(o);
   const SceneConfig s = load_scene(pr.scene_file);
   const Dtm dtm = load_dtm(o.dtm);

@@ -24,7 +24,6 @@ namespace sekiryu::terrain {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kGully = fs::path(SEKIRYU_DATA_DIR) / "gully-catchment";
 
 double volume(const Inlet& in, double t) {  // the hydrograph's integral to t (its trapezoids)
   double v = 0;
@@ -39,16 +38,8 @@ double volume(const Inlet& in, double t) {  // the hydrograph's integral to t (i
 TEST(TerrainInlet, ASurgeFedIntoTheGullyFollowsItsHydrographAndRunsDownhill) {
   const double dp = 2.0;
   const auto dir = test::fresh_dir("terrain_inlet");
-  PrepareOptions o;
-  o.dtm = (kGully / "dtm.tif").string();
-  o.area = (kGully / "area.geojson").string();
-  o.sources = {(kGully / "source.geojson").string()};
-  o.materials = (kGully / "materials.yaml").string();
-  o.dp = dp;
-  o.zeta = 10;
-  o.t_end = ::sekiryu::test::quick() ? 3 : 8;
-  o.output_every = 0.5;
-  o.out = (dir / "scene").string();
+  // the surge passes 10 m down the channel by 8 s
+  const PrepareOptions o = test::gully_options(dp, ::sekiryu::test::quick() ? 3 : 8, dir / "scene");
   const PrepareResult pr = prepare(o);
   SceneConfig s = load_scene(pr.scene_file);
   Inlet in;

@@ -14,8 +14,7 @@
 
 namespace sekiryu::detail {
 
-double inlet_discharge(const Inlet& in, double t);  // Q(t): m3/s (m2/s in 2-D)
-double inlet_volume(const Inlet& in, double t);     // the integral of Q from 0 to t
+double inlet_volume(const Inlet& in, double t);  // the integral of Q (m3/s; m2/s in 2-D) from 0 to t
 
 struct InflowSlab {
   double t_emit = 0;   // s: it appears at the buffer's upstream end
@@ -32,7 +31,6 @@ struct InletPlan {
   Vec3d across{};            // the layers' direction: normal to `along`, upwards
   Vec3f velocity{};          // speed * along
   double speed = 0;
-  double width = 0;          // m (1 in 2-D: per metre)
   std::vector<Vec3d> base;   // per column dp apart across the section: the first layer's centre at the section
   double gn = 0;             // gravity across the layers (m/s2), for the hydrostatic start
   float rho_fluid = 0;       // the material's rest density

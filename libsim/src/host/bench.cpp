@@ -90,12 +90,12 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
         if (run->time() >= next) {
           r.activity.push_back({run->time(), share});
           next += every;
-          if (a.on_run_sample) a.on_run_sample(run->time(), std::chrono::duration<double>(clk::now() - tr).count(), share);
+          if (a.on_run_sample) a.on_run_sample(run->time(), wall(), share);
         }
       }
     }
     run->synchronize();
-    r.run_wall_s = std::chrono::duration<double>(clk::now() - tr).count();
+    r.run_wall_s = wall();
     r.run_to_s = run->time();
     r.t_run_asked = a.t_run;
     r.run_steps = run->steps();
@@ -111,7 +111,6 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
   r.device = device_name(dev == Device::automatic ? (cuda_available() ? Device::cuda : Device::cpu) : dev);
   r.dp = dp;
   r.fluid = p.count(Kind::fluid);
-  r.source = p.count(Kind::fluid);
   r.bed = p.count(Kind::bed);
   r.boundary = p.size() - p.count(Kind::fluid);
   r.steps = a.steps;

@@ -83,15 +83,6 @@ int buffer_slabs(const Derived& d, double dp) { return int(std::ceil(2.0 * d.h /
 
 }  // namespace
 
-double inlet_discharge(const Inlet& in, double t) {
-  const auto& h = in.hydrograph;
-  if (h.empty() || t < h.front()[0] || t > h.back()[0]) return 0;
-  if (h.size() == 1) return t == h[0][0] ? h[0][1] : 0;
-  for (size_t k = 0; k + 1 < h.size(); ++k)
-    if (t <= h[k + 1][0]) return h[k][1] + (h[k + 1][1] - h[k][1]) * (t - h[k][0]) / (h[k + 1][0] - h[k][0]);
-  return 0;
-}
-
 double inlet_volume(const Inlet& in, double t) {
   double v = 0;
   const auto& h = in.hydrograph;
@@ -138,7 +129,6 @@ InflowPlan plan_inflow(const SceneConfig& s, const Derived& d, const ParticleSet
     const Vec3d w = in.to - in.from;
     const double width = dim == 3 ? std::sqrt(norm2(w)) : 1.0;
     const int ncol = dim == 3 ? std::max(1, int(std::lround(width / dp))) : 1;
-    ip.width = dim == 3 ? width : 1.0;
     std::vector<Vec3d> at(static_cast<size_t>(ncol));
     for (int j = 0; j < ncol; ++j) at[size_t(j)] = dim == 3 ? in.from + w * ((j + 0.5) / ncol) : Vec3d{in.from.x, 0, 0};
     // The horizontal direction: the scene's, or the section's normal, downhill.

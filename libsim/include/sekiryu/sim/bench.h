@@ -56,7 +56,7 @@ struct BenchCase {
   PhaseTimes phase_s_per_step;  // sort, neighbours, forces, integrate
   double output_one_snapshot_s = -1;  // -1: not timed
   PhaseTimes phase_fraction;
-  size_t source = 0, bed = 0;   // fluid and held bed particles of the scene (fluid counts both)
+  size_t bed = 0;  // held bed particles of the scene (in `boundary`)
   // t_run > 0: the run to t_run (wall s, steps), its rate counting all particles and counting only
   // those that swept their neighbours (sampled every 50 steps), and the share that swept over time.
   double run_to_s = 0, run_wall_s = 0, t_run_asked = 0;
