@@ -36,11 +36,13 @@ sekiryu_test(unit_tests unit/test_scene.cpp unit/test_scene_schema.cpp unit/test
                         unit/test_activity.cpp unit/test_inflow.cpp)
 target_include_directories(unit_tests PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(unit_tests PRIVATE ${HDF5_C_LIBRARIES} sekiryu_test_cases)
-sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_rheology_laws.cpp)
+sekiryu_test(kernel_tests unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_rheology_laws.cpp
+                          unit/test_pore_laplacian.cpp)
 target_link_libraries(kernel_tests PRIVATE OpenMP::OpenMP_CXX)  # the neighbour test runs the CPU backend's loops
 sekiryu_test(validation_tests validation/test_hydrostatic.cpp validation/test_dambreak2d.cpp
                               validation/test_poiseuille.cpp validation/test_precision.cpp
-                              validation/test_rheology.cpp validation/test_implicit_viscosity.cpp)
+                              validation/test_rheology.cpp validation/test_implicit_viscosity.cpp
+                              validation/test_pore_pressure.cpp)
 target_link_libraries(validation_tests PRIVATE sekiryu_test_cases)
 sekiryu_test(gpu_tests gpu/test_cpu_vs_cuda.cpp FLAGS_MAIN)
 

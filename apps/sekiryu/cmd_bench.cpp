@@ -145,12 +145,13 @@ std::function<int()> add_bench(CLI::App& app) {
   c->add_option("--t-solution", a->o.t_solution, "Simulated time for time-to-solution (s)");
   c->add_option("--json", a->json, "Write the machine-readable results here");
   c->add_option("--case", a->o.scene_case,
-                 "dambreak (water), erosion (HBP debris column over an erodible Drucker-Prager bed), granular "
+                 "dambreak (water), erosion (HBP debris column over an erodible Drucker-Prager bed), erosion-pore (the same "
+                 "with the bed's pore pressure transported, docs/pore_pressure.md), granular "
                  "(the column as elastoplastic dry sand), granular-mui (the same with mu(I) friction) or "
                  "granular-corrected (the sand with velocity_gradient: corrected), or catchment (the field-size scene of "
                  "docs/performance.md: a 1 km gully catchment with a source and an erodible bed, prepared at --dp, "
                  "default 0.3 m; needs GDAL)")
-      ->check(CLI::IsMember({"dambreak", "erosion", "granular", "granular-mui", "granular-corrected", "catchment"}));
+      ->check(CLI::IsMember({"dambreak", "erosion", "erosion-pore", "granular", "granular-mui", "granular-corrected", "catchment"}));
   c->add_option("--scene", a->scene, "Bench this scene file instead of a built-in case (its dp; with --case catchment: the "
                                      "catchment prepared before, e.g. on a machine with GDAL)")
       ->check(CLI::ExistingFile);

@@ -78,7 +78,9 @@ PointReading evaluate(const PointGauge& g, const ParticleSet& p, const SnapshotM
     const double pi = particle_pressure(p, i, m, eos);
     den += w;
     pn += w * pi;
-    pwn += w * pi * eos.pore_ratio_of(p.material[i]);  // 3.16: p_w = p rho_w / rho_sat
+    // The transported field where the run has one (materials[].pore_pressure), else 3.16's
+    // estimate p_w = p rho_w / rho_sat.
+    pwn += w * (p.pore_pressure.empty() ? pi * eos.pore_ratio_of(p.material[i]) : double(p.pore_pressure[i]));
     vn += to_double(p.vel[i]) * w;
     ++out.neighbours;
   }

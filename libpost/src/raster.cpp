@@ -271,10 +271,19 @@ CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Gr
   CellState s;
   s.terrain = s.depth = s.speed = s.density = Raster(grid);
   // Basal pressure: the bottom layer of fluid over the bed, extrapolated hydrostatically to it.
-  std::vector<double> pb_sum, pb_vol;
+  // With pore pressure: over the same particles and weights, p_w_i and (for the ratio) p_i alone.
+  std::vector<double> pb_sum, pb_vol, pw_sum, pp_sum;
+  const bool pore = eos && !p.pore_pressure.empty();
+  if (pore && p.pore_pressure.size() != p.size())
+    throw InputError("snapshot field pore_pressure has " + std::to_string(p.pore_pressure.size()) +
+                     " values for " + std::to_string(p.size()) + " particles");
   if (eos) {
     pb_sum.assign(n, 0.0);
     pb_vol.assign(n, 0.0);
+    if (pore) {
+      pw_sum.assign(n, 0.0);
+      pp_sum.assign(n, 0.0);
+    }
     const BedLattice bed = bed_lattice(p, dp);
     for (size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] != uint8_t(Kind::fluid)) continue;
@@ -288,10 +297,16 @@ CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Gr
       if (above < -0.5 * dp || above >= dp) continue;
       const double rho = p.rho[i];
       const double vi = (meta.mass > 0 && rho > 0) ? eos->mass_of(p.material[i], meta) / rho : v0;
-      pb_sum[c] += vi * (particle_pressure(p, i, meta, *eos) + rho * eos->gravity * std::max(0.0, above));
+      const double pi = particle_pressure(p, i, meta, *eos);
+      pb_sum[c] += vi * (pi + rho * eos->gravity * std::max(0.0, above));
       pb_vol[c] += vi;
+      if (pore) {
+        pw_sum[c] += vi * double(p.pore_pressure[i]);
+        pp_sum[c] += vi * pi;
+      }
     }
     s.pressure = Raster(grid);
+    if (pore) s.pore_pressure = s.liquefaction = Raster(grid);
   }
   const double area = grid.cell_area();
   smooth_flow(grid, meta, vol, mass, mom, top_b, lowest, s);
@@ -300,6 +315,10 @@ CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Gr
     const double terrain = top_b[c] + dp / 2;
     s.terrain.v[c] = float(terrain);
     if (eos) s.pressure.v[c] = pb_vol[c] > 0 ? float(pb_sum[c] / pb_vol[c]) : 0.0f;
+    if (pore) {
+      s.pore_pressure.v[c] = pb_vol[c] > 0 ? float(pw_sum[c] / pb_vol[c]) : 0.0f;
+      s.liquefaction.v[c] = pp_sum[c] > 0 ? float(pw_sum[c] / pp_sum[c]) : 0.0f;
+    }
     if (vol[c] <= 0) {
       s.depth.v[c] = s.speed.v[c] = s.density.v[c] = 0;
       continue;

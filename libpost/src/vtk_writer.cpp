@@ -96,6 +96,11 @@ void write_vtu(const std::string& path, const ParticleSet& p, const SnapshotMeta
   units += " " #m " [" unit "] " desc ";";
   SEKIRYU_PARTICLE_FIELDS(SK_UNITS)
 #undef SK_UNITS
+  const bool pore = !p.pore_pressure.empty();
+  if (pore && p.pore_pressure.size() != n)
+    throw std::invalid_argument("write_vtu " + path + ": field pore_pressure has " + std::to_string(p.pore_pressure.size()) +
+                                " entries, pos has " + ns);
+  if (pore) units += " pore_pressure [Pa] pore-water pressure p_w (materials[].pore_pressure);";
 
   xml = "<?xml version=\"1.0\"?>\n" + units + " -->\n" +
         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
@@ -107,6 +112,7 @@ void write_vtu(const std::string& path, const ParticleSet& p, const SnapshotMeta
   if (std::string_view(#m) != "pos") array(vtk_type<T>(), #m, C, {n * C * sizeof(T), p.m.data(), 0});
   SEKIRYU_PARTICLE_FIELDS(SK_POINT_DATA)
 #undef SK_POINT_DATA
+  if (pore) array("Float32", "pore_pressure", 1, {n * sizeof(float), p.pore_pressure.data(), 0});
   xml += "      </PointData>\n      <Points>\n";
   array("Float64", "pos", 3, {n * sizeof(Vec3d), p.pos.data(), 0});
   xml += "      </Points>\n      <Cells>\n";

@@ -106,10 +106,11 @@ CpuHalf cpu_half(const SceneConfig& s, const ParticleSet& p0, const std::string&
 }
 
 void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, bool wall_options = false,
-             bool elastoplastic = false, bool mu_i = false, bool corrected_gradient = false) {
+             bool elastoplastic = false, bool mu_i = false, bool corrected_gradient = false, bool pore = false) {
   const std::string reference = reference_base();
   if (!cuda_available() && reference.empty()) GTEST_SKIP() << "no CUDA device visible: CPU-vs-CUDA comparison not run";
-  SceneConfig s = erosion        ? erosion_dambreak3d_scene(0.02)
+  SceneConfig s = pore           ? erosion_pore_dambreak3d_scene(0.02)
+                  : erosion      ? erosion_dambreak3d_scene(0.02)
                   : elastoplastic ? granular_dambreak3d_scene(0.02)
                                   : dambreak3d_scene(0.02, dualsphysics);
   for (Material& m : s.materials) {
@@ -149,7 +150,15 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     const size_t ea = entrained(a), eb = entrained(b);
     std::printf("  erosion: entrained bed particles CPU %zu, CUDA %zu (of %zu bed)\n", ea, eb,
                 p0.count(Kind::bed));
-    EXPECT_NEAR(double(eb), double(ea), 0.05 * double(ea) + 2.0);
+    EXPECT_NEAR(double(eb), double(ea), (pore ? 0.01 : 0.05) * double(ea) + 2.0);
+  }
+  if (pore) {  // the transported field itself: the bed's mean p_w
+    double sa = 0, sb = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a.material[i] == 1) { sa += a.pore_pressure[i]; sb += b.pore_pressure[i]; }
+    std::printf("  pore pressure: bed mean CPU %.2f Pa, CUDA %.2f Pa (%.3f%%)\n", sa / double(p0.count(Kind::bed)),
+                sb / double(p0.count(Kind::bed)), 100 * (sb - sa) / sa);
+    EXPECT_NEAR(sb, sa, 0.01 * std::abs(sa));
   }
   if (deposit_speed > 0) {
     const size_t ra = at_rest(a), rb = at_rest(b);
@@ -174,6 +183,9 @@ TEST(CpuVsCuda, DamBreak3DDefaults) { compare(false); }
 TEST(CpuVsCuda, ErosionDamBreak3D) { compare(false, true); }
 // The same with deposition on both materials: the slow tail behind the surge comes to rest.
 TEST(CpuVsCuda, ErosionDamBreak3DDeposition) { compare(false, true, 1.0); }
+// The erosion case with the bed's pore pressure transported (docs/pore_pressure.md): front and
+// entrained bed within 1% (issue 36), and the bed's mean p_w within 1%.
+TEST(CpuVsCuda, ErosionPorePressure3D) { compare(false, true, 0, false, false, false, false, true); }
 // The same erosion case with extrapolated wall velocities and the renormalised viscous term
 // (viscosity.wall_velocity, viscosity.renormalise): the wall sweep and the second moment on both.
 TEST(CpuVsCuda, ErosionDamBreak3DWallVelocityRenormalised) { compare(false, true, 0, true); }

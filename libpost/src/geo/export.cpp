@@ -47,6 +47,12 @@ const std::vector<ProductInfo>& products() {
        "bed lowering by the flow: entrained bed particles by the cell they started in, x dp^3 / cell area"},
       {"bed-failure-depth", "bed_failure_depth.tif", "m",
        "bed lowering by bed failure (released with nothing moving on them), as erosion-depth"},
+      {"max-pore-pressure", "max_pore_pressure.tif", "Pa",
+       "maximum basal pore-water pressure p_w where the cell counts as flow: bottom fluid layer (runs whose snapshots carry "
+       "pore_pressure)"},
+      {"max-liquefaction", "max_liquefaction.tif", "1",
+       "maximum liquefaction ratio p_w / p of the bottom fluid layer where the cell counts as flow (runs whose snapshots "
+       "carry pore_pressure)"},
       {"runout", "runout.json", "m, m2, deg",
        "run-out length, drop and travel angle from the release's apex to the farthest extent cell and to the last "
        "snapshot's flow; deposit area and depth"},
@@ -277,6 +283,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   std::optional<GaugeEos> eos = opt.eos;
   Grid grid;
   Raster deposit, max_depth, max_speed, max_impact, max_pressure, arrival, erosion, failure;
+  Raster max_pore, max_liquefaction;  // runs whose snapshots carry pore_pressure only
   double dp = 0;
   // Erosion: the cell each held bed particle of the first snapshot started in, by id.
   std::vector<long> bed_cell;
@@ -305,13 +312,33 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
           if (gauges) gauge_series.emplace(g.set, g.eos, GaugeOutput{true, true});
         }
       }
+      // Pore-pressure products: only for runs whose snapshots carry the transported field (the
+      // first snapshot decides); for others they are left out silently (an error when named).
+      auto named = [&](const char* name) {
+        for (const auto& w : opt.what) {
+          std::istringstream is(w);
+          std::string item;
+          while (std::getline(is, item, ',')) {
+            item.erase(std::remove_if(item.begin(), item.end(), [](unsigned char ch) { return std::isspace(ch); }),
+                       item.end());
+            if (item == name) return true;
+          }
+        }
+        return false;
+      };
+      for (const char* name : {"max-pore-pressure", "max-liquefaction"}) {
+        if (!wants(name) || !p.pore_pressure.empty()) continue;
+        if (named(name))
+          throw InputError(std::string(name) + ": the run's snapshots carry no pore_pressure (no material transports "
+                           "pore pressure, materials[].pore_pressure)");
+        what.erase(std::find(what.begin(), what.end(), std::string(name)));
+      }
       // Pressure needs the run's EOS: the snapshot's run constants, the caller's, or (a snapshot
       // written without constants) the scene's.
-      if (wants("max-pressure") && !eos) eos = eos_from_meta(meta);
-      if (wants("max-pressure") && !eos) {
-        const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
-          return w.find("max-pressure") != std::string::npos;
-        });
+      const auto needs_eos = {"max-pressure", "max-pore-pressure", "max-liquefaction"};
+      const bool any_eos = std::any_of(needs_eos.begin(), needs_eos.end(), [&](const char* w) { return wants(w); });
+      if (any_eos && !eos) eos = eos_from_meta(meta);
+      if (any_eos && !eos) {
         std::string why;
         if (meta.scene_file.empty() || !fs::exists(meta.scene_file)) {
           why = "the run's scene file '" + meta.scene_file + "' is not there: the speed of sound c0 is unknown";
@@ -322,11 +349,13 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
             why = e.what();
           }
         }
-        if (!eos) {
-          if (asked) throw InputError("max-pressure: " + why);
-          warn("max-pressure: " + why + "; not written");
-          what.erase(std::find(what.begin(), what.end(), std::string("max-pressure")));
-        }
+        if (!eos)
+          for (const char* name : needs_eos) {
+            if (!wants(name)) continue;
+            if (named(name)) throw InputError(std::string(name) + ": " + why);
+            warn(std::string(name) + ": " + why + "; not written");
+            what.erase(std::find(what.begin(), what.end(), std::string(name)));
+          }
       }
       if (meta.dimension != 3)
         throw InputError(snaps[k] + ": a " + std::to_string(meta.dimension) + "-D run has no map products (3-D only)");
@@ -358,6 +387,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
              " m: cells without a boundary particle are nodata");
       res.grid = grid;
       deposit = max_depth = max_speed = max_impact = max_pressure = arrival = erosion = failure = Raster(grid);
+      if (wants("max-pore-pressure") || wants("max-liquefaction")) max_pore = max_liquefaction = Raster(grid);
       if (wants("erosion-depth") || wants("bed-failure-depth"))
         for (size_t i = 0; i < p.size(); ++i) {
           if (p.kind[i] != uint8_t(Kind::bed)) continue;
@@ -367,7 +397,9 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       log("grid: " + std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " +
           std::to_string(std::abs(grid.geotransform[1])) + " m");
     }
-    const CellState s = bin_particles(p, meta, grid, opt.method, wants("max-pressure") ? &*eos : nullptr);
+    const bool with_eos = wants("max-pressure") || wants("max-pore-pressure") || wants("max-liquefaction");
+    const CellState s = bin_particles(p, meta, grid, opt.method, with_eos ? &*eos : nullptr);
+    const bool pore = !s.pore_pressure.v.empty() && !max_pore.v.empty();
     if (k == 0) {
       threshold = opt.threshold.value_or(automatic_flow_threshold(s));
       res.threshold = threshold;
@@ -391,6 +423,10 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       max_speed.v[c] = std::max(max_speed.v[c], u);
       max_impact.v[c] = std::max(max_impact.v[c], q);
       if (!s.pressure.v.empty()) max_pressure.v[c] = std::max(max_pressure.v[c], flowing ? std::max(0.0f, s.pressure.v[c]) : 0.0f);
+      if (pore) {
+        max_pore.v[c] = std::max(max_pore.v[c], flowing ? std::max(0.0f, s.pore_pressure.v[c]) : 0.0f);
+        max_liquefaction.v[c] = std::max(max_liquefaction.v[c], flowing ? std::max(0.0f, s.liquefaction.v[c]) : 0.0f);
+      }
       if (flowing && arrival.v[c] == kNodata) arrival.v[c] = float(meta.time);
     }
     if (k == 0) terrain0 = s.terrain;
@@ -450,7 +486,8 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
   std::vector<std::pair<std::string, std::string>> staged;  // tmp, final
   try {
     // Each raster states how it was made (GDAL metadata, `gdalinfo` shows it).
-    auto raster = [&](const char* name, const char* file, Raster r) {
+    auto raster = [&](const char* name, const char* file, Raster r,
+                      const std::vector<std::pair<std::string, std::string>>& extra = {}) {
       if (!wants(name)) return;
       r.tags = {{"SEKIRYU_PRODUCT", name},
                 {"SEKIRYU_DEPTH_METHOD", opt.method == DepthMethod::column ? "column" : "surface"},
@@ -458,6 +495,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
                 {"SEKIRYU_FLOW_THRESHOLD", opt.threshold ? "given" : "automatic (max of 0.1 m and two particles' worth)"},
                 {"SEKIRYU_FLOW_CRITERION", "fluid volume smoothed with a 2-D Wendland C2 kernel, depth > threshold"},
                 {"SEKIRYU_SMOOTHING_RADIUS_M", detail::num(res.smoothing_radius)}};
+      r.tags.insert(r.tags.end(), extra.begin(), extra.end());
       const std::string path = (out / file).string();
       staged.emplace_back(temp_path(path), path);
       write_cog_to(staged.back().first, r);
@@ -470,6 +508,22 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     raster("arrival", "arrival.tif", arrival);
     raster("erosion-depth", "erosion_depth.tif", erosion);
     raster("bed-failure-depth", "bed_failure_depth.tif", failure);
+    // The pore-pressure rasters also say what they hold (docs/products.md, "Maximum pore pressure
+    // and liquefaction ratio").
+    const char* layer = "the bottom fluid layer of the cell (-dp/2 <= z - bed < dp), volume-weighted (V_i = m_i / rho_i)";
+    raster("max-pore-pressure", "max_pore_pressure.tif", max_pore,
+           {{"SEKIRYU_QUANTITY", "maximum over the snapshots of the basal pore-water pressure p_w where the cell counts "
+                                 "as flow (0 elsewhere on the terrain)"},
+            {"SEKIRYU_UNIT", "Pa"},
+            {"SEKIRYU_METHOD", std::string("mean of the transported p_w (snapshot dataset pore_pressure) over ") + layer +
+                                   "; not extrapolated to the bed; negative values never raise the maximum"}});
+    raster("max-liquefaction", "max_liquefaction.tif", max_liquefaction,
+           {{"SEKIRYU_QUANTITY", "maximum over the snapshots of the liquefaction ratio p_w / p at the base of the flow "
+                                 "where the cell counts as flow (0 elsewhere on the terrain)"},
+            {"SEKIRYU_UNIT", "1"},
+            {"SEKIRYU_METHOD", std::string("sum V_i p_w_i / sum V_i p_i over ") + layer +
+                                   ", p_i the particle's Tait pressure, neither extrapolated; 0 where sum V_i p_i <= 0; "
+                                   "1 in a free liquid; above 1 where p_w exceeds p"}});
     if (wants("terrain")) {
       const std::string path = (out / "terrain.vtp").string();
       staged.emplace_back(temp_path(path), path);

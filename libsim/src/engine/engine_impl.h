@@ -138,6 +138,7 @@ class EngineT final : public Engine {
       make_terrain_floor(ps);
     }
     setup_params();
+    if (!pw_.empty()) start_pore(ps);
   }
 
   void step() override {
@@ -172,6 +173,11 @@ class EngineT final : public Engine {
         solve_viscous(dt);
         lap(t6, times_.forces);  // the viscous force, solved
       }
+    }
+    if (!pw_.empty()) {
+      auto t7 = clock();
+      advance_pore(dt);
+      lap(t7, times_.forces);
     }
     if (!yield_.empty())
       B::for_each(n_, BedYieldPass{kind_.data(), group_.data(), yield_.data(), deposit_.empty() ? nullptr : deposit_.data()});
@@ -235,7 +241,7 @@ class EngineT final : public Engine {
                key_.bytes() + perm_.bytes() + tmp_.bytes() + cells_.bytes() + vel_m1_.bytes() +
                rho_m1_.bytes() + vel0_.bytes() +
                rho0_.bytes() + tau_.bytes() + wall_vel_.bytes() + stress_.bytes() + imp_r_.bytes() +
-               imp_d_.bytes() + imp_q_.bytes() + imp_diag_.bytes();
+               imp_d_.bytes() + imp_q_.bytes() + imp_diag_.bytes() + pw_.bytes() + pw_rate_.bytes();
     return b + backend_.scratch_bytes();
   }
 
@@ -265,6 +271,13 @@ class EngineT final : public Engine {
       out.pos[j] = {x[i], y[i], z[i]};
       out.vel[j] = s.vel[i]; out.rho[j] = s.rho[i]; out.id[j] = s.id[i];
       out.kind[j] = s.kind[i]; out.group[j] = s.group[i]; out.material[j] = s.material[i];
+    }
+    out.pore_pressure.clear();
+    if (!pw_.empty()) {
+      std::vector<float> t(n_);
+      B::download(t.data(), pw_.data(), n_);
+      out.pore_pressure.resize(n_);
+      for (uint32_t j = 0; j < n_; ++j) out.pore_pressure[j] = t[order[j]];
     }
     out.stress.clear();
     if (!stress_.empty()) {
@@ -319,6 +332,25 @@ class EngineT final : public Engine {
     implicit_.iterations += it;
     implicit_.max_iterations = std::max(implicit_.max_iterations, it);
     if (rz > stop) ++implicit_.unconverged;
+  }
+
+  // The pore pressure over the step dt (materials[].pore_pressure): explicit sub-steps of at most
+  // pore_water.diffusion_cfl h^2 / D_max, each a rate sweep and an update, on the velocities the
+  // integrator has just produced.
+  template <class K>
+  void advance_pore_impl(double dt) {
+    const K k = K::make(float(d_.h), scene_.dimension);
+    const ParticlesView pv = pview();
+    const GridView g = gview();
+    const RheoView rv = rheo_view();
+    const PoreView po = pore_view();
+    const long m = std::max(1L, long(std::ceil(dt / pore_dt_ * (1 - 1e-9))));
+    const float sub = float(dt / double(m));
+    for (long s = 0; s < m; ++s) {
+      B::for_each(n_, PoreRatePass<K>{pv, g, fp_, k, rv, po});
+      B::for_each(n_, PoreUpdatePass{kind_.data(), material_.data(), rho_.data(), rv, po, sub});
+    }
+    pore_substeps_ += m;
   }
 
   template <class K, ViscosityKind V, DensityDiffusionKind D, bool R>
@@ -381,6 +413,10 @@ class EngineT final : public Engine {
       if (scene_.viscosity.implicit) {
         imp_r_.resize(n); imp_d_.resize(n); imp_q_.resize(n); imp_diag_.resize(n);
       }
+      if (scene_.has_pore_pressure()) {
+        pw_.resize(n);
+        pw_rate_.resize(n);
+      }
       if (scene_.has_deposition()) {
         deposit_.resize(n);
         B::for_each(n_, FillPass<uint8_t>{deposit_.data(), 0});
@@ -442,6 +478,23 @@ class EngineT final : public Engine {
     rv_ = RheoView{};
     for (size_t m = 0; m < s.materials.size(); ++m) rv_.mat[m] = material_params(s, d_, s.materials[m]);
     // An elastic solid carries a P wave faster than the EOS's sound: sqrt(c0^2 + 4 G / (3 rho0)).
+    pore_ = PoreView{};
+    pore_.naive = s.pore_water.laplacian == PoreLaplacian::naive;
+    for (size_t m = 0; m < s.materials.size(); ++m) {
+      const Material& mt = s.materials[m];
+      const PoreCoefficients pc = pore_coefficients(s, d_, mt);
+      PoreMaterial& pm = pore_.mat[m];
+      pm.on = mt.pore_pressure != PoreForm::off;
+      pm.liquid = mt.rheology == RheologyKind::newtonian;
+      rv_.pore_on[m] = pm.on;
+      if (!pm.on) continue;
+      pm.diffusivity = float(pc.diffusivity);
+      pm.stiffness = float(pc.stiffness);
+      const double sat = mt.water_content / mt.porosity;
+      pm.start_ratio = float(sat * mt.pore_fluid_rho0 / mt.rho0);
+      pm.gamma_s = to_float(s.gravity * (sat * mt.pore_fluid_rho0));
+    }
+    pore_dt_ = pore_diffusion_dt(s, d_);
     c_signal_ = d_.c0;
     for (const Material& m : s.materials)
       if (m.rheology == RheologyKind::elastoplastic)
@@ -456,7 +509,23 @@ class EngineT final : public Engine {
     v.stress = stress_.empty() ? nullptr : stress_.data();
     v.stress_dt = stress_dt_;
     v.wall_pressure = scene_.walls.pressure == WallPressure::extrapolated;
+    v.pw = pw_.empty() ? nullptr : pw_.data();
     return v;
+  }
+
+  PoreView pore_view() {
+    PoreView v = pore_;
+    v.pw = pw_.data();
+    v.rate = pw_rate_.data();
+    return v;
+  }
+  void advance_pore(double dt) {
+    dispatch_kernel(scene_, [&](auto k) { this->template advance_pore_impl<typename decltype(k)::type>(dt); });
+  }
+  // A snapshot's pore pressure (a restart), else the static share of each particle's pressure.
+  void start_pore(const ParticleSet& ps) {
+    if (ps.pore_pressure.size() == n_) B::upload(pw_.data(), ps.pore_pressure.data(), n_);
+    else B::for_each(n_, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), 0});
   }
 
   // v* lives in the acceleration buffer: nothing reads it between the corrector and the next
@@ -607,6 +676,7 @@ class EngineT final : public Engine {
       if (!material_.empty()) B::upload(material_.data() + n_, mat.data(), m);
       if (!deposit_.empty()) B::for_each(m, FillPass<uint8_t>{deposit_.data() + n_, 0});
       if (!stress_.empty()) B::for_each(m, FillPass<sph::Sym3>{stress_.data() + n_, sph::Sym3{0, 0, 0, 0, 0, 0}});
+      if (!pw_.empty()) B::for_each(m, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), n_});
       if (scene_.integrator.kind == IntegratorKind::verlet) {
         B::copy(vel_m1_.data() + n_, vel_.data() + n_, m);
         B::copy(rho_m1_.data() + n_, rho_.data() + n_, m);
@@ -681,6 +751,7 @@ class EngineT final : public Engine {
       }
     }
     if (scene_.integrator.kind == IntegratorKind::verlet) { reorder(vel_m1_); reorder(rho_m1_); }
+    if (!pw_.empty()) reorder(pw_);
   }
 
   void build_cells() {
@@ -726,6 +797,8 @@ class EngineT final : public Engine {
     } else if (viscous) {
       dt = std::min(dt, ic.viscous_dt_coef * h * h / scene_.viscosity.nu);
     }
+    // Pore-pressure diffusion: sub-stepped up to pore_water.max_substeps, then it limits the step.
+    if (!pw_.empty()) dt = std::min(dt, double(scene_.pore_water.max_substeps) * pore_dt_);
     if (!(dt >= ic.dt_min)) {
       std::ostringstream os;
       os << "time step collapsed at t = " << time_ << " s (step " << steps_ << "): dt = " << dt
@@ -836,6 +909,10 @@ class EngineT final : public Engine {
   Buf<Vec3f> imp_r_, imp_d_, imp_q_;  // viscosity.implicit: CG residual, direction, product
   Buf<float> imp_diag_;               // and the preconditioner
   ImplicitReport implicit_;
+  Buf<float> pw_, pw_rate_;  // materials[].pore_pressure: p_w (persistent, reordered) and its rate
+  PoreView pore_{};
+  double pore_dt_ = 0.0;      // the explicit diffusion sub-step's limit (s)
+  long pore_substeps_ = 0;
   double c_signal_ = 0.0;  // the acoustic limit's wave speed
 };
 

@@ -7,5 +7,6 @@
 #include "passes/walls.h"        // walls' viscous velocity and pressure from the fluid
 #include "passes/rheology.h"     // velocity gradient, SPS and rheology pre-passes, yield, deposition
 #include "passes/force.h"        // continuity, momentum, density diffusion; dt signal
+#include "passes/pore_pressure.h"  // materials[].pore_pressure: start, rate, sub-step
 #include "passes/integrate.h"    // Verlet, Symplectic, periodic wrap
 #include "passes/implicit_viscosity.h"  // viscosity.implicit: the backward-Euler viscous solve

@@ -185,7 +185,27 @@ struct RheoView {
   float stress_dt;    // the time the stress advances in this evaluation (0: it is read only)
   bool wall_pressure;  // walls.pressure extrapolated: the walls carry the fluid's pressure, so the
                        // elastoplastic yield mean may read them
+  const float* pw;     // transported pore pressure (materials[].pore_pressure), else null: the yield
+                       // stress of a material that transports it reads p' = p - p_w
+  uint8_t pore_on[kMaxMaterials];  // per material: 1 where it transports p_w
 };
 static_assert(std::is_trivially_copyable_v<RheoView>);
+
+// The pore-pressure module's state and constants (materials[].pore_pressure); absent otherwise.
+struct PoreMaterial {
+  float diffusivity;  // D, m2/s
+  float stiffness;    // E, Pa (capped at rho0 c0^2)
+  float start_ratio;  // p_w / p at the start: (n_w / n) rho_w / rho0
+  Vec3f gamma_s;      // (n_w / n) rho_w g: the undrained wall's static gradient (Pa/m)
+  uint8_t on;         // 1: transports p_w; 0: a neighbour of another material (drained value)
+  uint8_t liquid;     // a Newtonian material: its pore pressure is its pressure (free water)
+};
+struct PoreView {
+  PoreMaterial mat[kMaxMaterials];
+  float* pw;    // pore pressure per particle (Pa); on non-transporting particles their drained value
+  float* rate;  // dp_w/dt of the sub-step
+  bool naive;   // pore_water.laplacian: naive, else brookshaw
+};
+static_assert(std::is_trivially_copyable_v<PoreView>);
 
 }  // namespace sekiryu::detail

@@ -31,6 +31,7 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
   if (a.make_scene) made = a.make_scene(dp);
   SceneConfig scene = a.make_scene                ? made.scene
                       : a.scene_case == "erosion" ? erosion_dambreak3d_scene(dp)
+                      : a.scene_case == "erosion-pore" ? erosion_pore_dambreak3d_scene(dp)
                       : granular                  ? granular_dambreak3d_scene(dp)
                                                   : dambreak3d_scene(dp, ds);
   if (a.scene_case == "granular-mui")  // the mu(I) branch (docs/rheology.md)

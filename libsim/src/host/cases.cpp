@@ -65,6 +65,18 @@ SceneConfig erosion_dambreak3d_scene(double dp) {
   return s;
 }
 
+SceneConfig erosion_pore_dambreak3d_scene(double dp) {
+  SceneConfig s = erosion_dambreak3d_scene(dp);
+  s.name = "erosion-pore-dambreak-3d";
+  for (Material& m : s.materials) {
+    if (!m.saturated) continue;
+    m.saturated = false;
+    m.pore_pressure = PoreForm::thesis;
+    m.hydraulic_conductivity = 1e-7;
+  }
+  return s;
+}
+
 void add_glass_bead_mu_i(Material& m) {
   m.phi_2 = m.phi + (32.76 - 20.9);
   m.i0 = 0.279;

@@ -1,11 +1,13 @@
 // Backend selection and the constants derived once from a scene.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "../engine/factory.h"
 #include "../engine/inflow.h"
 #include "sekiryu/sim/engine.h"
+#include "porewater/pore_pressure.h"
 
 namespace sekiryu {
 
@@ -149,6 +151,28 @@ double viscosity_cap(const SceneConfig& s, const Derived& d, const Material& m) 
   // Implicit: no viscous step limit to match, so the cap is a chosen stiffness dt mu / (rho h^2).
   const double coef = s.viscosity.implicit ? s.viscosity.implicit_cap_coef : ic.viscous_dt_coef;
   return m.mu_max > 0 ? m.mu_max : m.rho0 * coef * d.h * d.c0 / ic.cfl;
+}
+
+PoreCoefficients pore_coefficients(const SceneConfig& s, const Derived& d, const Material& m) {
+  PoreCoefficients c;
+  if (m.pore_pressure == PoreForm::off) return c;
+  const double gn = std::sqrt(norm2(s.gravity)), g = gn > 0 ? gn : 9.80665;
+  const double rho_w = m.pore_fluid_rho0, gamma_w = rho_w * g;
+  c.conductivity = m.permeability > 0 ? pore::conductivity_from_permeability(m.permeability, rho_w, g, m.pore_fluid_viscosity)
+                                      : m.hydraulic_conductivity;
+  const pore::Coefficients f = pore::coefficients(m.pore_pressure == PoreForm::thesis ? pore::thesis : pore::storage,
+                                                  c.conductivity, m.porosity, m.water_content, m.water_bulk_modulus,
+                                                  m.air_bulk_modulus, gamma_w);
+  c.diffusivity = f.diffusivity;
+  c.form_stiffness = f.stiffness;
+  c.stiffness = std::min(f.stiffness, m.rho0 * d.c0 * d.c0);
+  return c;
+}
+
+double pore_diffusion_dt(const SceneConfig& s, const Derived& d) {
+  double dmax = 0;
+  for (const Material& m : s.materials) dmax = std::max(dmax, pore_coefficients(s, d, m).diffusivity);
+  return dmax > 0 ? s.pore_water.diffusion_cfl * d.h * d.h / dmax : std::numeric_limits<double>::infinity();
 }
 
 RunConstants run_constants(const SceneConfig& s, const Derived& d) {

@@ -87,6 +87,19 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
                 initial.size() - initial.count(Kind::fluid), device_name(engine->device()), scene.dp,
                 d.h, d.c0, d.mass, d.ncell[0], d.ncell[1], d.ncell[2], engine->device_bytes() / 1e6);
   log(buf);
+  // The pore-pressure coefficients each material's form gives, and where the cap took over: a
+  // user reads here what the diffusion and the undrained response are (docs/pore_pressure.md).
+  for (const Material& m : scene.materials) {
+    if (m.pore_pressure == PoreForm::off) continue;
+    const PoreCoefficients pc = pore_coefficients(scene, d, m);
+    std::snprintf(buf, sizeof buf,
+                  "pore pressure: %s (%s form, %s Laplacian): k %.3g m/s, D %.3g m2/s, E %.3g Pa%s; diffusion sub-step <= %.3g s",
+                  m.name.c_str(), m.pore_pressure == PoreForm::thesis ? "thesis" : "storage",
+                  scene.pore_water.laplacian == PoreLaplacian::naive ? "naive" : "brookshaw", pc.conductivity, pc.diffusivity,
+                  pc.stiffness, pc.stiffness < pc.form_stiffness ? " (the form's, capped at rho0 c0^2)" : "",
+                  pore_diffusion_dt(scene, d));
+    log(buf);
+  }
 
   int index = 0;
   if (!opt.restart.empty()) {  // continue the numbering of the series the snapshot belongs to

@@ -126,6 +126,9 @@ template <class S> Key<S> when(bool (*applies)(const S&), Key<S> k) {
 }
 bool elastoplastic(const Material& m) { return m.rheology == RheologyKind::elastoplastic; }
 bool mu_i(const Material& m) { return m.phi_2 > 0; }
+bool pore_on(const Material& m) { return m.pore_pressure != PoreForm::off; }
+bool pore_by_conductivity(const Material& m) { return pore_on(m) && !(m.permeability > 0); }
+bool pore_by_permeability(const Material& m) { return pore_on(m) && m.permeability > 0; }
 
 std::string opt_vec(const std::optional<Vec3d>& v) { return v ? vec_text(*v) : std::string(); }
 std::string domain_min_text(const DomainConfig& d) { return opt_vec(d.min); }
@@ -219,6 +222,7 @@ const std::vector<Key<SceneConfig>>& top_keys() {
       section_key("eos", "mapping", "See `eos` below"),
       section_key("viscosity", "mapping", "See `viscosity` below"),
       section_key("walls", "mapping", "See `walls` below"),
+      section_key("pore_water", "mapping", "See `pore_water` below: how the transported pore pressure of `materials[].pore_pressure` is solved"),
       section_key("density_diffusion", "mapping", "See `density_diffusion` below"),
       section_key("integrator", "mapping", "See `integrator` below"),
       section_key("neighbours", "mapping", "See `neighbours` below"),
@@ -311,6 +315,18 @@ const std::vector<Key<WallsConfig>>& walls_keys() {
   static const std::vector<Key<WallsConfig>> keys = {
       name_key<&WallsConfig::pressure, kWallPressures>("pressure", "", "",
               "The wall particles' pressure. `dbc`: their density integrated by continuity from the fluid around them, never below `eos.rho0` (dynamic boundary condition); a flow sliding over a wall pumps it up (approach raises it, the clamp keeps it when the flow moves on), which lifts a thin sheet off the floor. `extrapolated`: at each force evaluation p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf) / sum_f W_wf over the fluid around the wall particle, >= 0 (Adami, Hu & Adams 2012), stored as its density through the wall EOS; costs one neighbour sweep over the wall particles per evaluation, no field. Hydrostatic tank: the bottom wall row reads rho0 g d within 1.3% ([validation.md](validation.md)). Recommended with `rheology: elastoplastic`, whose yield pressure then reads the walls too (a consistent p' at the floor; [rheology.md](rheology.md)). Surface boxes need `layers` >= ceil(2 h / dp) - 1 (2 at the 2-D default h = sqrt(2) dp, 3 at the 3-D default sqrt(3) dp), else the scene is refused naming the box: an extrapolated wall does not stiffen as a particle closes in, so one layer lets particles through it (the 3-D tank's floor leaked sand at dp 0.02 m; [validation.md](validation.md), CPU against CUDA). Solid boxes: draw them at least that deep"),
+  };
+  return keys;
+}
+
+const std::vector<Key<PoreWaterConfig>>& pore_water_keys() {
+  static const std::vector<Key<PoreWaterConfig>> keys = {
+      name_key<&PoreWaterConfig::laplacian, kPoreLaplacians>("laplacian", "", "",
+              "The Laplacian of the diffusion term ([pore_pressure.md](pore_pressure.md#laplacians)). `naive`: Asai et al. 2023 (4.21-4.27) on the corrected kernel gradient, exact for a linear field at any arrangement (a hydrostatic bed stays hydrostatic up to its free surface); `brookshaw`: 4.19, the pair form, 0th order on disordered particles and wrong at a truncated support. Both in one neighbour sweep, no field"),
+      num_key<&PoreWaterConfig::diffusion_cfl>("diffusion_cfl", "—", {.lo = 1e-3, .hi = 0.5}, "", "", false, false,
+              "The explicit diffusion sub-step is at most this times h² / D (D the largest diffusivity of the scene's materials)"),
+      int_key<&PoreWaterConfig::max_substeps>("max_substeps", "—", {.lo = 1, .hi = 1000}, "", "", false, false,
+              "Diffusion sub-steps per time step at most; beyond it the diffusion limit shortens the time step itself (the run log says so)"),
   };
   return keys;
 }
@@ -515,6 +531,19 @@ const std::vector<Key<Material>>& material_keys() {
               "Yield on p' = p - p_w with the saturated pore pressure of 3.16: p' = p (1 - `pore_fluid_rho0`/`rho0`)"),
       num_key<&Material::pore_fluid_rho0>("pore_fluid_rho0", "kg/m³", kPositive, "< `rho0` when saturated", "", false, false,
               "Pore water reference density"),
+      name_key<&Material::pore_pressure, kPoreForms>("pore_pressure", "yield-stress rheology; not with `saturated`", "(off)",
+              "Transported pore-water pressure p_w ([pore_pressure.md](pore_pressure.md)): dp_w/dt = D lap p_w + E eps_v_dot, and the yield stress reads p' = p - p_w. `thesis`: D = K_w k / (n_w gamma_w), E = K_w / (n [n_w + (n - n_w) K_w / K_a]) (4.17-4.18); `storage`: S = n_w / K_w + (n - n_w) / K_a, D = k / (gamma_w S), E = 1 / S. They coincide at `water_content` = `porosity`. E is capped at the mixture's numerical bulk modulus rho0 c0² (the pore water cannot carry more than the load). Needs `porosity` > 0, `water_content` > 0 and `hydraulic_conductivity` or `permeability`. Costs 4 bytes per particle and one neighbour sweep per diffusion sub-step when any material sets it"),
+      when(&pore_by_conductivity, num_key<&Material::hydraulic_conductivity>("hydraulic_conductivity", "m/s", kNonNegative, "with `pore_pressure`; not with `permeability`", "", false, false,
+              "Darcy's hydraulic conductivity k (the thesis's tables write m² for it, its equations need m/s)")),
+      when(&pore_by_permeability, num_key<&Material::permeability>("permeability", "m²", kNonNegative, "with `pore_pressure`; not with `hydraulic_conductivity`", "", false, false,
+              "Intrinsic permeability kappa: k = kappa `pore_fluid_rho0` g / `pore_fluid_viscosity`")),
+      when(&pore_by_permeability, num_key<&Material::pore_fluid_viscosity>("pore_fluid_viscosity", "Pa s", kPositive, "with `permeability`", "", false, false,
+              "Dynamic viscosity of the pore fluid")),
+      when(&pore_on, num_key<&Material::water_bulk_modulus>("water_bulk_modulus", "Pa", kPositive, "with `pore_pressure`", "", false, false,
+              "Bulk modulus of the pore water K_w")),
+      when(&pore_on, num_key<&Material::air_bulk_modulus>("air_bulk_modulus", "Pa", kPositive, "with `pore_pressure`", "", false, false,
+              "Bulk modulus of the pore air K_a (isothermal air at atmospheric pressure)")),
+
       num_key<&Material::deposit_speed>("deposit_speed", "m/s", kNonNegative, "yield-stress rheology only", "(off)", false, false,
               "Deposition: a particle that has flowed faster than this and is back below it comes to rest and is held like a bed particle until a flow faster than this sweeps it and its strain test passes ([rheology.md](rheology.md#deposition)); 0 keeps the capped law's creep. Costs 2 bytes per particle when any material sets it"),
       when(&elastoplastic, num_key<&Material::shear_modulus>("shear_modulus", "Pa", kNonNegative, "`elastoplastic` only", "(automatic)", false, false,

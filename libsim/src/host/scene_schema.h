@@ -38,6 +38,7 @@ const std::vector<Key<KernelConfig>>& kernel_keys();
 const std::vector<Key<EosConfig>>& eos_keys();
 const std::vector<Key<ViscosityConfig>>& viscosity_keys();
 const std::vector<Key<WallsConfig>>& walls_keys();
+const std::vector<Key<PoreWaterConfig>>& pore_water_keys();
 const std::vector<Key<DensityDiffusionConfig>>& density_diffusion_keys();
 const std::vector<Key<IntegratorConfig>>& integrator_keys();
 const std::vector<Key<NeighbourConfig>>& neighbours_keys();

@@ -99,6 +99,7 @@ std::string table_of(const std::string& id) {
   if (id == "eos") return table(eos_keys(), EosConfig{});
   if (id == "viscosity") return table(viscosity_keys(), ViscosityConfig{});
   if (id == "walls") return table(walls_keys(), WallsConfig{});
+  if (id == "pore_water") return table(pore_water_keys(), PoreWaterConfig{});
   if (id == "density_diffusion") return table(density_diffusion_keys(), DensityDiffusionConfig{});
   if (id == "integrator") return table(integrator_keys(), IntegratorConfig{});
   if (id == "neighbours") return table(neighbours_keys(), NeighbourConfig{});
@@ -125,6 +126,7 @@ std::string write_scene(const SceneConfig& s, const SceneWriteOptions& o) {
   w.section("eos", eos_keys(), s.eos);
   w.section("viscosity", viscosity_keys(), s.viscosity);
   w.section("walls", walls_keys(), s.walls);
+  if (s.has_pore_pressure()) w.section("pore_water", pore_water_keys(), s.pore_water);
   w.section("density_diffusion", density_diffusion_keys(), s.density_diffusion);
   w.section("integrator", integrator_keys(), s.integrator);
   w.section("neighbours", neighbours_keys(), s.neighbours);

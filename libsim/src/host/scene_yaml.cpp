@@ -84,6 +84,25 @@ void read_materials(const Field& list, SceneConfig& s) {
     }
     if (ep && mat.yield == YieldKind::constant && mat.tau_y == 0)
       m["tau_y"].fail("elastoplastic needs a yield stress: tau_y > 0, or yield: mohr_coulomb / drucker_prager");
+    if (mat.pore_pressure != PoreForm::off) {
+      const Field pp = m["pore_pressure"], hk = m["hydraulic_conductivity"], kp = m["permeability"];
+      if (mat.rheology == RheologyKind::newtonian)
+        pp.fail("pore pressure acts through the yield stress p' = p - p_w and needs a yield-stress rheology, not newtonian");
+      if (mat.yield == YieldKind::constant)
+        pp.fail("pore pressure acts through p' = p - p_w and needs yield: mohr_coulomb or drucker_prager (a constant yield stress does not read it)");
+      if (mat.saturated)
+        m["saturated"].fail("the transported pore pressure (pore_pressure) replaces the saturated estimate of 3.16: set one of them");
+      if (!(mat.porosity > 0)) (m["porosity"].present() ? m["porosity"] : pp).fail("pore_pressure needs porosity > 0");
+      if (!(mat.water_content > 0)) (wc.present() ? wc : pp).fail("pore_pressure needs water_content > 0 (the pore water that carries it)");
+      if (const Field fv = m["pore_fluid_viscosity"]; fv.present() && !kp.present())
+        fv.fail("pore_fluid_viscosity converts a permeability (m2) to a conductivity; it needs permeability");
+      if (hk.present() && kp.present()) kp.fail("give hydraulic_conductivity (m/s) or permeability (m2), not both");
+      if (!(mat.hydraulic_conductivity > 0) && !(mat.permeability > 0))
+        (hk.present() ? hk : kp.present() ? kp : pp).fail("pore_pressure needs hydraulic_conductivity > 0 (m/s) or permeability > 0 (m2)");
+    } else {
+      for (const char* k : {"hydraulic_conductivity", "permeability", "pore_fluid_viscosity", "water_bulk_modulus", "air_bulk_modulus"})
+        if (const Field f = m[k]; f.present()) f.fail("is a pore-pressure parameter and needs pore_pressure: thesis or storage");
+    }
     if (mat.saturated && mat.pore_fluid_rho0 >= mat.rho0)
       m["pore_fluid_rho0"].fail(num(mat.pore_fluid_rho0) + " must be below rho0 = " + num(mat.rho0) +
                                 " of the saturated mixture");
@@ -236,6 +255,7 @@ SceneConfig build(const Field& top) {
 
   read_keys(Map(root["eos"], key_names(eos_keys())), eos_keys(), s.eos, dim);
   read_keys(Map(root["walls"], key_names(walls_keys())), walls_keys(), s.walls, dim);
+  read_keys(Map(root["pore_water"], key_names(pore_water_keys())), pore_water_keys(), s.pore_water, dim);
 
   const Map visc(root["viscosity"], key_names(viscosity_keys()));
   read_keys(visc, viscosity_keys(), s.viscosity, dim);

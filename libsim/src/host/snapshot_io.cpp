@@ -19,6 +19,7 @@ namespace {
 
 constexpr const char* kFormat = "sekiryu-snapshot-1";
 constexpr const char* kStress = "stress";  // optional dataset: elastoplastic materials only
+constexpr const char* kPore = "pore_pressure";  // optional dataset: transported pore pressure only
 constexpr const char* kRun = "run";
 constexpr const char* kInflow = "inflow_m3";  // optional attribute: the volume fed by the inlets, per material        // optional group: the run's constants (RunConstants)
 constexpr size_t kChunkMin = 4096;          // smaller sets: chunk index and filter cost outweigh the gain
@@ -321,6 +322,8 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
 #undef SK_CHECK_SIZE
   if (!p.stress.empty() && p.stress.size() != p.size())
     c.fail("field 'stress' has " + std::to_string(p.stress.size()) + " entries, pos has " + std::to_string(p.size()));
+  if (!p.pore_pressure.empty() && p.pore_pressure.size() != p.size())
+    c.fail("field 'pore_pressure' has " + std::to_string(p.pore_pressure.size()) + " entries, pos has " + std::to_string(p.size()));
 
   const std::string tmp = path + ".tmp";
   QuietHdf5 quiet;
@@ -338,6 +341,9 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     if (!p.stress.empty())
       write_field<float, 6>(c, f, kStress, p.stress, "Pa",
                             "elastoplastic deviatoric stress xx xy xz yy yz zz (only with an elastoplastic material)");
+    if (!p.pore_pressure.empty())
+      write_field<float, 1>(c, f, kPore, p.pore_pressure, "Pa",
+                            "pore-water pressure p_w (only with a material's pore_pressure; 0 on boundaries)");
     c.check(f.close(), "H5Fclose", tmp);
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);  // replaces an existing snapshot atomically
@@ -372,6 +378,8 @@ ParticleSet read_snapshot(const std::string& path, SnapshotMeta* meta) {
 #undef SK_GET_FIELD
   if (c.check(H5Lexists(f, kStress, H5P_DEFAULT), "H5Lexists", kStress) > 0)
     read_field<float, 6>(c, f, kStress, p.stress, n, first);
+  if (c.check(H5Lexists(f, kPore, H5P_DEFAULT), "H5Lexists", kPore) > 0)
+    read_field<float, 1>(c, f, kPore, p.pore_pressure, n, first);
   if (meta) {
     SnapshotMeta m;
 #define SK_GET_META(x) get_value(c, f, #x, m.x);

@@ -211,6 +211,10 @@ inline constexpr Name<bool BoxFaces::*> kFaces[] = {{"xmin", &BoxFaces::xmin}, {
                                              {"zmin", &BoxFaces::zmin}, {"zmax", &BoxFaces::zmax}};
 inline constexpr Name<VelocityGradient> kVelocityGradients[] = {{"kernel", VelocityGradient::kernel},
                                                         {"corrected", VelocityGradient::corrected}};
+inline constexpr Name<PoreForm> kPoreForms[] = {{"off", PoreForm::off}, {"thesis", PoreForm::thesis},
+                                           {"storage", PoreForm::storage}};
+inline constexpr Name<PoreLaplacian> kPoreLaplacians[] = {{"naive", PoreLaplacian::naive},
+                                                     {"brookshaw", PoreLaplacian::brookshaw}};
 inline constexpr Name<RheologyKind> kRheologies[] = {{"newtonian", RheologyKind::newtonian},
                                               {"bingham", RheologyKind::bingham},
                                               {"cross", RheologyKind::cross},

@@ -40,8 +40,10 @@ struct SectionGauge {
 
 struct PointReading {
   double pressure = 0;     // Pa; 0 with no fluid (or held bed) particle within 2h
-  // Pa: the saturated-mixture pore pressure p_w = p rho_w / rho_sat (thesis 3.16) of saturated
-  // materials, 0 for dry ones, interpolated like the pressure (Chapter-3 estimate, no transport).
+  // Pa: the pore pressure, interpolated like the pressure: the transported field where the run
+  // has one (materials[].pore_pressure: each particle's p_w, a free liquid's own pressure, 0 for
+  // a dry material), else the saturated-mixture estimate p_w = p rho_w / rho_sat (3.16) of
+  // saturated materials and 0 for dry ones.
   double pore_pressure = 0;
   Vec3d velocity{};        // m/s
   double depth = 0;        // m; 0 with no fluid in the column, NaN with fluid but no bed below

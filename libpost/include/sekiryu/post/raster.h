@@ -69,6 +69,16 @@ struct CellState {
   // the particle on a dp lattice), volume-weighted mean of p_i + rho_i |g| (z_i - bed);
   // 0 without such particles (docs/products.md, "Maximum pressure").
   Raster pressure;
+  // Pa, basal pore-water pressure, only with an EOS and a snapshot carrying `pore_pressure`
+  // (else empty): over the same bottom-layer particles and volume weights as `pressure`, the
+  // volume-weighted mean of the particles' own p_w_i, not extrapolated to the bed; 0 without such
+  // particles (docs/products.md, "Maximum pore pressure and liquefaction ratio").
+  Raster pore_pressure;
+  // Liquefaction ratio p_w / p (dimensionless), with `pore_pressure`: over the same particles,
+  // sum V_i p_w_i / sum V_i p_i (the SPH total pressure at the particles, neither extrapolated,
+  // so that both sides are taken at the same level); 0 where that total is <= 0 or without such
+  // particles. 1 in a free liquid (its p_w is its own pressure); above 1 where p_w exceeds p.
+  Raster liquefaction;
   // What counts as flow, robust to single particles (docs/products.md, "What counts as flow"):
   // the column's fluid volume, mass and momentum smoothed over the grid with a 2-D Wendland C2
   // kernel of radius smoothing_radius (2h, at least 1.5 cells), weights normalised to 1 so that
@@ -84,7 +94,9 @@ struct CellState {
 double automatic_flow_threshold(const CellState& s);
 
 // Bins one snapshot; rho0 gives each particle's volume m/rho when mass is 0 (volume dp^3).
-// With `eos`, also the basal pressure.
+// With `eos`, also the basal pressure, and where `p` carries `pore_pressure` the basal pore
+// pressure and the liquefaction ratio. Throws InputError when `pore_pressure` is neither empty
+// nor one value per particle.
 CellState bin_particles(const ParticleSet& p, const SnapshotMeta& meta, const Grid& grid, DepthMethod method,
                         const GaugeEos* eos = nullptr);
 

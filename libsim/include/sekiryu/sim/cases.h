@@ -16,6 +16,10 @@ SceneConfig dambreak3d_scene(double dp, bool dualsphysics_settings);
 // rho0 1900) covers the floor from x = 0.4 m to the obstacle. The cost of rheology + erosion
 // against dambreak3d_scene(dp, false) is the benchmark's Newtonian baseline.
 SceneConfig erosion_dambreak3d_scene(double dp);
+// The erosion dam break with the bed's pore pressure transported (thesis form, k 1e-7 m/s: D 0.068
+// m2/s, one diffusion sub-step per step at dp 0.0085) instead of 3.16's static estimate: the
+// module's cost against the same scene (bench case erosion-pore; CpuVsCuda.ErosionPorePressure3D).
+SceneConfig erosion_pore_dambreak3d_scene(double dp);
 
 // The dam-break column as dry sand (rheology: elastoplastic, Mohr-Coulomb phi 30, rho0 2600)
 // on walls with extrapolated pressure: the granular module's benchmark and CPU-vs-CUDA case.

@@ -41,6 +41,19 @@ Derived derive(const SceneConfig& s, const ParticleSet& p);
 // cfl that makes the viscous time-step limit equal the acoustic one (docs/rheology.md); under
 // viscosity.implicit, implicit_cap_coef in place of viscous_dt_coef.
 double viscosity_cap(const SceneConfig& s, const Derived& d, const Material& m);
+// A material's transported pore pressure (materials[].pore_pressure; docs/pore_pressure.md):
+// dp_w/dt = diffusivity lap p_w + stiffness eps_v_dot. The stiffness is the form's, capped at the
+// mixture's numerical bulk modulus rho0 c0^2 (`form_stiffness` keeps the uncapped value for the
+// log). gamma_w = rho_w |g| (standard gravity where the scene has none). Zeros when off.
+struct PoreCoefficients {
+  double conductivity = 0;    // k, m/s
+  double diffusivity = 0;     // D, m2/s
+  double stiffness = 0;       // E, Pa
+  double form_stiffness = 0;  // E before the cap, Pa
+};
+PoreCoefficients pore_coefficients(const SceneConfig& s, const Derived& d, const Material& m);
+// The explicit diffusion sub-step's limit diffusion_cfl h^2 / D_max (s); infinity without pore pressure.
+double pore_diffusion_dt(const SceneConfig& s, const Derived& d);
 // The constants a snapshot carries for the products (particles.h RunConstants).
 RunConstants run_constants(const SceneConfig& s, const Derived& d);
 

@@ -47,6 +47,9 @@ struct ParticleSet {
   // Optional (not in SEKIRYU_PARTICLE_FIELDS): empty unless a material is elastoplastic, so that
   // a restart carries on from the stress the run had reached (snapshot dataset 'stress').
   std::vector<DeviatoricStress> stress;
+  // Optional: empty unless a material transports pore pressure (materials[].pore_pressure), so
+  // that products read the field and a restart continues from it (snapshot dataset 'pore_pressure').
+  std::vector<float> pore_pressure;
 
   size_t size() const { return pos.size(); }
   void resize(size_t n) {

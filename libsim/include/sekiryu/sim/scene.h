@@ -33,6 +33,17 @@ struct WallsConfig {
   WallPressure pressure = WallPressure::dbc;
 };
 enum class DensityDiffusionKind { none, molteni, fourtakas };
+// Transported pore-water pressure (thesis Chapter 4): off, the thesis's quasi-saturated form
+// (4.17-4.18) or the storage-consistent form (METHOD.md section 3); docs/pore_pressure.md.
+enum class PoreForm : uint8_t { off, thesis, storage };
+// The Laplacian of the pore-pressure diffusion: Brookshaw's (4.19) or the Naive form of Asai et
+// al. 2023 (4.21-4.27, on the corrected kernel gradient).
+enum class PoreLaplacian : uint8_t { naive, brookshaw };
+struct PoreWaterConfig {
+  PoreLaplacian laplacian = PoreLaplacian::naive;
+  double diffusion_cfl = 0.1;  // explicit diffusion sub-step: at most this times h^2 / D
+  int max_substeps = 20;       // sub-steps per step before the diffusion limits the step itself
+};
 enum class IntegratorKind { symplectic, verlet };
 
 struct KernelConfig {
@@ -118,6 +129,14 @@ struct Material {
   double water_content = 0.0;  // volumetric water content (<= porosity)
   bool saturated = false;    // yield on p' = p - p_w with the pore pressure of 3.16
   double pore_fluid_rho0 = 1000.0;  // kg/m3, the pore water's reference density (3.16)
+  // Transported pore-water pressure (docs/pore_pressure.md). The conductivity k in m/s, or an
+  // intrinsic permeability (m2) with the pore fluid's viscosity: k = kappa rho_w g / mu_w.
+  PoreForm pore_pressure = PoreForm::off;
+  double hydraulic_conductivity = 0.0;  // m/s
+  double permeability = 0.0;            // m2
+  double pore_fluid_viscosity = 1.0e-3; // Pa s
+  double water_bulk_modulus = 2.0e9;    // Pa, K_w
+  double air_bulk_modulus = 1.01325e5;  // Pa, K_a: isothermal air at atmospheric pressure
   double deposit_speed = 0.0;  // m/s; > 0: a particle that has flowed faster and is back below
                                // it comes to rest, held like a bed (deposition); 0: off
   double shear_modulus = 0.0;  // Pa, elastoplastic; 0: automatic (Poisson 0.3 on the EOS bulk modulus)
@@ -244,6 +263,7 @@ struct SceneConfig {
   EosConfig eos;
   ViscosityConfig viscosity;
   WallsConfig walls;
+  PoreWaterConfig pore_water;
   DensityDiffusionConfig density_diffusion;
   IntegratorConfig integrator;
   NeighbourConfig neighbours;
@@ -264,6 +284,11 @@ struct SceneConfig {
   bool has_elastoplastic() const {
     for (const Material& m : materials)
       if (m.rheology == RheologyKind::elastoplastic) return true;
+    return false;
+  }
+  bool has_pore_pressure() const {
+    for (const Material& m : materials)
+      if (m.pore_pressure != PoreForm::off) return true;
     return false;
   }
   bool has_deposition() const {

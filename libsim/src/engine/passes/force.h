@@ -197,8 +197,9 @@ struct ForcePass {
           const Vec3f nrm = gradp * (1.0f / gp);
           const float support = -dot(apress, nrm);
           const Vec3f at = a - nrm * dot(a, nrm);
-          const float tau_y = rheo::yield_stress(mi, pri);
-          fails = support <= 0.0f || sqrtf(norm2(at)) / support * (mi.p_eff * pri) > tau_y;
+          const float pe = yield_pressure(rv, mat_i, i, pri);
+          const float tau_y = rheo::yield_stress(mi, pe);
+          fails = support <= 0.0f || sqrtf(norm2(at)) / support * (mi.p_eff * pe) > tau_y;
         }
         if (fails) rv.yield[i] = 2;  // 2: released with nothing moving in its support (bed failure)
       }

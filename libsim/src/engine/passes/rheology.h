@@ -66,6 +66,12 @@ struct SpsPass {
   }
 };
 
+// The pressure the yield stress reads: p' = p - p_w where the particle's material transports its
+// pore pressure (materials[].pore_pressure), else p (the material's p_eff applies 3.16).
+SK_HD float yield_pressure(const RheoView& rv, uint8_t material, uint32_t i, float p) {
+  return rv.pw && rv.pore_on[material] ? p - rv.pw[i] : p;
+}
+
 // A fluid particle that came to rest (deposition): held like a bed particle.
 SK_HD bool is_deposited(const RheoView& rv, uint8_t kind, uint32_t i) {
   return rv.deposit && kind == uint8_t(Kind::fluid) && rv.deposit[i] == 2;
@@ -123,7 +129,7 @@ struct RheologyPass {
         sw += vw;
       }, L);
       if (corrected) rheo::correct_gradient(L, M);
-      const float pbar = pw / sw;
+      const float pbar = yield_pressure(rv, p.material[i], i, pw / sw);
       const sph::Sym3 t = rheo::elastic_trial_stress(rv.stress[i], L, mi.two_g, rv.stress_dt);
       const float q = rheo::deviator_norm(t);
       // mu(I) only where the material has it: the rate-independent branch solves for no plastic rate.
@@ -138,7 +144,7 @@ struct RheologyPass {
     });
     const float dd = d.xx * d.xx + d.yy * d.yy + d.zz * d.zz + 2.0f * (d.xy * d.xy + d.xz * d.xz + d.yz * d.yz);
     const float gd = sqrtf(2.0f * dd);
-    const float tau_y = rheo::yield_stress(mi, mi.eos.pressure(p.rho[i]));
+    const float tau_y = rheo::yield_stress(mi, yield_pressure(rv, p.material[i], i, mi.eos.pressure(p.rho[i])));
     const float mu = rheo::effective_viscosity(mi, gd, tau_y);
     rv.mu[i] = mu;
     if (!rv.yield) return;

@@ -1,0 +1,96 @@
+#pragma once
+// Pore-water pressure (materials[].pore_pressure): the start value, its rate from one neighbour
+// sweep, and the sub-step update. The physics is physics/porewater/pore_pressure.h.
+#include "rheology.h"
+#include "porewater/pore_pressure.h"
+
+namespace sekiryu::detail {
+
+// The pore pressure a particle of a material that does not transport it shows: its pressure where
+// it is a free liquid (water over a wet bed: the pore water drains into it), 0 for a dry material.
+SK_HD float drained_pore_pressure(const RheoView& rv, const PoreView& pv, uint8_t m, float rho) {
+  return pv.mat[m].liquid ? fmaxf(0.0f, rv.mat[m].eos.pressure(rho)) : 0.0f;
+}
+
+// The start (and a fed inlet slab's): the static share of the particle's pressure.
+struct PoreStartPass {
+  const uint8_t* kind;
+  const uint8_t* material;
+  const float* rho;
+  RheoView rv;
+  PoreView pv;
+  uint32_t first;
+  SK_HD void operator()(uint32_t k) const {
+    const uint32_t i = first + k;
+    // A fixed wall's entry is never read (its neighbours see the undrained value); an inlet's
+    // buffer (moving boundary) carries its material's start value until it turns fluid.
+    if (kind[i] == uint8_t(Kind::boundary_fixed)) { pv.pw[i] = 0.0f; return; }
+    const uint8_t m = material[i];
+    pv.pw[i] = pv.mat[m].on ? pore::static_pore_pressure(rv.mat[m].eos.pressure(rho[i]), pv.mat[m].start_ratio)
+                            : drained_pore_pressure(rv, pv, m, rho[i]);
+  }
+};
+
+// dp_w/dt = D lap p_w - E div v at a particle that transports p_w (fluid or held bed). Neighbours:
+// their own p_w, a free liquid's pressure, a dry material's 0; a wall's is the undrained virtual
+// value (p_w,i continued along the static gradient). div v reads the walls' own velocity, as
+// continuity does.
+template <class K>
+struct PoreRatePass {
+  ParticlesView p;
+  GridView g;
+  ForceParams f;
+  K k;
+  RheoView rv;
+  PoreView pv;
+  SK_HD void operator()(uint32_t i) const {
+    const uint8_t kind = p.kind[i];
+    if (is_boundary(kind) || !pv.mat[p.material[i]].on) return;
+    const PoreMaterial& pm = pv.mat[p.material[i]];
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const Vec3f vi = p.vel[i];
+    const float pwi = pv.pw[i];
+    float div = 0.0f, lap = 0.0f;
+    pore::NaiveSums ns;
+    auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
+      if (j == i) return;
+      const Vec3f rij = g.diff(xi, yi, zi, p.x[j], p.y[j], p.z[j]);
+      const float r2 = norm2(rij);
+      if (r2 >= f.r2max || r2 < 1e-24f) return;
+      const float fac = k.fac(sqrtf(r2));
+      const uint8_t kj = p.kind[j];
+      const bool wall = is_boundary(kj);
+      const uint8_t mj = p.material[j];
+      const float vj = (wall ? f.mass : rv.mat[mj].mass) / p.rho[j];
+      div += vj * fac * dot(p.vel[j] - vi, rij);
+      const float pwj = wall ? pore::undrained_wall(pwi, pm.gamma_s, rij) : pv.mat[mj].on ? pv.pw[j]
+                                                                                 : drained_pore_pressure(rv, pv, mj, p.rho[j]);
+      if (pv.naive) ns.add(rij, r2, vj, fac, pwj - pwi);
+      else lap += pore::brookshaw_weight(vj, fac, r2, f.eta2) * (pwj - pwi);
+    };
+    int ix, iy, iz;
+    cell_of(g, xi, yi, zi, ix, iy, iz);
+    for_each_candidate(g, ix, iy, iz, body);
+    if (pv.naive) lap = ns.laplacian();
+    pv.rate[i] = pm.diffusivity * lap - pm.stiffness * div;
+  }
+};
+
+// One sub-step: p_w += dt dp_w/dt where it is transported; elsewhere the drained value, so that
+// snapshots show what the neighbours saw.
+struct PoreUpdatePass {
+  const uint8_t* kind;
+  const uint8_t* material;
+  const float* rho;
+  RheoView rv;
+  PoreView pv;
+  float dt;
+  SK_HD void operator()(uint32_t i) const {
+    if (is_boundary(kind[i])) return;
+    const uint8_t m = material[i];
+    if (pv.mat[m].on) pv.pw[i] += dt * pv.rate[i];
+    else pv.pw[i] = drained_pore_pressure(rv, pv, m, rho[i]);
+  }
+};
+
+}  // namespace sekiryu::detail
