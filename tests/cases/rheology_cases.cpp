@@ -714,4 +714,102 @@ Louvain louvain_dam_break(int rows, double h_over_dp, const Knobs& knobs) {
 }
 
 
+PoreDamBreak pore_dam_break(int rows, PoreForm form, PoreLaplacian laplacian, double t_end, double every, const Knobs& knobs) {
+  const double hb = 0.06, hw = 0.1, dp = hb / rows, xg = 0.5, len = 1.5;
+  SceneConfig s;
+  s.file = "<pore-dambreak>";
+  s.name = "pore-dambreak";
+  s.dimension = 2;
+  s.dp = dp;
+  s.t_end = t_end;
+  s.eos.zeta = 20;
+  s.integrator.cfl = 0.1;
+  s.viscosity.kind = ViscosityKind::laminar;
+  s.pore_water.laplacian = laplacian;
+  Material w;
+  w.name = "water";
+  w.rho0 = 1000;
+  w.mu = 1.0e-3;
+  Material b;  // Table 4.1's underlying sediment
+  b.name = "sediment";
+  b.rho0 = 1650;
+  b.rheology = RheologyKind::hbp;
+  b.mu = 0.02 * 1650;
+  b.n = 1.0;
+  b.m = 100;
+  b.yield = YieldKind::drucker_prager;
+  b.phi = 40;
+  b.cohesion = 1;
+  b.erodible = true;
+  b.porosity = 0.4;
+  b.water_content = 0.25;
+  b.pore_pressure = form;
+  if (form == PoreForm::off) {  // the static estimate of 3.16 instead, for comparison
+    b.saturated = true;
+  } else {
+    b.water_bulk_modulus = 2e9;
+    b.hydraulic_conductivity = 1e-8;  // the table's "k = 1e-8", taken in m/s (docs/pore_pressure.md)
+  }
+  s.materials = {w, b};
+  FluidBox bed;
+  bed.min = {dp, 0, dp};
+  bed.max = {len, 0, hb};
+  bed.material = "sediment";
+  bed.material_index = 1;
+  FluidBox water;
+  water.min = {dp, 0, hb + 0.5 * dp};
+  water.max = {xg, 0, hb + hw};
+  water.material = "water";
+  s.fluid = {water, bed};
+  BoundaryBox tank;
+  tank.min = {0, 0, 0};
+  tank.max = {len + dp, 0, 0.35};
+  tank.faces.zmax = false;
+  tank.layers = 3;
+  s.boundaries = {tank};
+  s.domain.min = Vec3d{-0.05, 0, -0.05};
+  s.domain.max = Vec3d{len + 0.1, 0, 0.5};
+  const ParticleSet p0 = build_particles(s);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto e = make_engine(s, p0, knobs.device);
+  const double static_ratio = b.water_content / b.porosity * 1000.0 / b.rho0;
+  const sph::Tait eos = sph::Tait::make(float(b.rho0), float(e->derived().c0), float(s.eos.gamma));
+  PoreDamBreak out;
+  out.particles = p0.size();
+  std::printf("  %zu particles (%zu water, %zu bed), dp %.4f m; %s form, %s Laplacian\n", p0.size(), p0.count(Kind::fluid),
+              p0.count(Kind::bed), dp, form == PoreForm::thesis ? "thesis" : form == PoreForm::storage ? "storage" : "off (3.16)",
+              laplacian == PoreLaplacian::naive ? "naive" : "brookshaw");
+  std::printf("    t (s)   excess p_w under / beyond the column (Pa)   max excess (Pa)   max p_w/p   entrained\n");
+  for (int k = 0;; ++k) {
+    const double t = std::min(t_end, k * every);
+    test::run_until(*e, t);
+    const ParticleSet p = test::snapshot(*e);
+    PoreSample q;
+    q.t = e->time();
+    double su = 0, sb = 0;
+    size_t nu = 0, nb = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.material[i] != 1 || (p.kind[i] != uint8_t(Kind::bed) && p.kind[i] != uint8_t(Kind::fluid))) continue;
+      if (!std::isfinite(p.pos[i].x)) throw std::runtime_error("pore-dambreak: particle " + std::to_string(i) + " not finite");
+      const double pr = eos.pressure(p.rho[i]);
+      const double pw = p.pore_pressure.empty() ? (1000.0 / b.rho0) * std::max(pr, 0.0) : double(p.pore_pressure[i]);
+      const double ex = pw - static_ratio * std::max(pr, 0.0);
+      (p.pos[i].x < xg ? su : sb) += ex;
+      ++(p.pos[i].x < xg ? nu : nb);
+      q.excess_max = std::max(q.excess_max, ex);
+      if (pr > 100) q.ratio_max = std::max(q.ratio_max, pw / pr);
+      q.entrained += p.kind[i] == uint8_t(Kind::fluid);
+    }
+    q.excess_under = nu ? su / double(nu) : 0;
+    q.excess_beyond = nb ? sb / double(nb) : 0;
+    std::printf("    %5.3f   %10.1f / %10.1f   %12.1f   %8.3f   %zu\n", q.t, q.excess_under, q.excess_beyond, q.excess_max,
+                q.ratio_max, q.entrained);
+    out.series.push_back(q);
+    if (t >= t_end) break;
+  }
+  out.steps = e->steps();
+  out.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
 }  // namespace sekiryu::cases

@@ -160,4 +160,26 @@ struct Louvain {
 };
 Louvain louvain_dam_break(int rows, double h_over_dp = 0, const Knobs& knobs = {});
 
+// The two-layer pore-pressure dam break (thesis 4.4.1, Table 4.1): the Louvain tank with 0.1 m of
+// water released over a 0.06 m wet sediment bed (rho 1650, DP phi 40, c 1 Pa, nu 0.02 m2/s, n 0.4,
+// n_w 0.25, K_w 2e9 Pa, k 1e-8 m/s) that transports its pore pressure (`form`, `laplacian`). Prints,
+// every `every` s to t_end, the bed's excess pore pressure (p_w minus the static share of its
+// pressure) under the column (x < 0.5 m) and beyond it, and the largest p_w / p; returns the series.
+// form off: 3.16's static estimate (saturated: true) instead, for comparison.
+struct PoreSample {
+  double t = 0;
+  double excess_under = 0, excess_beyond = 0;  // Pa, mean over held and entrained bed particles
+  double excess_max = 0;                       // Pa, the largest over the bed
+  double ratio_max = 0;                        // largest p_w / p over bed particles with p > 100 Pa
+  size_t entrained = 0;
+};
+struct PoreDamBreak {
+  size_t particles = 0;
+  long steps = 0;
+  double wall = 0;  // s
+  std::vector<PoreSample> series;
+};
+PoreDamBreak pore_dam_break(int rows, PoreForm form, PoreLaplacian laplacian, double t_end, double every,
+                            const Knobs& knobs = {});
+
 }  // namespace sekiryu::cases

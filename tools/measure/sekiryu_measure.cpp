@@ -304,6 +304,38 @@ Rows louvain_case(Params& p) {
   return out;
 }
 
+// The two-layer pore-pressure dam break (thesis 4.4.1, Table 4.1; docs/validation.md).
+Rows pore_dambreak_case(Params& p) {
+  const Knobs k = knobs(p);
+  const auto rows_list = p.ints("rows", "6");
+  const std::string form = p.str("form", "thesis"), lap = p.str("laplacian", "naive");
+  const double t_end = p.num("t_end", 1.0), every = p.num("every", 0.05);
+  p.check_all_used("pore-dambreak");
+  if (form != "thesis" && form != "storage" && form != "off")
+    throw std::invalid_argument("pore-dambreak: form is thesis, storage or off (3.16), not " + form);
+  if (lap != "naive" && lap != "brookshaw") throw std::invalid_argument("pore-dambreak: laplacian is naive or brookshaw, not " + lap);
+  Rows out;
+  for (const int rows : rows_list) {
+    const PoreDamBreak d = pore_dam_break(rows, form == "thesis" ? PoreForm::thesis : form == "storage" ? PoreForm::storage : PoreForm::off,
+                                          lap == "naive" ? PoreLaplacian::naive : PoreLaplacian::brookshaw, t_end, every, k);
+    // The peak of the excess under the column and the time it falls to a tenth of it.
+    size_t at = 0;
+    for (size_t i = 0; i < d.series.size(); ++i)
+      if (d.series[i].excess_under > d.series[at].excess_under) at = i;
+    double decay = -1;
+    for (size_t i = at; i < d.series.size(); ++i)
+      if (d.series[i].excess_under <= 0.1 * d.series[at].excess_under) { decay = d.series[i].t; break; }
+    std::printf("  peak excess under the column %.1f Pa at t %.3f s; down to a tenth by t %s s; %ld steps, %.1f s wall\n",
+                d.series[at].excess_under, d.series[at].t, decay < 0 ? "(not by t_end)" : std::to_string(decay).c_str(), d.steps,
+                d.wall);
+    out.push_back({{"rows", rows}, {"form", form}, {"laplacian", lap}, {"particles", d.particles}, {"steps", d.steps},
+                   {"wall_s", d.wall}, {"peak_excess_under_Pa", d.series[at].excess_under}, {"peak_t", d.series[at].t},
+                   {"decay_tenth_t", decay}, {"entrained_end", d.series.back().entrained},
+                   {"max_ratio_end", d.series.back().ratio_max}});
+  }
+  return out;
+}
+
 // The settled tank's wall pair force (formerly DISABLED_Jet.HydrostaticWallPairForce).
 Rows wall_force_case(Params& p) {
   const long steps = long(p.num("steps", 20000));
@@ -367,6 +399,7 @@ const std::vector<Case>& all_cases() {
        "velocity_gradient"},
       {"step-collapse", step_collapse_case, "step collapse onto an erodible bed: rows (20), phi_bed (30,10)"},
       {"louvain", louvain_case, "Louvain erosional dam break: rows (bed rows, 6), h_over_dp (0: sqrt 2)"},
+      {"pore-dambreak", pore_dambreak_case, "two-layer pore-pressure dam break: rows (bed rows, 6), form (thesis|storage|off: 3.16), laplacian (naive|brookshaw), t_end (1), every (0.05)"},
       {"hydrostatic-wall-force", wall_force_case, "settled tank's wall pair force: steps (20000)"},
       {"bench-products", bench_products_case, "export and render timings: particles (150000), keep (DIR), no_vdb"},
       {"runout", runout_case, "a finished run's run-out figures (RUN/runout.json): run (DIR), cell (0: the run's), threshold (0: automatic)"},

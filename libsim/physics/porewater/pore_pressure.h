@@ -1,7 +1,7 @@
 #pragma once
 // Excess pore-water pressure transported per particle (thesis Chapter 4; METHOD.md section 3;
 // docs/pore_pressure.md): dp_w/dt = D lap(p_w) + E eps_v_dot, eps_v_dot = -div v (compression
-// positive). Two forms set D and E from the material:
+// positive; the engine takes it from the density's rate). Two forms set D and E from the material:
 //   thesis (4.10, 4.17-4.18): D = K_w k / (n_w gamma_w), E = K_w / (n [n_w + (n - n_w) K_w / K_a]);
 //   storage (METHOD.md):      S = n_w / K_w + (n - n_w) / K_a, D = k / (gamma_w S), E = 1 / S;
 // At n_w = n (saturated) both give 4.10's D = K_w k / (n gamma_w); storage gives 4.10's E = K_w / n,

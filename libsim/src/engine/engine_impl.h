@@ -335,8 +335,8 @@ class EngineT final : public Engine {
   }
 
   // The pore pressure over the step dt (materials[].pore_pressure): explicit sub-steps of at most
-  // pore_water.diffusion_cfl h^2 / D_max, each a rate sweep and an update, on the velocities the
-  // integrator has just produced.
+  // pore_water.diffusion_cfl h^2 / D_max, each a rate sweep and an update; the strain term is the
+  // density rate the integrator has just applied.
   template <class K>
   void advance_pore_impl(double dt) {
     const K k = K::make(float(d_.h), scene_.dimension);
@@ -347,7 +347,7 @@ class EngineT final : public Engine {
     const long m = std::max(1L, long(std::ceil(dt / pore_dt_ * (1 - 1e-9))));
     const float sub = float(dt / double(m));
     for (long s = 0; s < m; ++s) {
-      B::for_each(n_, PoreRatePass<K>{pv, g, fp_, k, rv, po});
+      B::for_each(n_, PoreRatePass<K>{pv, g, fp_, k, rv, po, drho_.data()});
       B::for_each(n_, PoreUpdatePass{kind_.data(), material_.data(), rho_.data(), rv, po, sub});
     }
     pore_substeps_ += m;

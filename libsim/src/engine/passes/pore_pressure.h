@@ -31,10 +31,14 @@ struct PoreStartPass {
   }
 };
 
-// dp_w/dt = D lap p_w - E div v at a particle that transports p_w (fluid or held bed). Neighbours:
-// their own p_w, a free liquid's pressure, a dry material's 0; a wall's is the undrained virtual
-// value (p_w,i continued along the static gradient). div v reads the walls' own velocity, as
-// continuity does.
+// dp_w/dt = D lap p_w + E eps_v_dot at a particle that transports p_w (fluid or held bed).
+// Neighbours: their own p_w, a free liquid's pressure, a dry material's 0; a wall's is the
+// undrained virtual value (p_w,i continued along the static gradient). The volumetric strain rate
+// is the one the mixture's density takes, eps_v_dot = (d rho / dt) / rho from the force pass, not a
+// kernel divergence of its own: the two differ by density diffusion and at a truncated support,
+// and a pore pressure that integrates its own divergence drifts away from the pressure it must stay
+// below (undrained, the storage form's p_w grew to 100 kPa over a 1 kPa bed in the two-layer dam
+// break; with the density's rate p_w - p_w0 = E ln(rho / rho_0) there, whatever the history).
 template <class K>
 struct PoreRatePass {
   ParticlesView p;
@@ -43,14 +47,14 @@ struct PoreRatePass {
   K k;
   RheoView rv;
   PoreView pv;
+  const float* drho;  // the step's density rate (the last force evaluation's)
   SK_HD void operator()(uint32_t i) const {
     const uint8_t kind = p.kind[i];
     if (is_boundary(kind) || !pv.mat[p.material[i]].on) return;
     const PoreMaterial& pm = pv.mat[p.material[i]];
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
-    const Vec3f vi = p.vel[i];
     const float pwi = pv.pw[i];
-    float div = 0.0f, lap = 0.0f;
+    float lap = 0.0f;
     pore::NaiveSums ns;
     auto body = [&](uint32_t j) SK_INLINE_LAMBDA {
       if (j == i) return;
@@ -62,7 +66,6 @@ struct PoreRatePass {
       const bool wall = is_boundary(kj);
       const uint8_t mj = p.material[j];
       const float vj = (wall ? f.mass : rv.mat[mj].mass) / p.rho[j];
-      div += vj * fac * dot(p.vel[j] - vi, rij);
       const float pwj = wall ? pore::undrained_wall(pwi, pm.gamma_s, rij) : pv.mat[mj].on ? pv.pw[j]
                                                                                  : drained_pore_pressure(rv, pv, mj, p.rho[j]);
       if (pv.naive) ns.add(rij, r2, vj, fac, pwj - pwi);
@@ -72,7 +75,7 @@ struct PoreRatePass {
     cell_of(g, xi, yi, zi, ix, iy, iz);
     for_each_candidate(g, ix, iy, iz, body);
     if (pv.naive) lap = ns.laplacian();
-    pv.rate[i] = pm.diffusivity * lap - pm.stiffness * div;
+    pv.rate[i] = pm.diffusivity * lap + pm.stiffness * drho[i] / p.rho[i];
   }
 };
 
