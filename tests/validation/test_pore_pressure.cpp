@@ -11,12 +11,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "sekiryu/sim/engine.h"
+#include "sekiryu/sim/snapshot_io.h"
 #include "support/device_param.h"
 #include "support/sim_helpers.h"
 
@@ -287,6 +289,39 @@ TEST(PorePressureOff, HoldsNoField) {
   ParticleSet q;
   e_off->download(q);
   EXPECT_TRUE(q.pore_pressure.empty());
+}
+
+// A restart continues the pore pressure: a checkpoint written and read back (HDF5) mid-way through
+// the consolidation, continued, matches the uninterrupted run (nothing else moves here, so the only
+// state that could be lost is p_w; without it the restart would start from the static share, 0).
+TEST(PorePressureRestart, ContinuesFromTheCheckpointsField) {
+  const SceneConfig s = consolidation_scene(PoreForm::thesis, PoreLaplacian::naive);
+  ParticleSet p0 = build_particles(s);
+  p0.pore_pressure.assign(p0.size(), 0.0f);
+  for (size_t i = 0; i < p0.size(); ++i)
+    if (p0.kind[i] == uint8_t(Kind::fluid) && p0.material[i] == 0) p0.pore_pressure[i] = float(kU0);
+  auto whole = make_engine(s, p0, Device::cpu);
+  test::run_until(*whole, 0.5);
+  const std::string path = (std::filesystem::temp_directory_path() / "pore_restart.h5").string();
+  write_snapshot(path, test::snapshot(*whole), whole->meta());
+  SnapshotMeta m;
+  const ParticleSet back = read_snapshot(path, &m);
+  ASSERT_EQ(back.pore_pressure.size(), back.size());
+  auto resumed = make_engine(s, back, Device::cpu);
+  resumed->resume_at(m.time, m.step, m.dt, back.id.back() + 1);
+  test::run_until(*whole, 1.0);
+  test::run_until(*resumed, 1.0);
+  ASSERT_EQ(whole->steps(), resumed->steps());
+  const ParticleSet a = test::snapshot(*whole), b = test::snapshot(*resumed);
+  double worst = 0, mean = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, double(std::abs(a.pore_pressure[i] - b.pore_pressure[i])));
+    mean += a.pore_pressure[i] / double(a.size());
+  }
+  std::printf("  p_w at 1 s: mean %.1f Pa, largest difference after the restart %.3g Pa\n", mean, worst);
+  EXPECT_GT(mean, 0.3 * kU0);  // still consolidating: the comparison means something
+  EXPECT_LT(worst, 1e-3 * kU0);
+  std::filesystem::remove(path);
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
