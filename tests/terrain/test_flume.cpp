@@ -2,6 +2,7 @@
 // the headgate as a moving boundary, and the scene the solver reads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/terrain/flume.h"
+#include "sph/eos.h"
 #include "terrain_fixtures.h"
 
 namespace sekiryu::terrain {
@@ -90,6 +92,48 @@ TEST(UsgsFlume, VolumesGeometryAndGate) {
   auto e = make_engine(s, p, Device::cpu);
   e->step();
   EXPECT_EQ(e->steps(), 1);
+}
+
+// The thesis's Table 4.2 materials with the pore pressure transported (data/materials/
+// usgs-flume-pore.yaml, the USGS series' input): the prepared scene reads back with the field on
+// both materials, and after its first 20 steps every bed particle's pore pressure is its static
+// share (n_w / n) (rho_w / rho0) of its pressure within 1% of the bed's hydrostatic scale (a start
+// from another share, or a field lost on the way, is off by tens of percent). Later the acoustic
+// settling moves p_w with E = rho0 c0^2 and the share with (n_w / n) (rho_w / rho0) of the same
+// pressure change: 14.5 Pa (1.2%) by step 200, not a test of the floor.
+TEST(UsgsFlume, PorePressureMaterialsPrepareAndHoldTheBedsStaticState) {
+  const auto dir = fresh_dir("flume_pore");
+  FlumeOptions o;
+  o.dp = 0.12;
+  o.materials = std::string(SEKIRYU_DATA_DIR) + "/materials/usgs-flume-pore.yaml";
+  o.out = (dir / "flume").string();
+  const PrepareResult r = prepare_usgs_flume(o);
+  const SceneConfig s = load_scene(r.scene_file);
+  ASSERT_EQ(s.materials.size(), 2u);
+  EXPECT_EQ(s.materials[0].pore_pressure, PoreForm::thesis);
+  EXPECT_EQ(s.materials[1].pore_pressure, PoreForm::thesis);
+  EXPECT_EQ(s.materials[1].water_content, 0.22);
+  const ParticleSet p0 = build_particles(s);
+  auto e = make_engine(s, p0, Device::cpu);
+  for (int k = 0; k < 20; ++k) e->step();
+  ParticleSet p;
+  e->download(p);
+  ASSERT_EQ(p.pore_pressure.size(), p.size());
+  const Material& bed = s.materials[1];
+  const double ratio = bed.water_content / bed.porosity * bed.pore_fluid_rho0 / bed.rho0;
+  const double scale = bed.pore_fluid_rho0 * 9.81 * 0.12;  // the bed's hydrostatic pore pressure at its floor
+  const auto eos = sph::Tait::make(float(bed.rho0), float(e->derived().c0), float(s.eos.gamma));
+  double worst = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != uint8_t(Kind::bed)) continue;
+    worst = std::max(worst, std::abs(p.pore_pressure[i] - ratio * std::max(0.0f, eos.pressure(p.rho[i]))));
+    ++n;
+  }
+  ASSERT_GT(n, 100u);
+  std::printf("  %zu bed particles after %ld steps (t %.4f s): largest departure from the static share %.1f Pa (scale %.0f Pa)\n", n,
+              e->steps(), e->time(), worst, scale);
+  EXPECT_LT(worst, 0.01 * scale);
 }
 
 TEST(UsgsFlume, BareBedAndDpThatDoesNotDivideTheDepth) {
