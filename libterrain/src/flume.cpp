@@ -4,6 +4,7 @@
 // (rotated) lattice; in the transition the spacing at height n changes by the factor
 // 1 - n dtheta/ds (<= 7% at the top of the walls).
 #include "sekiryu/terrain/flume.h"
+#include "sekiryu/terrain/flume_profile.h"
 
 #include <chrono>
 #include <cmath>
@@ -25,39 +26,9 @@ namespace {
 
 using detail::cat;
 using detail::num;
-constexpr double kG = 9.81, kGamma = 7, kPi = 3.14159265358979323846;
+constexpr double kG = 9.81, kGamma = 7;
 
 
-// The bed's centre line: angle, position (x horizontal downslope, z up), exact per part.
-struct Profile {
-  double s_top, ts, te, s_end;
-  double a, b;                // transition: tan(theta) = a + b (s - ts)
-  double tan_pad;
-  double xe, ze;              // C(te)
-  double theta(double s) const {
-    if (s <= ts) return std::atan(a);
-    if (s >= te) return std::atan(tan_pad);
-    return std::atan(a + b * (s - ts));
-  }
-  // x = int cos(theta) ds, z = -int sin(theta) ds; with tan(theta) = q linear in s these are
-  // asinh(q) / b and sqrt(1 + q^2) / b (the catenary).
-  void centre(double s, double& x, double& z) const {
-    const double c = 1 / std::sqrt(1 + a * a), sn = a * c;
-    if (s <= ts) {
-      x = s * c;
-      z = -s * sn;
-      return;
-    }
-    const double u = std::min(s, te) - ts, q = a + b * u;
-    x = ts * c + (std::asinh(q) - std::asinh(a)) / b;
-    z = -ts * sn - (std::sqrt(1 + q * q) - std::sqrt(1 + a * a)) / b;
-    if (s > te) {
-      const double cp = 1 / std::sqrt(1 + tan_pad * tan_pad);
-      x += (s - te) * cp;
-      z -= (s - te) * tan_pad * cp;
-    }
-  }
-};
 
 }  // namespace
 
@@ -92,14 +63,7 @@ PrepareResult prepare_usgs_flume(const FlumeOptions& o) {
   const double rho_src = mats.materials[size_t(src_mat)].rho0;
   const double rho_bed = o.no_bed ? rho_src : mats.materials[size_t(bed_mat)].rho0;
 
-  Profile pr;
-  pr.s_top = o.transition_end - o.length;
-  pr.ts = o.transition_start;
-  pr.te = o.transition_end;
-  pr.s_end = o.transition_end + o.pad_length;
-  pr.a = std::tan(o.slope_deg * kPi / 180);
-  pr.tan_pad = std::tan(o.pad_slope_deg * kPi / 180);
-  pr.b = (pr.tan_pad - pr.a) / (pr.te - pr.ts);
+  const FlumeProfile pr = FlumeProfile::make(o.length, o.slope_deg, o.pad_slope_deg, o.transition_start, o.transition_end, o.pad_length);
   const double w_eff = ny * dp;  // between the walls' inner faces (dp/2 inside the wall particles)
 
   // The source: a wedge behind the gate under a horizontal free surface, depth h0 + s tan(theta)

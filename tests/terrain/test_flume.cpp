@@ -11,6 +11,7 @@
 #include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/terrain/flume.h"
+#include "sekiryu/terrain/flume_profile.h"
 #include "sph/eos.h"
 #include "terrain_fixtures.h"
 
@@ -134,6 +135,20 @@ TEST(UsgsFlume, PorePressureMaterialsPrepareAndHoldTheBedsStaticState) {
   std::printf("  %zu bed particles after %ld steps (t %.4f s): largest departure from the static share %.1f Pa (scale %.0f Pa)\n", n,
               e->steps(), e->time(), worst, scale);
   EXPECT_LT(worst, 0.01 * scale);
+}
+
+// The centre line's inverse (terrain/flume_profile.h, which the measurement runner reads a flume run
+// with): a point at height n over the bed at along-bed s maps back to s on every part, within 1e-5 m.
+TEST(UsgsFlume, AlongBedDistanceInvertsTheCentreLine) {
+  const FlumeProfile pr = FlumeProfile::make();
+  for (double sv : {-10.0, 0.0, 32.0, 66.0, 73.9, 76.0, 80.0, 82.5, 90.0, 114.0}) {
+    for (double n : {0.0, 0.05, 0.3}) {
+      double cx, cz;
+      pr.centre(sv, cx, cz);
+      const double th = pr.theta(sv);
+      EXPECT_NEAR(pr.along(cx + n * std::sin(th), cz + n * std::cos(th)), sv, 1e-5) << "s " << sv << ", n " << n;
+    }
+  }
 }
 
 TEST(UsgsFlume, BareBedAndDpThatDoesNotDivideTheDepth) {

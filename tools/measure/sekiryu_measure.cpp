@@ -24,6 +24,9 @@
 #include "cases/rheology_cases.h"
 #include "sekiryu/post/files.h"
 #include "sekiryu/post/runout.h"
+#include "sekiryu/post/run_files.h"
+#include "sekiryu/sim/snapshot_io.h"
+#include "sekiryu/terrain/flume_profile.h"
 #include "sekiryu/sim/engine.h"
 
 namespace {
@@ -358,6 +361,57 @@ Rows bench_products_case(Params& p) {
   return {{{"particles", n}, {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}}};
 }
 
+// A finished USGS flume run (`sekiryu prepare --usgs-flume`): the figures of Iverson et al. 2011
+// (shared/reference/usgs_flume_iverson2011.csv) from its snapshots, along the bed (s from the
+// headgate, terrain/flume_profile.h). Front: the along-bed position below which all but 0.1% (at
+// least 3) of the fluid particles lie, so that a few splashed particles do not set it. S: the
+// front's speed between s = 60 and 70 m (linear between snapshots) over the bare-bed 9.8 m/s. V:
+// the fluid volume (source and entrained bed, dp^3 each) over the 6 m3 source. Runout: the
+// farthest front of the run.
+Rows flume_case(Params& p) {
+  const std::string run = p.str("run", "");
+  const double s_a = p.num("s_a", 60), s_b = p.num("s_b", 70), bare = p.num("bare_speed", 9.8), source = p.num("source", 6);
+  const std::string label = p.str("label", "");
+  p.str("device", "cpu");
+  p.check_all_used("flume");
+  if (run.empty()) throw std::invalid_argument("flume: --run DIR (a flume run folder with snapshots/) is required");
+  const terrain::FlumeProfile pr = terrain::FlumeProfile::make();
+  struct Sample {
+    double t, front, volume;
+  };
+  std::vector<Sample> series;
+  for (const std::string& f : post::list_snapshots(run)) {
+    SnapshotMeta m;
+    const ParticleSet ps = read_snapshot(f, &m);
+    std::vector<double> s;
+    for (size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == uint8_t(Kind::fluid)) s.push_back(pr.along(ps.pos[i].x, ps.pos[i].z));
+    if (s.empty()) continue;
+    const size_t k = std::max<size_t>(3, s.size() / 1000);
+    const size_t at = s.size() > k ? s.size() - 1 - k : 0;
+    std::nth_element(s.begin(), s.begin() + long(at), s.end());
+    series.push_back({m.time, s[at], double(s.size()) * m.dp * m.dp * m.dp / source});
+  }
+  if (series.empty()) throw std::invalid_argument("flume: " + run + " has no snapshot with fluid");
+  auto crossing = [&](double sx) {
+    for (size_t i = 1; i < series.size(); ++i)
+      if (series[i - 1].front < sx && series[i].front >= sx)
+        return series[i - 1].t + (sx - series[i - 1].front) / (series[i].front - series[i - 1].front) * (series[i].t - series[i - 1].t);
+    return -1.0;
+  };
+  const double ta = crossing(s_a), tb = crossing(s_b);
+  const double speed = ta >= 0 && tb > ta ? (s_b - s_a) / (tb - ta) : 0;
+  double runout = 0;
+  for (const Sample& q : series) runout = std::max(runout, q.front);
+  for (size_t i = 0; i < series.size(); i += std::max<size_t>(1, series.size() / 20))
+    std::printf("    t %6.2f s: front s %7.2f m, V %.3f\n", series[i].t, series[i].front, series[i].volume);
+  std::printf("  %s: front at s %g m at t %.3f s, at %g m at t %.3f s: %.3f m/s (S %.3f); V %.3f at the end; runout %.2f m\n",
+              label.c_str(), s_a, ta, s_b, tb, speed, speed / bare, series.back().volume, runout);
+  return {{{"run", run}, {"label", label}, {"t_a", ta}, {"t_b", tb}, {"front_speed_m_s", speed}, {"S", speed / bare},
+           {"V", series.back().volume}, {"gain", speed / bare * series.back().volume}, {"runout_m", runout},
+           {"t_end", series.back().t}}};
+}
+
 // A finished run's run-out figures: the export's runout product, without GDAL (the GPU machine's
 // pack has none), written to RUN/runout.json.
 Rows runout_case(Params& p) {
@@ -400,6 +454,7 @@ const std::vector<Case>& all_cases() {
       {"step-collapse", step_collapse_case, "step collapse onto an erodible bed: rows (20), phi_bed (30,10)"},
       {"louvain", louvain_case, "Louvain erosional dam break: rows (bed rows, 6), h_over_dp (0: sqrt 2)"},
       {"pore-dambreak", pore_dambreak_case, "two-layer pore-pressure dam break: rows (bed rows, 6), form (thesis|storage|off: 3.16), laplacian (naive|brookshaw), t_end (1), every (0.05)"},
+      {"flume", flume_case, "a finished USGS flume run: run (folder), label, s_a (60), s_b (70), bare_speed (9.8 m/s), source (6 m3)"},
       {"hydrostatic-wall-force", wall_force_case, "settled tank's wall pair force: steps (20000)"},
       {"bench-products", bench_products_case, "export and render timings: particles (150000), keep (DIR), no_vdb"},
       {"runout", runout_case, "a finished run's run-out figures (RUN/runout.json): run (DIR), cell (0: the run's), threshold (0: automatic)"},
