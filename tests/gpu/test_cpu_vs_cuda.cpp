@@ -153,6 +153,8 @@ void compare(bool dualsphysics, bool erosion = false, double deposit_speed = 0, 
     EXPECT_NEAR(double(eb), double(ea), (pore ? 0.01 : 0.05) * double(ea) + 2.0);
   }
   if (pore) {  // the transported field itself: the bed's mean p_w
+    ASSERT_EQ(a.pore_pressure.size(), a.size()) << "the CPU half carries no pore pressure (a reference from before it?)";
+    ASSERT_EQ(b.pore_pressure.size(), b.size());
     double sa = 0, sb = 0;
     for (size_t i = 0; i < a.size(); ++i)
       if (a.material[i] == 1) { sa += a.pore_pressure[i]; sb += b.pore_pressure[i]; }

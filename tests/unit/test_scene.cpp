@@ -539,8 +539,8 @@ TEST(Scene, InletsParseAndRefuseBadInput) {
 TEST(Scene, PorePressureParsesAndRefusesBadInput) {
   const std::string base = "dp: 0.01\ntime: {end: 1}\nfluid: [{min: [0, 0, 0], max: [0.1, 0.1, 0.1]}]\n"
                            "pore_water: {laplacian: brookshaw, max_substeps: 5}\nmaterials:\n";  // lines 1-5
-  const std::string bed = "  - name: bed\n    rheology: hbp\n    yield: mohr_coulomb\n    phi: 35\n"
-                          "    porosity: 0.4\n    water_content: 0.25\n";  // lines 6-11
+  const std::string bed = "  - name: bed\n    rho0: 1800\n    rheology: hbp\n    yield: mohr_coulomb\n    phi: 35\n"
+                          "    porosity: 0.4\n    water_content: 0.25\n";  // lines 6-12
   const SceneConfig s = parse_scene(base + bed + "    pore_pressure: storage\n    permeability: 1e-11\n    pore_fluid_viscosity: 2e-3\n",
                                     "mem.yaml");
   ASSERT_EQ(s.materials.size(), 1u);
@@ -549,12 +549,16 @@ TEST(Scene, PorePressureParsesAndRefusesBadInput) {
   EXPECT_EQ(s.materials[0].pore_fluid_viscosity, 2e-3);
   EXPECT_EQ(s.pore_water.laplacian, PoreLaplacian::brookshaw);
   EXPECT_EQ(s.pore_water.max_substeps, 5);
+  const SceneConfig z = parse_scene(base + bed + "    pore_pressure: thesis\n    hydraulic_conductivity: 1e-6\n    pore_pressure_start: zero\n",
+                                    "mem.yaml");
+  EXPECT_TRUE(z.materials[0].pore_pressure_start_zero);
+  EXPECT_TRUE(parse_scene(write_scene(z), "written.yaml").materials[0].pore_pressure_start_zero);
   const SceneConfig r = parse_scene(write_scene(s), "written.yaml");  // every key reads back
   EXPECT_EQ(r.materials[0].pore_pressure, PoreForm::storage);
   EXPECT_EQ(r.materials[0].permeability, 1e-11);
   EXPECT_EQ(r.pore_water.laplacian, PoreLaplacian::brookshaw);
 
-  expect_error(base + bed + "    pore_pressure: thesis\n", {"mem.yaml:12:", "materials[0].pore_pressure", "hydraulic_conductivity"});
+  expect_error(base + bed + "    pore_pressure: thesis\n", {"mem.yaml:13:", "materials[0].pore_pressure", "hydraulic_conductivity"});
   expect_error(base + bed + "    pore_pressure: wet\n", {"materials[0].pore_pressure", "thesis"});
   expect_error(base + bed + "    pore_pressure: thesis\n    hydraulic_conductivity: 1e-5\n    permeability: 1e-11\n",
                {"materials[0].permeability", "not both"});
@@ -562,7 +566,7 @@ TEST(Scene, PorePressureParsesAndRefusesBadInput) {
                {"materials[0].pore_fluid_viscosity", "needs permeability"});
   expect_error(base + bed + "    pore_pressure: thesis\n    hydraulic_conductivity: 1e-5\n    saturated: true\n",
                {"materials[0].saturated", "replaces"});
-  expect_error(base + bed + "    hydraulic_conductivity: 1e-5\n", {"mem.yaml:12:", "materials[0].hydraulic_conductivity", "needs pore_pressure"});
+  expect_error(base + bed + "    hydraulic_conductivity: 1e-5\n", {"mem.yaml:13:", "materials[0].hydraulic_conductivity", "needs pore_pressure"});
   expect_error(base + bed + "    pore_pressure: thesis\n    hydraulic_conductivity: -1\n", {"materials[0].hydraulic_conductivity", "out of range"});
   expect_error(base + "  - name: w\n    pore_pressure: thesis\n    hydraulic_conductivity: 1e-5\n",
                {"materials[0].pore_pressure", "not newtonian"});
@@ -572,8 +576,19 @@ TEST(Scene, PorePressureParsesAndRefusesBadInput) {
   expect_error(base + "  - name: b\n    rheology: hbp\n    yield: mohr_coulomb\n    phi: 30\n    pore_pressure: thesis\n"
                       "    hydraulic_conductivity: 1e-5\n",
                {"materials[0].pore_pressure", "porosity > 0"});
+  expect_error(base + "  - name: b\n    rheology: hbp\n    yield: mohr_coulomb\n    phi: 30\n    porosity: 0.4\n    pore_pressure: thesis\n"
+                      "    hydraulic_conductivity: 1e-5\n",
+               {"materials[0].pore_pressure", "water_content > 0"});
+  expect_error(base + "  - name: b\n    rho0: 950\n    rheology: hbp\n    yield: mohr_coulomb\n    phi: 30\n    porosity: 0.4\n"
+                      "    water_content: 0.2\n    pore_pressure: thesis\n    hydraulic_conductivity: 1e-5\n",
+               {"materials[0]", "must be below rho0 = 950"});
+  expect_error(base + bed + "    pore_pressure: thesis\n    hydraulic_conductivity: 1e-5\n    pore_pressure_start: wet\n",
+               {"materials[0].pore_pressure_start", "zero"});
   expect_error("dp: 0.01\ntime: {end: 1}\nfluid: [{min: [0, 0, 0], max: [0.1, 0.1, 0.1]}]\npore_water: {laplacian: exact}\n",
                {"pore_water.laplacian", "naive"});
+  expect_error("dp: 0.01\ntime: {end: 1}\nfluid: [{min: [0, 0, 0], max: [0.1, 0.1, 0.1]}]\npore_water: {laplacian: naive}\n",
+               {"mem.yaml:4:", "pore_water", "no material"});
+
 }
 
 }  // namespace sekiryu

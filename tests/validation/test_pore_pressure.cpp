@@ -4,8 +4,9 @@
 // water at zero pressure (the drained face); gravity off and every density at rho0, so nothing
 // moves and the excess pore pressure only diffuses: the test isolates the diffusion term, its two
 // Laplacians and the two undrained/drained boundaries. Tolerances (issue 36): U within 3% at
-// T_v = 0.19673 and 0.84809, u/u0 within 5% at the tabulated depths and times; both forms
-// (thesis, storage) at water_content = porosity, where they coincide.
+// T_v = 0.19673 and 0.84809, u/u0 within 5% at the tabulated depths and times; the thesis form
+// saturated (n_w = n) and the storage form quasi-saturated (n_w = 0.3), each with the conductivity
+// that gives D = 0.1 m2/s by its own formula.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -70,10 +71,16 @@ SceneConfig consolidation_scene(PoreForm form, PoreLaplacian lap) {
   soil.yield = YieldKind::mohr_coulomb;
   soil.phi = 30;
   soil.porosity = 0.4;
-  soil.water_content = 0.4;
   soil.pore_pressure = form;
-  // D = K_w k / (n gamma_w), gamma_w = rho_w x standard gravity (the scene has none).
-  soil.hydraulic_conductivity = kD * soil.porosity * 1000.0 * 9.80665 / soil.water_bulk_modulus;
+  const double gamma_w = 1000.0 * 9.80665;  // rho_w x standard gravity (the scene has none)
+  if (form == PoreForm::thesis) {  // saturated: D = K_w k / (n gamma_w)
+    soil.water_content = 0.4;
+    soil.hydraulic_conductivity = kD * soil.porosity * gamma_w / soil.water_bulk_modulus;
+  } else {  // quasi-saturated: D = k / (gamma_w S), S = n_w / K_w + (n - n_w) / K_a
+    soil.water_content = 0.3;
+    const double S = soil.water_content / soil.water_bulk_modulus + (soil.porosity - soil.water_content) / soil.air_bulk_modulus;
+    soil.hydraulic_conductivity = kD * gamma_w * S;
+  }
   Material water;
   water.name = "water";
   water.rho0 = 1000;
@@ -158,7 +165,7 @@ TEST_P(TerzaghiConsolidation, DegreeAndProfilesFollowTheSeriesSolution) {
   auto e = make_engine(s, p0, dev);
   const Derived& d = e->derived();
   const PoreCoefficients pc = pore_coefficients(s, d, s.materials[0]);
-  ASSERT_NEAR(pc.diffusivity, kD, 1e-9 * kD);  // the form's D (both forms at n_w = n)
+  ASSERT_NEAR(pc.diffusivity, kD, 1e-9 * kD);  // the form's D
 
   // T_v -> (U, then u/u0 at Z = 0.25, 0.5, 0.75, 1.0); the tables' values, checked against the series.
   const std::vector<std::pair<double, std::vector<double>>> profiles = {

@@ -490,7 +490,8 @@ class EngineT final : public Engine {
       if (!pm.on) continue;
       pm.diffusivity = float(pc.diffusivity);
       pm.stiffness = float(pc.stiffness);
-      const double sat = mt.water_content / mt.porosity;
+      // pore_pressure_start zero: no static field, and walls that do not feed one.
+      const double sat = mt.pore_pressure_start_zero ? 0.0 : mt.water_content / mt.porosity;
       pm.start_ratio = float(sat * mt.pore_fluid_rho0 / mt.rho0);
       pm.gamma_s = to_float(s.gravity * (sat * mt.pore_fluid_rho0));
     }
@@ -525,7 +526,7 @@ class EngineT final : public Engine {
   // A snapshot's pore pressure (a restart), else the static share of each particle's pressure.
   void start_pore(const ParticleSet& ps) {
     if (ps.pore_pressure.size() == n_) B::upload(pw_.data(), ps.pore_pressure.data(), n_);
-    else B::for_each(n_, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), 0});
+    else B::for_each(n_, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), id_.data(), 0, 0});
   }
 
   // v* lives in the acceleration buffer: nothing reads it between the corrector and the next
@@ -676,7 +677,7 @@ class EngineT final : public Engine {
       if (!material_.empty()) B::upload(material_.data() + n_, mat.data(), m);
       if (!deposit_.empty()) B::for_each(m, FillPass<uint8_t>{deposit_.data() + n_, 0});
       if (!stress_.empty()) B::for_each(m, FillPass<sph::Sym3>{stress_.data() + n_, sph::Sym3{0, 0, 0, 0, 0, 0}});
-      if (!pw_.empty()) B::for_each(m, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), n_});
+      if (!pw_.empty()) B::for_each(m, FillPass<float>{pw_.data() + n_, 0.0f});
       if (scene_.integrator.kind == IntegratorKind::verlet) {
         B::copy(vel_m1_.data() + n_, vel_.data() + n_, m);
         B::copy(rho_m1_.data() + n_, rho_.data() + n_, m);
@@ -693,6 +694,8 @@ class EngineT final : public Engine {
       const uint32_t lo = inflow_id0_ + sl.offset;
       const sph::Tait fluid = sph::Tait::make(ip.rho_fluid, float(d_.c0), float(scene_.eos.gamma));
       B::for_each(n_, InflowConvertPass{kind_.data(), group_.data(), rho_.data(), id_.data(), lo, lo + sl.count, buffer, fluid});
+      if (!pw_.empty())
+        B::for_each(n_, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), id_.data(), lo, lo + sl.count});
       inflow_volume_[ip.material] += sl.count * inflow_.particle_volume;
     }
     while (first_open_ < next_slab_ && crossed_[first_open_]) ++first_open_;

@@ -323,10 +323,10 @@ const std::vector<Key<PoreWaterConfig>>& pore_water_keys() {
   static const std::vector<Key<PoreWaterConfig>> keys = {
       name_key<&PoreWaterConfig::laplacian, kPoreLaplacians>("laplacian", "", "",
               "The Laplacian of the diffusion term ([pore_pressure.md](pore_pressure.md#laplacians)). `naive`: Asai et al. 2023 (4.21-4.27) on the corrected kernel gradient, exact for a linear field at any arrangement (a hydrostatic bed stays hydrostatic up to its free surface); `brookshaw`: 4.19, the pair form, 0th order on disordered particles and wrong at a truncated support. Both in one neighbour sweep, no field"),
-      num_key<&PoreWaterConfig::diffusion_cfl>("diffusion_cfl", "—", {.lo = 1e-3, .hi = 0.5}, "", "", false, false,
-              "The explicit diffusion sub-step is at most this times h² / D (D the largest diffusivity of the scene's materials)"),
+      num_key<&PoreWaterConfig::diffusion_cfl>("diffusion_cfl", "—", {.lo = 1e-3, .hi = 0.25}, "", "", false, false,
+              "The explicit diffusion sub-step is at most this times h² / D (D the largest diffusivity of the scene's materials); the explicit scheme is stable below about 0.29-0.32 (the Brookshaw operator's largest eigenvalue on a lattice, 2-D and 3-D, h = 1.2-2 dp)"),
       int_key<&PoreWaterConfig::max_substeps>("max_substeps", "—", {.lo = 1, .hi = 1000}, "", "", false, false,
-              "Diffusion sub-steps per time step at most; beyond it the diffusion limit shortens the time step itself (the run log says so)"),
+              "Diffusion sub-steps per time step at most; beyond it the diffusion limit shortens the time step itself. Under `integrator.dt_fixed` the step is kept and the sub-steps are as many as it needs"),
   };
   return keys;
 }
@@ -532,7 +532,7 @@ const std::vector<Key<Material>>& material_keys() {
       num_key<&Material::pore_fluid_rho0>("pore_fluid_rho0", "kg/m³", kPositive, "< `rho0` when saturated", "", false, false,
               "Pore water reference density"),
       name_key<&Material::pore_pressure, kPoreForms>("pore_pressure", "yield-stress rheology; not with `saturated`", "(off)",
-              "Transported pore-water pressure p_w ([pore_pressure.md](pore_pressure.md)): dp_w/dt = D lap p_w + E eps_v_dot, and the yield stress reads p' = p - p_w. `thesis`: D = K_w k / (n_w gamma_w), E = K_w / (n [n_w + (n - n_w) K_w / K_a]) (4.17-4.18); `storage`: S = n_w / K_w + (n - n_w) / K_a, D = k / (gamma_w S), E = 1 / S. They coincide at `water_content` = `porosity`. E is capped at the mixture's numerical bulk modulus rho0 c0² (the pore water cannot carry more than the load). Needs `porosity` > 0, `water_content` > 0 and `hydraulic_conductivity` or `permeability`. Costs 4 bytes per particle and one neighbour sweep per diffusion sub-step when any material sets it"),
+              "Transported pore-water pressure p_w ([pore_pressure.md](pore_pressure.md)): dp_w/dt = D lap p_w + E eps_v_dot, and the yield stress reads p' = p - p_w. `thesis`: D = K_w k / (n_w gamma_w), E = K_w / (n [n_w + (n - n_w) K_w / K_a]) (4.17-4.18); `storage`: S = n_w / K_w + (n - n_w) / K_a, D = k / (gamma_w S), E = 1 / S. They coincide at `water_content` = `porosity`. E is capped at the mixture's numerical bulk modulus rho0 c0² (the pore water cannot carry more than the load). Needs `porosity` > 0, `water_content` > 0 and `hydraulic_conductivity` or `permeability`. Costs 8 bytes per particle (p_w and its rate) and one neighbour sweep per diffusion sub-step when any material sets it"),
       when(&pore_by_conductivity, num_key<&Material::hydraulic_conductivity>("hydraulic_conductivity", "m/s", kNonNegative, "with `pore_pressure`; not with `permeability`", "", false, false,
               "Darcy's hydraulic conductivity k (the thesis's tables write m² for it, its equations need m/s)")),
       when(&pore_by_permeability, num_key<&Material::permeability>("permeability", "m²", kNonNegative, "with `pore_pressure`; not with `hydraulic_conductivity`", "", false, false,
@@ -541,6 +541,8 @@ const std::vector<Key<Material>>& material_keys() {
               "Dynamic viscosity of the pore fluid")),
       when(&pore_on, num_key<&Material::water_bulk_modulus>("water_bulk_modulus", "Pa", kPositive, "with `pore_pressure`", "", false, false,
               "Bulk modulus of the pore water K_w")),
+      when(&pore_on, name_key<&Material::pore_pressure_start_zero, kPoreStarts>("pore_pressure_start", "with `pore_pressure`", "",
+              "Where p_w starts ([pore_pressure.md](pore_pressure.md#the-equation)). `static`: the static share (`water_content`/`porosity`)(`pore_fluid_rho0`/`rho0`) of each particle's pressure (hydrostatic in a saturated bed with a free surface), the walls continuing it; `zero`: 0, the walls no-flux (an unsaturated bed with no water table: its pore pressure comes only from the loading)")),
       when(&pore_on, num_key<&Material::air_bulk_modulus>("air_bulk_modulus", "Pa", kPositive, "with `pore_pressure`", "", false, false,
               "Bulk modulus of the pore air K_a (isothermal air at atmospheric pressure)")),
 

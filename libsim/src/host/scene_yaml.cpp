@@ -99,8 +99,13 @@ void read_materials(const Field& list, SceneConfig& s) {
       if (hk.present() && kp.present()) kp.fail("give hydraulic_conductivity (m/s) or permeability (m2), not both");
       if (!(mat.hydraulic_conductivity > 0) && !(mat.permeability > 0))
         (hk.present() ? hk : kp.present() ? kp : pp).fail("pore_pressure needs hydraulic_conductivity > 0 (m/s) or permeability > 0 (m2)");
+      if (mat.pore_fluid_rho0 >= mat.rho0)
+        (m["pore_fluid_rho0"].present() ? m["pore_fluid_rho0"] : pp)
+            .fail("pore_fluid_rho0 = " + num(mat.pore_fluid_rho0) + " must be below rho0 = " + num(mat.rho0) +
+                  " (the water is part of the mixture; at or above it p' starts at or below 0)");
     } else {
-      for (const char* k : {"hydraulic_conductivity", "permeability", "pore_fluid_viscosity", "water_bulk_modulus", "air_bulk_modulus"})
+      for (const char* k : {"hydraulic_conductivity", "permeability", "pore_fluid_viscosity", "water_bulk_modulus", "air_bulk_modulus",
+                            "pore_pressure_start"})
         if (const Field f = m[k]; f.present()) f.fail("is a pore-pressure parameter and needs pore_pressure: thesis or storage");
     }
     if (mat.saturated && mat.pore_fluid_rho0 >= mat.rho0)
@@ -318,6 +323,8 @@ SceneConfig build(const Field& top) {
   }
 
   read_materials(root["materials"], s);
+  if (const Field pw = root["pore_water"]; pw.present() && !s.has_pore_pressure())
+    pw.fail("solves the transported pore pressure, which no material has (set materials[i].pore_pressure)");
   if (s.viscosity.implicit) {
     const Field imp = visc["implicit"];
     if (s.materials.empty())

@@ -137,6 +137,9 @@ struct Material {
   double pore_fluid_viscosity = 1.0e-3; // Pa s
   double water_bulk_modulus = 2.0e9;    // Pa, K_w
   double air_bulk_modulus = 1.01325e5;  // Pa, K_a: isothermal air at atmospheric pressure
+  // The start: the static share (n_w / n)(rho_w / rho0) p with undrained walls continuing it, or 0
+  // with no-flux walls (an unsaturated bed with no water table).
+  bool pore_pressure_start_zero = false;
   double deposit_speed = 0.0;  // m/s; > 0: a particle that has flowed faster and is back below
                                // it comes to rest, held like a bed (deposition); 0: off
   double shear_modulus = 0.0;  // Pa, elastoplastic; 0: automatic (Poisson 0.3 on the EOS bulk modulus)

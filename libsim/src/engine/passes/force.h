@@ -197,9 +197,12 @@ struct ForcePass {
           const Vec3f nrm = gradp * (1.0f / gp);
           const float support = -dot(apress, nrm);
           const Vec3f at = a - nrm * dot(a, nrm);
-          const float pe = yield_pressure(rv, mat_i, i, pri);
-          const float tau_y = rheo::yield_stress(mi, pe);
-          fails = support <= 0.0f || sqrtf(norm2(at)) / support * (mi.p_eff * pe) > tau_y;
+          // With a transported pore pressure the weight drives on the total pressure and only the
+          // resistance reads p' = p - p_w (Terzaghi): a p_w that rises toward p weakens the bed. With
+          // 3.16's static factor both sides keep p_eff p (docs/rheology.md), as validated before it.
+          const bool transported = rv.pw && rv.pore_on[mat_i];
+          const float tau_y = rheo::yield_stress(mi, yield_pressure(rv, mat_i, i, pri));
+          fails = support <= 0.0f || sqrtf(norm2(at)) / support * (transported ? fmaxf(pri, 0.0f) : mi.p_eff * pri) > tau_y;
         }
         if (fails) rv.yield[i] = 2;  // 2: released with nothing moving in its support (bed failure)
       }

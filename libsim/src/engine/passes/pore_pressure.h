@@ -12,19 +12,21 @@ SK_HD float drained_pore_pressure(const RheoView& rv, const PoreView& pv, uint8_
   return pv.mat[m].liquid ? fmaxf(0.0f, rv.mat[m].eos.pressure(rho)) : 0.0f;
 }
 
-// The start (and a fed inlet slab's): the static share of the particle's pressure.
+// The start: the static share of the particle's pressure (first = 0, every particle), or that of
+// the inlet slab [id_lo, id_hi) that has just turned fluid (its buffer carried the wall EOS's
+// density until then).
 struct PoreStartPass {
   const uint8_t* kind;
   const uint8_t* material;
   const float* rho;
   RheoView rv;
   PoreView pv;
-  uint32_t first;
-  SK_HD void operator()(uint32_t k) const {
-    const uint32_t i = first + k;
-    // A fixed wall's entry is never read (its neighbours see the undrained value); an inlet's
-    // buffer (moving boundary) carries its material's start value until it turns fluid.
-    if (kind[i] == uint8_t(Kind::boundary_fixed)) { pv.pw[i] = 0.0f; return; }
+  const uint32_t* id;  // with id_lo < id_hi: only those ids
+  uint32_t id_lo, id_hi;
+  SK_HD void operator()(uint32_t i) const {
+    if (id_lo < id_hi && (id[i] < id_lo || id[i] >= id_hi)) return;
+    // A wall's entry is never read (its neighbours see the undrained value).
+    if (is_boundary(kind[i])) { pv.pw[i] = 0.0f; return; }
     const uint8_t m = material[i];
     pv.pw[i] = pv.mat[m].on ? pore::static_pore_pressure(rv.mat[m].eos.pressure(rho[i]), pv.mat[m].start_ratio)
                             : drained_pore_pressure(rv, pv, m, rho[i]);
