@@ -618,6 +618,29 @@ double step_collapse_bed_moved(double phi_bed, int rows, double* t_out, const Kn
   if (release) *release = bed_release(p0, p, 1);
   return bed_area_moved(p0, p, 1, dp, dp);
 }
+// The Louvain tank (Spinewine & Zech 2007; thesis 3.4.1 and 4.4.1): a bed of depth hb (material 1,
+// `bed_material`) along the flume of length len, water (material 0) hw deep over it behind a gate at xg.
+static void louvain_tank(SceneConfig& s, double dp, double hb, double hw, double xg, double len, const char* bed_material) {
+  FluidBox bed;
+  bed.min = {dp, 0, dp};
+  bed.max = {len, 0, hb};
+  bed.material = bed_material;
+  bed.material_index = 1;
+  FluidBox water;
+  water.min = {dp, 0, hb + 0.5 * dp};
+  water.max = {xg, 0, hb + hw};
+  water.material = "water";
+  s.fluid = {water, bed};
+  BoundaryBox tank;
+  tank.min = {0, 0, 0};
+  tank.max = {len + dp, 0, 0.35};
+  tank.faces.zmax = false;
+  tank.layers = 3;
+  s.boundaries = {tank};
+  s.domain.min = Vec3d{-0.05, 0, -0.05};
+  s.domain.max = Vec3d{len + 0.1, 0, 0.5};
+}
+
 // Louvain erosional dam break (thesis 3.4.1, Table 3.1; Spinewine & Zech 2007), 2-D: 0.1 m of
 // water over a 0.06 m saturated PVC-pellet bed (HBP m 10, n 1.2, DP phi 31, c 0, rho 1560),
 // released at once; rows = bed rows (6 = dp 0.01 m; the thesis uses dp 0.002 m = 30 rows).
@@ -651,24 +674,7 @@ Louvain louvain_dam_break(int rows, double h_over_dp, const Knobs& knobs) {
   b.porosity = 0.4;
   b.water_content = 0.4;
   s.materials = {w, b};
-  FluidBox bed;
-  bed.min = {dp, 0, dp};
-  bed.max = {len, 0, hb};
-  bed.material = "pellets";
-  bed.material_index = 1;
-  FluidBox water;
-  water.min = {dp, 0, hb + 0.5 * dp};
-  water.max = {xg, 0, hb + hw};
-  water.material = "water";
-  s.fluid = {water, bed};
-  BoundaryBox tank;
-  tank.min = {0, 0, 0};
-  tank.max = {len + dp, 0, 0.35};
-  tank.faces.zmax = false;
-  tank.layers = 3;
-  s.boundaries = {tank};
-  s.domain.min = Vec3d{-0.05, 0, -0.05};
-  s.domain.max = Vec3d{len + 0.1, 0, 0.5};
+  louvain_tank(s, dp, hb, hw, xg, len, "pellets");
   const ParticleSet p0 = build_particles(s);
   auto e = make_engine(s, p0, knobs.device);
   Louvain out;
@@ -751,24 +757,7 @@ PoreDamBreak pore_dam_break(int rows, PoreForm form, PoreLaplacian laplacian, do
     b.hydraulic_conductivity = 1e-8;  // the table's "k = 1e-8", taken in m/s (docs/pore_pressure.md)
   }
   s.materials = {w, b};
-  FluidBox bed;
-  bed.min = {dp, 0, dp};
-  bed.max = {len, 0, hb};
-  bed.material = "sediment";
-  bed.material_index = 1;
-  FluidBox water;
-  water.min = {dp, 0, hb + 0.5 * dp};
-  water.max = {xg, 0, hb + hw};
-  water.material = "water";
-  s.fluid = {water, bed};
-  BoundaryBox tank;
-  tank.min = {0, 0, 0};
-  tank.max = {len + dp, 0, 0.35};
-  tank.faces.zmax = false;
-  tank.layers = 3;
-  s.boundaries = {tank};
-  s.domain.min = Vec3d{-0.05, 0, -0.05};
-  s.domain.max = Vec3d{len + 0.1, 0, 0.5};
+  louvain_tank(s, dp, hb, hw, xg, len, "sediment");
   const ParticleSet p0 = build_particles(s);
   const auto t0 = std::chrono::steady_clock::now();
   auto e = make_engine(s, p0, knobs.device);
