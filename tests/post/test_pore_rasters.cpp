@@ -151,7 +151,8 @@ TEST(PoreRasters, ExportWritesTheMaximaOnlyForRunsCarryingTheField) {
   write_run(tmp.path / "wet", true);
   write_run(tmp.path / "plain", false);
   ExportOptions o;
-  o.eos = GaugeEos(kC0);
+  const GaugeEos eos(kC0);
+  o.eos = eos;  // a named copy: moving a temporary into the optional trips g++ 12's -Wmaybe-uninitialized under ASan
   o.what = {"max-pressure,max-pore-pressure,max-liquefaction"};
   o.out_dir = (tmp.path / "wet_out").string();
   export_run((tmp.path / "wet").string(), o);
