@@ -55,4 +55,16 @@ inline Band read_band(const std::filesystem::path& file) {
   return b;
 }
 
+// Value of a raster file's first band at a map point (NaN if it cannot be read there).
+inline float value_at(const std::filesystem::path& file, double x, double y) {
+  std::unique_ptr<GDALDataset> ds(GDALDataset::FromHandle(GDALOpenEx(file.c_str(), GDAL_OF_RASTER, nullptr, nullptr, nullptr)));
+  if (!ds) return NAN;
+  std::array<double, 6> gt{};
+  ds->GetGeoTransform(gt.data());
+  const int c = int(std::floor((x - gt[0]) / gt[1])), r = int(std::floor((y - gt[3]) / gt[5]));
+  float v = NAN;
+  if (ds->GetRasterBand(1)->RasterIO(GF_Read, c, r, 1, 1, &v, 1, 1, GDT_Float32, 0, 0) != CE_None) return NAN;
+  return v;
+}
+
 }  // namespace sekiryu::post

@@ -15,6 +15,7 @@
 #include <iterator>
 #include <memory>
 
+#include "post/band.h"
 #include "post/synthetic.h"
 #include "sekiryu/post/export.h"
 #include "sekiryu/sim/snapshot_io.h"
@@ -106,17 +107,7 @@ TEST(PoreRasters, UniformLayerReadsItsPorePressureAndHalfLiquefaction) {
   EXPECT_THROW(bin_particles(bad, meta_for(pl.dp, 0), grid, DepthMethod::column, &eos), InputError);
 }
 
-// Value of a raster file at a map point, and one of its metadata items.
-float value_at(const fs::path& file, double x, double y) {
-  std::unique_ptr<GDALDataset> ds(GDALDataset::FromHandle(GDALOpenEx(file.c_str(), GDAL_OF_RASTER, nullptr, nullptr, nullptr)));
-  if (!ds) return NAN;
-  std::array<double, 6> gt{};
-  ds->GetGeoTransform(gt.data());
-  const int c = int(std::floor((x - gt[0]) / gt[1])), r = int(std::floor((y - gt[3]) / gt[5]));
-  float v = NAN;
-  if (ds->GetRasterBand(1)->RasterIO(GF_Read, c, r, 1, 1, &v, 1, 1, GDT_Float32, 0, 0) != CE_None) return NAN;
-  return v;
-}
+// One of a raster file's metadata items.
 std::string tag_of(const fs::path& file, const char* key) {
   std::unique_ptr<GDALDataset> ds(GDALDataset::FromHandle(GDALOpenEx(file.c_str(), GDAL_OF_RASTER, nullptr, nullptr, nullptr)));
   const char* v = ds ? ds->GetMetadataItem(key) : nullptr;

@@ -17,6 +17,7 @@
 
 #include "sekiryu/post/export.h"
 #include "sekiryu/sim/snapshot_io.h"
+#include "post/band.h"
 #include "post/synthetic.h"
 
 namespace sekiryu::post {
@@ -229,18 +230,6 @@ void expect_raster(const fs::path& file, const std::array<double, 6>& gt, const 
   EXPECT_TRUE(has);
   const char* layout = ds->GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE");
   EXPECT_STREQ(layout ? layout : "", "COG");
-}
-
-// Value of a raster at a map point.
-float value_at(const fs::path& file, double x, double y) {
-  std::unique_ptr<GDALDataset> ds(GDALDataset::FromHandle(GDALOpenEx(file.c_str(), GDAL_OF_RASTER, nullptr, nullptr, nullptr)));
-  if (!ds) return NAN;
-  std::array<double, 6> gt{};
-  ds->GetGeoTransform(gt.data());
-  const int c = int(std::floor((x - gt[0]) / gt[1])), r = int(std::floor((y - gt[3]) / gt[5]));
-  float v = NAN;
-  if (ds->GetRasterBand(1)->RasterIO(GF_Read, c, r, 1, 1, &v, 1, 1, GDT_Float32, 0, 0) != CE_None) return NAN;
-  return v;
 }
 
 // {feature count, area attribute sum, geometry area sum}; checks the layer CRS.

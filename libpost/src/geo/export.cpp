@@ -252,13 +252,23 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
     if (opt.warning) opt.warning(w);
   };
   auto log = [&](const std::string& s) { if (opt.log) opt.log(s); };
-  std::vector<std::string> what;
+  // `asked`: the products named (an error when one cannot be made), as against the default set a
+  // blank list stands for (those are left out with a warning, or silently).
+  std::vector<std::string> what, asked;
   for (const auto& w : opt.what) {
     const auto one = parse_products(w);
-    for (const auto& x : one) if (std::find(what.begin(), what.end(), x) == what.end()) what.push_back(x);
+    const bool by_name = w.find_first_not_of(" ,\t\r\n") != std::string::npos;
+    for (const auto& x : one) {
+      if (std::find(what.begin(), what.end(), x) == what.end()) what.push_back(x);
+      if (by_name) asked.push_back(x);
+    }
   }
   if (what.empty()) what = parse_products("");
   auto wants = [&](const char* name) { return std::find(what.begin(), what.end(), name) != what.end(); };
+  auto named = [&](const char* name) { return std::find(asked.begin(), asked.end(), name) != asked.end(); };
+  // The products that need the run's EOS (pressure from density).
+  static constexpr const char* kNeedsEos[] = {"max-pressure", "max-pore-pressure", "max-liquefaction"};
+  auto wants_eos = [&] { return std::any_of(std::begin(kNeedsEos), std::end(kNeedsEos), wants); };
   if (opt.threshold && (!(*opt.threshold >= 0) || !std::isfinite(*opt.threshold)))
     throw InputError("threshold " + std::to_string(*opt.threshold) + " m: expected >= 0");
   double threshold = opt.threshold.value_or(0.0);  // fixed on the first snapshot
@@ -302,10 +312,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       const bool constants = meta.run.present;  // the snapshot carries what products need
       if (wants("gauges")) {
         if (!constants && (meta.scene_file.empty() || !fs::exists(meta.scene_file))) {
-          const bool asked = std::any_of(opt.what.begin(), opt.what.end(), [](const std::string& w) {
-            return w.find("gauges") != std::string::npos;
-          });
-          if (asked) throw InputError("gauges: the run's scene file '" + meta.scene_file + "' is not there");
+          if (named("gauges")) throw InputError("gauges: the run's scene file '" + meta.scene_file + "' is not there");
         } else {
           const RunGauges g = run_gauges(snaps[k], meta, p);
           gauges = !g.set.empty();
@@ -314,18 +321,6 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       }
       // Pore-pressure products: only for runs whose snapshots carry the transported field (the
       // first snapshot decides); for others they are left out silently (an error when named).
-      auto named = [&](const char* name) {
-        for (const auto& w : opt.what) {
-          std::istringstream is(w);
-          std::string item;
-          while (std::getline(is, item, ',')) {
-            item.erase(std::remove_if(item.begin(), item.end(), [](unsigned char ch) { return std::isspace(ch); }),
-                       item.end());
-            if (item == name) return true;
-          }
-        }
-        return false;
-      };
       for (const char* name : {"max-pore-pressure", "max-liquefaction"}) {
         if (!wants(name) || !p.pore_pressure.empty()) continue;
         if (named(name))
@@ -335,10 +330,8 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       }
       // Pressure needs the run's EOS: the snapshot's run constants, the caller's, or (a snapshot
       // written without constants) the scene's.
-      const auto needs_eos = {"max-pressure", "max-pore-pressure", "max-liquefaction"};
-      const bool any_eos = std::any_of(needs_eos.begin(), needs_eos.end(), [&](const char* w) { return wants(w); });
-      if (any_eos && !eos) eos = eos_from_meta(meta);
-      if (any_eos && !eos) {
+      if (wants_eos() && !eos) eos = eos_from_meta(meta);
+      if (wants_eos() && !eos) {
         std::string why;
         if (meta.scene_file.empty() || !fs::exists(meta.scene_file)) {
           why = "the run's scene file '" + meta.scene_file + "' is not there: the speed of sound c0 is unknown";
@@ -350,7 +343,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
           }
         }
         if (!eos)
-          for (const char* name : needs_eos) {
+          for (const char* name : kNeedsEos) {
             if (!wants(name)) continue;
             if (named(name)) throw InputError(std::string(name) + ": " + why);
             warn(std::string(name) + ": " + why + "; not written");
@@ -397,8 +390,7 @@ ExportResult export_run(const std::string& run_dir, const ExportOptions& opt) {
       log("grid: " + std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " cells of " +
           std::to_string(std::abs(grid.geotransform[1])) + " m");
     }
-    const bool with_eos = wants("max-pressure") || wants("max-pore-pressure") || wants("max-liquefaction");
-    const CellState s = bin_particles(p, meta, grid, opt.method, with_eos ? &*eos : nullptr);
+    const CellState s = bin_particles(p, meta, grid, opt.method, wants_eos() ? &*eos : nullptr);
     const bool pore = !s.pore_pressure.v.empty() && !max_pore.v.empty();
     if (k == 0) {
       threshold = opt.threshold.value_or(automatic_flow_threshold(s));

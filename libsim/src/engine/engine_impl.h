@@ -350,7 +350,6 @@ class EngineT final : public Engine {
       B::for_each(n_, PoreRatePass<K>{pv, g, fp_, k, rv, po, drho_.data()});
       B::for_each(n_, PoreUpdatePass{kind_.data(), material_.data(), rho_.data(), rv, po, sub});
     }
-    pore_substeps_ += m;
   }
 
   template <class K, ViscosityKind V, DensityDiffusionKind D, bool R>
@@ -915,7 +914,6 @@ class EngineT final : public Engine {
   Buf<float> pw_, pw_rate_;  // materials[].pore_pressure: p_w (persistent, reordered) and its rate
   PoreView pore_{};
   double pore_dt_ = 0.0;      // the explicit diffusion sub-step's limit (s)
-  long pore_substeps_ = 0;
   double c_signal_ = 0.0;  // the acoustic limit's wave speed
 };
 
