@@ -198,6 +198,21 @@ PrepareResult prepare_usgs_flume(const FlumeOptions& o) {
       t.motions = {Motion{"headgate", {vx, 0, vz}, 0, t_open}};
       t.motion_notes = {cat("lifts along the bed normal, clear of the flow after ", num(t_open), " s")};
       t.materials = &mats;
+      // The flow may leave off the pad's end, sides and edge (it runs out before, but a runaway
+      // particle must not stop the run); it cannot leave upward.
+      t.outflow_faces = {false, true, true, true, true, false};
+      // The papers' gauges on the centre line, on the floor's surface (half a spacing above the top
+      // boundary row, under the bed): flow depth, basal pressure and pore pressure.
+      for (double sg : {32.0, 66.0}) {
+        double cx, cz;
+        pr.centre(sg, cx, cz);
+        const double thg = pr.theta(sg);
+        GaugeConfig g;
+        g.name = cat("s", num(sg));
+        g.type = GaugeKind::point;
+        g.position = {cx + 0.5 * dp * std::sin(thg), 0.0, cz + 0.5 * dp * std::cos(thg)};
+        t.gauges.push_back(g);
+      }
       SnapshotMeta meta;
       meta.dp = dp;
       meta.dimension = 3;

@@ -88,6 +88,7 @@ SceneConfig scene_config(const SceneText& t) {
     s.domain.outflow.fill(true);
     s.domain.terrain_outflow = true;
   }
+  for (size_t f = 0; f < 6; ++f) s.domain.outflow[f] = s.domain.outflow[f] || t.outflow_faces[f];
   s.output.every = t.output_every;
   s.particles_file = "particles.h5";
   if (t.crs) {
@@ -97,6 +98,7 @@ SceneConfig scene_config(const SceneText& t) {
   }
   s.motions = t.motions;
   if (t.materials) s.materials = t.materials->materials;
+  s.gauges = t.gauges;
   return s;
 }
 

@@ -31,12 +31,14 @@ struct SceneText {
   std::array<double, 3> domain_min{}, domain_max{};
   std::string domain_note;
   bool outflow = false;             // a DTM scene: the flow leaves through every face and off the terrain
+  std::array<bool, 6> outflow_faces{};  // faces the flow leaves through (xmin, xmax, ymin, ymax, zmin, zmax)
   bool extrapolated_walls = false;  // walls.pressure: extrapolated (an elastoplastic material)
   std::optional<std::string> crs;   // georef, when the scene is georeferenced
   std::array<double, 6> geotransform{};
   std::vector<Motion> motions;
   std::vector<std::string> motion_notes;  // a comment per motion (may be empty)
   const MaterialsFile* materials = nullptr;
+  std::vector<GaugeConfig> gauges;
 };
 // Prepared scenes' artificial viscosity (docs/terrain.md): more damping than the solver's
 // default 0.01 for coarse field runs.

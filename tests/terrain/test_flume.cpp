@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,7 +13,6 @@
 #include "sekiryu/sim/scene.h"
 #include "sekiryu/terrain/flume.h"
 #include "sekiryu/terrain/flume_profile.h"
-#include "sph/eos.h"
 #include "terrain_fixtures.h"
 
 namespace sekiryu::terrain {
@@ -102,7 +102,11 @@ TEST(UsgsFlume, VolumesGeometryAndGate) {
 // from another share, or a field lost on the way, is off by tens of percent). Later the acoustic
 // settling moves p_w with E = rho0 c0^2 and the share with (n_w / n) (rho_w / rho0) of the same
 // pressure change: 14.5 Pa (1.2%) by step 200, not a test of the floor.
-TEST(UsgsFlume, PorePressureMaterialsPrepareAndHoldTheBedsStaticState) {
+// The series' materials (data/materials/usgs-flume-pore.yaml): the pore pressure transported in the
+// bed only, starting at zero (an unsaturated bed with no water table). Under its own weight the bed
+// stays put, so after 20 steps its p_w is still within 1% of the hydrostatic water pressure at its
+// floor (the strain term of the settling lattice is all that moves it) and no bed particle has failed.
+TEST(UsgsFlume, PorePressureMaterialsPrepareAndHoldTheBedAtRest) {
   const auto dir = fresh_dir("flume_pore");
   FlumeOptions o;
   o.dp = 0.12;
@@ -111,30 +115,56 @@ TEST(UsgsFlume, PorePressureMaterialsPrepareAndHoldTheBedsStaticState) {
   const PrepareResult r = prepare_usgs_flume(o);
   const SceneConfig s = load_scene(r.scene_file);
   ASSERT_EQ(s.materials.size(), 2u);
-  EXPECT_EQ(s.materials[0].pore_pressure, PoreForm::thesis);
+  EXPECT_EQ(s.materials[0].pore_pressure, PoreForm::off);
+  EXPECT_FALSE(s.materials[0].saturated);
   EXPECT_EQ(s.materials[1].pore_pressure, PoreForm::thesis);
+  EXPECT_TRUE(s.materials[1].pore_pressure_start_zero);
   EXPECT_EQ(s.materials[1].water_content, 0.22);
   const ParticleSet p0 = build_particles(s);
+  size_t bed0 = 0;
+  for (size_t i = 0; i < p0.size(); ++i) bed0 += p0.kind[i] == uint8_t(Kind::bed);
   auto e = make_engine(s, p0, Device::cpu);
   for (int k = 0; k < 20; ++k) e->step();
   ParticleSet p;
   e->download(p);
   ASSERT_EQ(p.pore_pressure.size(), p.size());
-  const Material& bed = s.materials[1];
-  const double ratio = bed.water_content / bed.porosity * bed.pore_fluid_rho0 / bed.rho0;
-  const double scale = bed.pore_fluid_rho0 * 9.81 * 0.12;  // the bed's hydrostatic pore pressure at its floor
-  const auto eos = sph::Tait::make(float(bed.rho0), float(e->derived().c0), float(s.eos.gamma));
+  const double scale = 1000 * 9.81 * 0.12;  // the hydrostatic water pressure at the bed's floor
   double worst = 0;
   size_t n = 0;
   for (size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != uint8_t(Kind::bed)) continue;
-    worst = std::max(worst, std::abs(p.pore_pressure[i] - ratio * std::max(0.0f, eos.pressure(p.rho[i]))));
+    worst = std::max(worst, double(std::abs(p.pore_pressure[i])));
     ++n;
   }
   ASSERT_GT(n, 100u);
-  std::printf("  %zu bed particles after %ld steps (t %.4f s): largest departure from the static share %.1f Pa (scale %.0f Pa)\n", n,
-              e->steps(), e->time(), worst, scale);
+  std::printf("  %zu bed particles after %ld steps (t %.4f s): largest |p_w| %.2f Pa (scale %.0f Pa)\n", n, e->steps(),
+              e->time(), worst, scale);
+  EXPECT_EQ(n, bed0);
   EXPECT_LT(worst, 0.01 * scale);
+}
+
+// The prepared scene carries the papers' gauges on the floor at s = 32 and 66 m, and lets the flow
+// leave off the pad (not upward), so that a runaway particle does not stop a run.
+TEST(UsgsFlume, SceneHasTheGaugesAndOpenPad) {
+  const auto dir = fresh_dir("flume_gauges");
+  FlumeOptions o;
+  o.dp = 0.25;
+  o.no_bed = true;
+  o.out = (dir / "bare").string();
+  const SceneConfig s = load_scene(prepare_usgs_flume(o).scene_file);
+  const FlumeProfile pr = FlumeProfile::make();
+  ASSERT_EQ(s.gauges.size(), 2u);
+  const double want[2] = {32, 66};
+  for (int k = 0; k < 2; ++k) {
+    const GaugeConfig& g = s.gauges[size_t(k)];
+    EXPECT_EQ(g.type, GaugeKind::point);
+    EXPECT_NEAR(pr.along(g.position.x, g.position.z), want[k], 1e-6) << g.name;
+    double cx, cz;
+    pr.centre(want[k], cx, cz);
+    EXPECT_NEAR(std::hypot(g.position.x - cx, g.position.z - cz), 0.5 * o.dp, 1e-9) << g.name;
+  }
+  const std::array<bool, 6> open{false, true, true, true, true, false};
+  EXPECT_EQ(s.domain.outflow, open);
 }
 
 // The centre line's inverse (terrain/flume_profile.h, which the measurement runner reads a flume run

@@ -366,8 +366,9 @@ Rows bench_products_case(Params& p) {
 // headgate, terrain/flume_profile.h). Front: the along-bed position below which all but 0.1% (at
 // least 3) of the fluid particles lie, so that a few splashed particles do not set it. S: the
 // front's speed between s = 60 and 70 m (linear between snapshots) over the bare-bed 9.8 m/s. V:
-// the fluid volume (source and entrained bed, dp^3 each) over the 6 m3 source. Runout: the
-// farthest front of the run.
+// the largest fluid volume of the run (source and entrained bed, dp^3 each) over the 6 m3 source:
+// the flow grows by entrainment and loses only what leaves the domain. Runout: the farthest front
+// of the run.
 Rows flume_case(Params& p) {
   const std::string run = p.str("run", "");
   const double s_a = p.num("s_a", 60), s_b = p.num("s_b", 70), bare = p.num("bare_speed", 9.8), source = p.num("source", 6);
@@ -401,15 +402,22 @@ Rows flume_case(Params& p) {
   };
   const double ta = crossing(s_a), tb = crossing(s_b);
   const double speed = ta >= 0 && tb > ta ? (s_b - s_a) / (tb - ta) : 0;
-  double runout = 0;
-  for (const Sample& q : series) runout = std::max(runout, q.front);
+  double runout = 0, vmax = 0;
+  for (const Sample& q : series) {
+    runout = std::max(runout, q.front);
+    vmax = std::max(vmax, q.volume);
+  }
   for (size_t i = 0; i < series.size(); i += std::max<size_t>(1, series.size() / 20))
     std::printf("    t %6.2f s: front s %7.2f m, V %.3f\n", series[i].t, series[i].front, series[i].volume);
-  std::printf("  %s: front at s %g m at t %.3f s, at %g m at t %.3f s: %.3f m/s (S %.3f); V %.3f at the end; runout %.2f m\n",
-              label.c_str(), s_a, ta, s_b, tb, speed, speed / bare, series.back().volume, runout);
+  std::printf("  %s: front at s %g m at t %.3f s, at %g m at t %.3f s: %.3f m/s (S %.3f); V %.3f (%.3f at the end); runout %.2f m\n",
+              label.c_str(), s_a, ta, s_b, tb, speed, speed / bare, vmax, series.back().volume, runout);
   return {{{"run", run}, {"label", label}, {"t_a", ta}, {"t_b", tb}, {"front_speed_m_s", speed}, {"S", speed / bare},
-           {"V", series.back().volume}, {"gain", speed / bare * series.back().volume}, {"runout_m", runout},
-           {"t_end", series.back().t}}};
+           {"V", vmax}, {"V_end", series.back().volume}, {"gain", speed / bare * vmax}, {"runout_m", runout},
+           {"t_end", series.back().t}, {"series_t_front_V", [&] {
+             json a = json::array();
+             for (const Sample& q : series) a.push_back({q.t, q.front, q.volume});
+             return a;
+           }()}}};
 }
 
 // A finished run's run-out figures: the export's runout product, without GDAL (the GPU machine's
