@@ -78,6 +78,19 @@ def gauge(path):
     return {"t": col("time_s"), "depth": col("depth_m"), "p": col("pressure_Pa"), "pw": col("pore_pressure_Pa")}
 
 
+def left(r):
+    # The pad ends at s = 122.5 m; a run whose flow mostly left the domain has no runout.
+    return r["V_end"] < 0.5 * r["V"]
+
+
+def runout(r):
+    return "> 122.5 (left the pad)" if left(r) else f"{r['runout_m']:.1f}"
+
+
+def speed(r):
+    return fmt(r["S"]) if r["t_b"] > 0 else "— (front short of 70 m)"
+
+
 def fmt(v, digits=2):
     return "—" if v is None else f"{v:.{digits}f}"
 
@@ -97,13 +110,15 @@ def table(runs, ref, out_md, note):
         lines += [f"## dp {dp:g} m", "",
                   "| row | bed water content | S | V | gain | runout (m) | experiment S / V / gain / runout | V off | wall (s) | device |",
                   "|---|---|---|---|---|---|---|---|---|---|"]
-        bare = runs.get((dp, "bare"))
-        if bare:
-            lines.append(f"| bare | — | {fmt(bare['S'])} ({fmt(bare['front_speed_m_s'], 1)} m/s) | {fmt(bare['V'])} | — | "
-                         f"{fmt(bare['runout_m'], 1)} | — / 1 / — / 92.9-93.7 | — | {bare['wall_s']:.0f} | {bare['device']} |")
+        for name in ("bare", "bare-saturated"):
+            bare = runs.get((dp, name))
+            if not bare:
+                continue
+            lines.append(f"| {name} | — | {speed(bare)} ({fmt(bare['front_speed_m_s'], 1)} m/s) | {fmt(bare['V'])} | — | "
+                         f"{runout(bare)} | — / 1 / — / 92.9-93.7 | — | {bare['wall_s']:.0f} | {bare['device']} |")
             lo, hi = 0.9 * 92.9, 1.1 * 93.7
-            checks.append((dp, "bare-bed runout within 10% of 92.9-93.7 m", lo <= bare["runout_m"] <= hi,
-                           f"{bare['runout_m']:.1f} m"))
+            checks.append((dp, f"{name}: bare-bed runout within 10% of 92.9-93.7 m", lo <= bare["runout_m"] <= hi and not left(bare),
+                           runout(bare)))
         for form in FORMS:
             gains = []
             for wc in sorted(ref):
@@ -113,7 +128,7 @@ def table(runs, ref, out_md, note):
                 e = ref[wc]
                 ev = float(e["V"])
                 voff = r["V"] / ev - 1
-                lines.append(f"| {form} | {wc} | {fmt(r['S'])} | {fmt(r['V'])} | {fmt(r['gain'])} | {fmt(r['runout_m'], 1)} | "
+                lines.append(f"| {form} | {wc} | {speed(r)} | {fmt(r['V'])} | {fmt(r['gain'])} | {runout(r)} | "
                              f"{e['S']} / {e['V']} / {float(e['gain']):.2f} / {e['runout_m']} | {voff:+.0%} | "
                              f"{r['wall_s']:.0f} | {r['device']} |")
                 gains.append((float(wc), r["gain"], voff))

@@ -118,7 +118,7 @@ TEST(UsgsFlume, PorePressureMaterialsPrepareAndHoldTheBedAtRest) {
   EXPECT_EQ(s.materials[0].pore_pressure, PoreForm::off);
   EXPECT_FALSE(s.materials[0].saturated);
   EXPECT_EQ(s.materials[1].pore_pressure, PoreForm::thesis);
-  EXPECT_TRUE(s.materials[1].pore_pressure_start_zero);
+  EXPECT_EQ(s.materials[1].pore_pressure_start, PoreStart::zero);
   EXPECT_EQ(s.materials[1].water_content, 0.22);
   const ParticleSet p0 = build_particles(s);
   size_t bed0 = 0;

@@ -551,8 +551,17 @@ TEST(Scene, PorePressureParsesAndRefusesBadInput) {
   EXPECT_EQ(s.pore_water.max_substeps, 5);
   const SceneConfig z = parse_scene(base + bed + "    pore_pressure: thesis\n    hydraulic_conductivity: 1e-6\n    pore_pressure_start: zero\n",
                                     "mem.yaml");
-  EXPECT_TRUE(z.materials[0].pore_pressure_start_zero);
-  EXPECT_TRUE(parse_scene(write_scene(z), "written.yaml").materials[0].pore_pressure_start_zero);
+  EXPECT_EQ(z.materials[0].pore_pressure_start, PoreStart::zero);
+  EXPECT_EQ(parse_scene(write_scene(z), "written.yaml").materials[0].pore_pressure_start, PoreStart::zero);
+  const std::string head = "dp: 0.01\ntime: {end: 1}\nfluid: [{min: [0, 0, 0], max: [0.1, 0.1, 0.1]}]\nmaterials:\n";
+  const SceneConfig dr = parse_scene(head + bed + "    pore_pressure: thesis\n    hydraulic_conductivity: 1e-6\n    pore_pressure_start: drained\n"
+                                     "pore_water:\n  relax_max_iterations: 5000\n  relax_tolerance: 1e-4\n", "mem.yaml");
+  EXPECT_EQ(dr.materials[0].pore_pressure_start, PoreStart::drained);
+  EXPECT_EQ(dr.pore_water.relax_max_iterations, 5000);
+  EXPECT_EQ(dr.pore_water.relax_tolerance, 1e-4);
+  const SceneConfig dr2 = parse_scene(write_scene(dr), "written.yaml");
+  EXPECT_EQ(dr2.materials[0].pore_pressure_start, PoreStart::drained);
+  EXPECT_EQ(dr2.pore_water.relax_max_iterations, 5000);
   const SceneConfig r = parse_scene(write_scene(s), "written.yaml");  // every key reads back
   EXPECT_EQ(r.materials[0].pore_pressure, PoreForm::storage);
   EXPECT_EQ(r.materials[0].permeability, 1e-11);
@@ -586,6 +595,9 @@ TEST(Scene, PorePressureParsesAndRefusesBadInput) {
                {"materials[0].pore_pressure_start", "zero"});
   expect_error("dp: 0.01\ntime: {end: 1}\nfluid: [{min: [0, 0, 0], max: [0.1, 0.1, 0.1]}]\npore_water: {laplacian: exact}\n",
                {"pore_water.laplacian", "naive"});
+  expect_error("dp: 0.01\ntime: {end: 1}\nfluid: [{min: [0, 0, 0], max: [0.1, 0.1, 0.1]}]\nmaterials:\n" + bed +
+                   "    pore_pressure: thesis\n    hydraulic_conductivity: 1e-6\npore_water: {relax_tolerance: 0.5}\n",
+               {"pore_water.relax_tolerance", "0.5"});
   expect_error("dp: 0.01\ntime: {end: 1}\nfluid: [{min: [0, 0, 0], max: [0.1, 0.1, 0.1]}]\npore_water: {laplacian: naive}\n",
                {"mem.yaml:4:", "pore_water", "no material"});
 

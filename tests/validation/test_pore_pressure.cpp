@@ -20,6 +20,7 @@
 
 #include "sekiryu/sim/engine.h"
 #include "sekiryu/sim/snapshot_io.h"
+#include "sph/eos.h"
 #include "support/device_param.h"
 #include "support/sim_helpers.h"
 
@@ -330,6 +331,111 @@ TEST(PorePressureRestart, ContinuesFromTheCheckpointsField) {
   EXPECT_LT(worst, 1e-3 * kU0);
   std::filesystem::remove(path);
 }
+
+// The drained start (pore_pressure_start: drained): a saturated bed (n_w = n) 0.2 m deep under 0.2
+// m of standing water, periodic in x, on an undrained floor. Its static share starts below the
+// water's pressure at the interface (by (1 - rho_w / rho_sat) of the water's weight, 0.39 rho_w g h_w
+// = 20% of the bed floor's pore pressure here), so a static start takes the water in. Relaxed, every
+// bed particle's p_w is the water's hydrostatic pressure continued (the bottom water row's mean
+// pressure, plus rho_w g times the depth below that row), within 2% of its value at the
+// floor (the relaxation's own error; measured 0.5 Pa of 3924); and 0.2 s later (the run
+// proceeding, the strain term on) within 5%, the reference itself being one row of WCSPH pressure
+// with its acoustic noise (measured 2.6%), where the static start is 20% off.
+class PoreDrainedStart : public ::testing::TestWithParam<Device> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == Device::cuda && !cuda_available()) GTEST_SKIP() << "no CUDA device visible: the CUDA instance is not run";
+  }
+};
+
+TEST_P(PoreDrainedStart, BedUnderStandingWaterStartsAtTheWatersHydrostaticPressure) {
+  constexpr double dp = 0.02, hb = 0.2, hw = 0.2, g = 9.81;
+  SceneConfig s;
+  s.file = "<drained-start>";
+  s.name = "drained-start";
+  s.dimension = 2;
+  s.dp = dp;
+  s.t_end = 0.2;
+  s.eos.zeta = 20;
+  s.viscosity.kind = ViscosityKind::laminar;
+  Material w;
+  w.name = "water";
+  w.rho0 = 1000;
+  w.mu = 1.0e-3;
+  Material b;
+  b.name = "bed";
+  b.rho0 = 2000;
+  b.rheology = RheologyKind::hbp;
+  b.mu = 10;
+  b.yield = YieldKind::mohr_coulomb;
+  b.phi = 40;
+  b.cohesion = 1000;
+  b.erodible = true;
+  b.porosity = 0.4;
+  b.water_content = 0.4;
+  b.pore_pressure = PoreForm::thesis;
+  b.hydraulic_conductivity = 1e-9;
+  b.pore_pressure_start = PoreStart::drained;
+  s.materials = {w, b};
+  const double len = 10 * dp;
+  FluidBox bed;
+  bed.min = {0, 0, dp};
+  bed.max = {len - dp, 0, hb};
+  bed.material = "bed";
+  bed.material_index = 1;
+  FluidBox water;
+  water.min = {0, 0, hb + dp};
+  water.max = {len - dp, 0, hb + hw};
+  water.material = "water";
+  s.fluid = {water, bed};
+  BoundaryBox floor;
+  floor.min = {0, 0, -2 * dp};
+  floor.max = {len - dp, 0, 0};
+  floor.fill = BoxFill::solid;
+  s.boundaries = {floor};
+  s.domain.min = Vec3d{0, 0, -4 * dp};
+  s.domain.max = Vec3d{len, 0, hb + hw + 10 * dp};
+  s.domain.periodic = {true, false, false};
+  const ParticleSet p0 = build_particles(s);
+  auto e = make_engine(s, p0, GetParam());
+  const Engine::PoreRelaxReport r = e->pore_relaxation();
+  std::printf("  drained start: %ld sweeps, pseudo-time %.4g s, residual %.2g\n", r.sweeps, r.pseudo_time, r.residual);
+  EXPECT_GT(r.sweeps, 0);
+  EXPECT_LE(r.residual, s.pore_water.relax_tolerance);
+  const sph::Tait eos = sph::Tait::make(1000.0f, float(e->derived().c0), float(s.eos.gamma));
+  const double scale = 1000 * g * (hb + hw);  // the pore pressure at the bed's floor
+  // The bed in equilibrium with the water it touches: the bottom water row's mean pressure,
+  // continued at rho_w g below it.
+  auto worst_departure = [&](const ParticleSet& p) {
+    double p_int = 0;
+    size_t nw = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == uint8_t(Kind::fluid) && p.material[i] == 0 && std::abs(p.pos[i].z - (hb + dp)) < 0.5 * dp) {
+        p_int += eos.pressure(p.rho[i]);
+        ++nw;
+      }
+    p_int /= double(std::max<size_t>(nw, 1));
+    double worst = 0;
+    size_t nb = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == uint8_t(Kind::bed)) {
+        worst = std::max(worst, std::abs(p.pore_pressure[i] - (p_int + 1000 * g * (hb + dp - p.pos[i].z))));
+        ++nb;
+      }
+    EXPECT_GT(nw, 5u);
+    EXPECT_EQ(nb, p0.count(Kind::bed));
+    return worst;
+  };
+  const double start = worst_departure(test::snapshot(*e));
+  test::run_until(*e, s.t_end);
+  const double later = worst_departure(test::snapshot(*e));
+  std::printf("  largest departure from the water's hydrostatic pressure: %.1f Pa at the start, %.1f Pa at %.2f s (scale %.0f Pa)\n",
+              start, later, e->time(), scale);
+  EXPECT_LT(start, 0.02 * scale);
+  EXPECT_LT(later, 0.05 * scale);
+}
+INSTANTIATE_TEST_SUITE_P(, PoreDrainedStart, ::testing::Values(Device::cpu, Device::cuda),
+                         [](const ::testing::TestParamInfo<Device>& i) { return std::string(device_name(i.param)); });
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   const auto [dev, form, lap] = info.param;

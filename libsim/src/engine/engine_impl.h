@@ -490,7 +490,8 @@ class EngineT final : public Engine {
       pm.diffusivity = float(pc.diffusivity);
       pm.stiffness = float(pc.stiffness);
       // pore_pressure_start zero: no static field, and walls that do not feed one.
-      const double sat = mt.pore_pressure_start_zero ? 0.0 : mt.water_content / mt.porosity;
+      const double sat = mt.pore_pressure_start == PoreStart::zero ? 0.0 : mt.water_content / mt.porosity;
+      pm.relax = mt.pore_pressure_start == PoreStart::drained;
       pm.start_ratio = float(sat * mt.pore_fluid_rho0 / mt.rho0);
       pm.gamma_s = to_float(s.gravity * (sat * mt.pore_fluid_rho0));
     }
@@ -522,11 +523,59 @@ class EngineT final : public Engine {
   void advance_pore(double dt) {
     dispatch_kernel(scene_, [&](auto k) { this->template advance_pore_impl<typename decltype(k)::type>(dt); });
   }
-  // A snapshot's pore pressure (a restart), else the static share of each particle's pressure.
+  // A snapshot's pore pressure (a restart), else the static share of each particle's pressure,
+  // relaxed where a material starts drained.
   void start_pore(const ParticleSet& ps) {
-    if (ps.pore_pressure.size() == n_) B::upload(pw_.data(), ps.pore_pressure.data(), n_);
-    else B::for_each(n_, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), id_.data(), 0, 0});
+    if (ps.pore_pressure.size() == n_) {
+      B::upload(pw_.data(), ps.pore_pressure.data(), n_);
+      return;
+    }
+    B::for_each(n_, PoreStartPass{kind_.data(), material_.data(), rho_.data(), rheo_view(), pore_view(), id_.data(), 0, 0});
+    bool relax = false;
+    for (size_t m = 0; m < scene_.materials.size(); ++m) relax = relax || pore_.mat[m].relax;
+    if (!relax) return;
+    sort_and_reorder();
+    build_cells();
+    dispatch_kernel(scene_, [&](auto k) { this->template relax_pore_impl<typename decltype(k)::type>(); });
   }
+  // The diffusion alone (no strain term) at the sub-step until the field is steady. Late in a
+  // relaxation what is left decays as exp(-t / tau) and |dp_w/dt| is that over tau, so once the
+  // pseudo-time t passes tau, max |dp_w/dt| t bounds what is left from above.
+  template <class K>
+  void relax_pore_impl() {
+    const K k = K::make(float(d_.h), scene_.dimension);
+    const ParticlesView pv = pview();
+    const GridView g = gview();
+    const RheoView rv = rheo_view();
+    PoreView po = pore_view();
+    po.relaxing = true;
+    const float sub = float(pore_dt_);
+    const PoreWaterConfig& cfg = scene_.pore_water;
+    double t = 0, residual = 0;
+    long sweeps = 0;
+    for (;;) {
+      B::for_each(n_, PoreRatePass<K>{pv, g, fp_, k, rv, po, drho_.data()});
+      ++sweeps;
+      if (sweeps % 64 == 0 || sweeps >= cfg.relax_max_iterations) {
+        const PoreResidual r = backend_.reduce(n_, PoreResidual{0.0f, 0.0f}, PoreResidualOf{kind_.data(), material_.data(), po},
+                                               PoreResidualMax{});
+        residual = r.pw > 0 ? double(r.rate) * std::max(t, double(sub)) / double(r.pw) : 0.0;
+        if (residual <= cfg.relax_tolerance) break;
+        if (sweeps >= cfg.relax_max_iterations) {
+          std::ostringstream os;
+          os << scene_.file << ": pore_pressure_start: drained: the pore pressure has not settled after "
+             << sweeps << " sweeps (pore_water.relax_max_iterations; pseudo-time " << t << " s): residual "
+             << residual << " of the largest |p_w| " << r.pw << " Pa, above pore_water.relax_tolerance "
+             << cfg.relax_tolerance;
+          throw SimulationError(os.str());
+        }
+      }
+      B::for_each(n_, PoreUpdatePass{kind_.data(), material_.data(), rho_.data(), rv, po, sub});
+      t += sub;
+    }
+    relax_ = {sweeps, t, residual};
+  }
+  PoreRelaxReport pore_relaxation() const override { return relax_; }
 
   // v* lives in the acceleration buffer: nothing reads it between the corrector and the next
   // force evaluation.
@@ -914,6 +963,7 @@ class EngineT final : public Engine {
   Buf<float> pw_, pw_rate_;  // materials[].pore_pressure: p_w (persistent, reordered) and its rate
   PoreView pore_{};
   double pore_dt_ = 0.0;      // the explicit diffusion sub-step's limit (s)
+  PoreRelaxReport relax_;     // the drained start
   double c_signal_ = 0.0;  // the acoustic limit's wave speed
 };
 

@@ -199,12 +199,14 @@ struct PoreMaterial {
   Vec3f gamma_s;      // (n_w / n) rho_w g: the undrained wall's static gradient (Pa/m)
   uint8_t on;         // 1: transports p_w; 0: a neighbour of another material (drained value)
   uint8_t liquid;     // a Newtonian material: its pore pressure is its pressure (free water)
+  uint8_t relax;      // pore_pressure_start drained: relaxed before t = 0
 };
 struct PoreView {
   PoreMaterial mat[kMaxMaterials];
   float* pw;    // pore pressure per particle (Pa); on non-transporting particles their drained value
   float* rate;  // dp_w/dt of the sub-step
   bool naive;   // pore_water.laplacian: naive, else brookshaw
+  bool relaxing;  // the drained start's sweeps: diffusion only, and only where the material relaxes
 };
 static_assert(std::is_trivially_copyable_v<PoreView>);
 

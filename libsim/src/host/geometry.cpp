@@ -165,8 +165,13 @@ ParticleSet build_particles(const SceneConfig& s) {
     for (size_t n = ranges[b].first; n < ranges[b].second; ++n) {
       p.vel[n] = to_float(s.fluid[b].velocity);
       p.material[n] = uint8_t(s.fluid[b].material_index);
-      if (s.rheology_enabled() && s.materials[size_t(s.fluid[b].material_index)].erodible)
+      if (s.rheology_enabled() && s.materials[size_t(s.fluid[b].material_index)].erodible) {
         p.kind[n] = uint8_t(Kind::bed);
+        continue;
+      }
+      // The fluid's extent only, as the engine derives c0 (engine_factory.cpp): a density
+      // written at another c0 reads back as another pressure (with a bed as deep as the water
+      // under it, half the hydrostatic one).
       fz_lo = std::min(fz_lo, p.pos[n].z);
       fz_hi = std::max(fz_hi, p.pos[n].z);
     }

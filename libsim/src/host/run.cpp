@@ -100,6 +100,12 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
                   pore_diffusion_dt(scene, d));
     log(buf);
   }
+  if (const Engine::PoreRelaxReport r = engine->pore_relaxation(); r.sweeps > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "pore pressure: drained start relaxed in %ld diffusion sweeps (pseudo-time %.4g s; residual %.2g of the largest |p_w|)",
+                  r.sweeps, r.pseudo_time, r.residual);
+    log(buf);
+  }
 
   int index = 0;
   if (!opt.restart.empty()) {  // continue the numbering of the series the snapshot belongs to

@@ -327,6 +327,10 @@ const std::vector<Key<PoreWaterConfig>>& pore_water_keys() {
               "The explicit diffusion sub-step is at most this times h² / D (D the largest diffusivity of the scene's materials); the explicit scheme is stable below about 0.29-0.32 (the Brookshaw operator's largest eigenvalue on a lattice, 2-D and 3-D, h = 1.2-2 dp)"),
       int_key<&PoreWaterConfig::max_substeps>("max_substeps", "—", {.lo = 1, .hi = 1000}, "", "", false, false,
               "Diffusion sub-steps per time step at most; beyond it the diffusion limit shortens the time step itself. Under `integrator.dt_fixed` the step is kept and the sub-steps are as many as it needs"),
+      int_key<&PoreWaterConfig::relax_max_iterations>("relax_max_iterations", "—", {.lo = 1, .hi = 100000000}, "", "", false, false,
+              "`pore_pressure_start: drained`: diffusion sweeps before t = 0 at most (each one neighbour sweep, at the diffusion sub-step); the run stops with an error naming the residual if the field has not settled by then"),
+      num_key<&PoreWaterConfig::relax_tolerance>("relax_tolerance", "—", {.lo = 1e-8, .hi = 0.1}, "", "", false, false,
+              "`pore_pressure_start: drained`: the relaxation stops once max |dp_w/dt| times the pseudo-time relaxed, an upper estimate of what is left to relax once that time passes the field's slowest decay time, is below this share of the largest |p_w|"),
   };
   return keys;
 }
@@ -541,8 +545,8 @@ const std::vector<Key<Material>>& material_keys() {
               "Dynamic viscosity of the pore fluid")),
       when(&pore_on, num_key<&Material::water_bulk_modulus>("water_bulk_modulus", "Pa", kPositive, "with `pore_pressure`", "", false, false,
               "Bulk modulus of the pore water K_w")),
-      when(&pore_on, name_key<&Material::pore_pressure_start_zero, kPoreStarts>("pore_pressure_start", "with `pore_pressure`", "",
-              "Where p_w starts ([pore_pressure.md](pore_pressure.md#the-equation)). `static`: the static share (`water_content`/`porosity`)(`pore_fluid_rho0`/`rho0`) of each particle's pressure (hydrostatic in a saturated bed with a free surface), the walls continuing it; `zero`: 0, the walls no-flux (an unsaturated bed with no water table: its pore pressure comes only from the loading)")),
+      when(&pore_on, name_key<&Material::pore_pressure_start, kPoreStarts>("pore_pressure_start", "with `pore_pressure`", "",
+              "Where p_w starts ([pore_pressure.md](pore_pressure.md#the-equation)). `static`: the static share (`water_content`/`porosity`)(`pore_fluid_rho0`/`rho0`) of each particle's pressure (hydrostatic in a saturated bed with a free surface), the walls continuing it; `zero`: 0, the walls no-flux (an unsaturated bed with no water table: its pore pressure comes only from the loading); `drained`: the static share relaxed before t = 0 by the diffusion alone (no strain term) to its steady state, so that a bed under free water starts in equilibrium with it instead of taking the water in over the first second (a restart reads the field instead). The relaxation's sweeps are logged; `pore_water.relax_max_iterations`, `relax_tolerance`")),
       when(&pore_on, num_key<&Material::air_bulk_modulus>("air_bulk_modulus", "Pa", kPositive, "with `pore_pressure`", "", false, false,
               "Bulk modulus of the pore air K_a (isothermal air at atmospheric pressure)")),
 

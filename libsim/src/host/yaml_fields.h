@@ -213,7 +213,8 @@ inline constexpr Name<VelocityGradient> kVelocityGradients[] = {{"kernel", Veloc
                                                         {"corrected", VelocityGradient::corrected}};
 inline constexpr Name<PoreForm> kPoreForms[] = {{"off", PoreForm::off}, {"thesis", PoreForm::thesis},
                                            {"storage", PoreForm::storage}};
-inline constexpr Name<bool> kPoreStarts[] = {{"static", false}, {"zero", true}};
+inline constexpr Name<PoreStart> kPoreStarts[] = {{"static", PoreStart::static_share}, {"zero", PoreStart::zero},
+                                               {"drained", PoreStart::drained}};
 inline constexpr Name<PoreLaplacian> kPoreLaplacians[] = {{"naive", PoreLaplacian::naive},
                                                      {"brookshaw", PoreLaplacian::brookshaw}};
 inline constexpr Name<RheologyKind> kRheologies[] = {{"newtonian", RheologyKind::newtonian},

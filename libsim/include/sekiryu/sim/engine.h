@@ -92,6 +92,14 @@ class Engine {
     long solves = 0, iterations = 0, max_iterations = 0, unconverged = 0;
   };
   virtual ImplicitReport implicit_viscosity() = 0;
+  // The drained start (materials[].pore_pressure_start: drained), relaxed when the engine was made:
+  // the diffusion sweeps, the pseudo-time they covered (s) and the residual estimate over the
+  // largest |p_w| (pore_water.relax_tolerance); sweeps 0 when no material relaxes or on a restart.
+  struct PoreRelaxReport {
+    long sweeps = 0;
+    double pseudo_time = 0, residual = 0;
+  };
+  virtual PoreRelaxReport pore_relaxation() const = 0;
   // Outflow (domain.outflow, domain.terrain_outflow): the particles taken out of the simulation
   // since the last call, each once, stamped with the time the step that found them began: the
   // snapshot at that time still holds them.

@@ -36,6 +36,9 @@ enum class DensityDiffusionKind { none, molteni, fourtakas };
 // Transported pore-water pressure (thesis Chapter 4): off, the thesis's quasi-saturated form
 // (4.17-4.18) or the storage-consistent form (METHOD.md section 3); docs/pore_pressure.md.
 enum class PoreForm : uint8_t { off, thesis, storage };
+// Where p_w starts (docs/pore_pressure.md): the static share of the pressure; zero; or drained, the
+// static share relaxed by the diffusion alone to its steady state before t = 0.
+enum class PoreStart : uint8_t { static_share, zero, drained };
 // The Laplacian of the pore-pressure diffusion: Brookshaw's (4.19) or the Naive form of Asai et
 // al. 2023 (4.21-4.27, on the corrected kernel gradient).
 enum class PoreLaplacian : uint8_t { naive, brookshaw };
@@ -43,6 +46,8 @@ struct PoreWaterConfig {
   PoreLaplacian laplacian = PoreLaplacian::naive;
   double diffusion_cfl = 0.1;  // explicit diffusion sub-step: at most this times h^2 / D
   int max_substeps = 20;       // sub-steps per step before the diffusion limits the step itself
+  int relax_max_iterations = 200000;  // drained start: diffusion sweeps before t = 0 at most
+  double relax_tolerance = 1e-3;      // drained start: stop when the estimated residual is below this share
 };
 enum class IntegratorKind { symplectic, verlet };
 
@@ -137,9 +142,10 @@ struct Material {
   double pore_fluid_viscosity = 1.0e-3; // Pa s
   double water_bulk_modulus = 2.0e9;    // Pa, K_w
   double air_bulk_modulus = 1.01325e5;  // Pa, K_a: isothermal air at atmospheric pressure
-  // The start: the static share (n_w / n)(rho_w / rho0) p with undrained walls continuing it, or 0
-  // with no-flux walls (an unsaturated bed with no water table).
-  bool pore_pressure_start_zero = false;
+  // The start: the static share (n_w / n)(rho_w / rho0) p with undrained walls continuing it; 0
+  // with no-flux walls (an unsaturated bed with no water table); or the static share relaxed to
+  // the diffusion's steady state (a bed in equilibrium with the free water over it).
+  PoreStart pore_pressure_start = PoreStart::static_share;
   double deposit_speed = 0.0;  // m/s; > 0: a particle that has flowed faster and is back below
                                // it comes to rest, held like a bed (deposition); 0: off
   double shear_modulus = 0.0;  // Pa, elastoplastic; 0: automatic (Poisson 0.3 on the EOS bulk modulus)

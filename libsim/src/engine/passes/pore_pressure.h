@@ -54,6 +54,7 @@ struct PoreRatePass {
     const uint8_t kind = p.kind[i];
     if (is_boundary(kind) || !pv.mat[p.material[i]].on) return;
     const PoreMaterial& pm = pv.mat[p.material[i]];
+    if (pv.relaxing && !pm.relax) { pv.rate[i] = 0.0f; return; }
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
     const float pwi = pv.pw[i];
     float lap = 0.0f;
@@ -77,7 +78,26 @@ struct PoreRatePass {
     cell_of(g, xi, yi, zi, ix, iy, iz);
     for_each_candidate(g, ix, iy, iz, body);
     if (pv.naive) lap = ns.laplacian();
-    pv.rate[i] = pm.diffusivity * lap + pm.stiffness * drho[i] / p.rho[i];
+    pv.rate[i] = pm.diffusivity * lap + (pv.relaxing ? 0.0f : pm.stiffness * drho[i] / p.rho[i]);
+  }
+};
+
+// The drained start's residual: the largest |dp_w/dt| and |p_w| over the relaxing particles.
+struct PoreResidual {
+  float rate, pw;
+};
+struct PoreResidualOf {
+  const uint8_t* kind;
+  const uint8_t* material;
+  PoreView pv;
+  SK_HD PoreResidual operator()(uint32_t i) const {
+    if (is_boundary(kind[i]) || !pv.mat[material[i]].relax) return {0.0f, 0.0f};
+    return {fabsf(pv.rate[i]), fabsf(pv.pw[i])};
+  }
+};
+struct PoreResidualMax {
+  SK_HD PoreResidual operator()(const PoreResidual& a, const PoreResidual& b) const {
+    return {fmaxf(a.rate, b.rate), fmaxf(a.pw, b.pw)};
   }
 };
 
