@@ -27,6 +27,7 @@ struct RunArgs {
   long max_steps = 0;
   bool no_vtk = false;
   std::string restart;
+  size_t max_particles = kDefaultMaxParticles;
 };
 
 int run_main(const RunArgs& a) {
@@ -39,6 +40,7 @@ int run_main(const RunArgs& a) {
   opt.t_end = a.t_end;
   opt.max_steps = a.max_steps;
   opt.restart = a.restart;
+  opt.max_particles = a.max_particles;
   const bool tty = isatty(fileno(stderr));
   RunHooks hooks;
   hooks.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
@@ -98,6 +100,8 @@ std::function<int()> add_run(CLI::App& app) {
   c->add_flag("--no-vtk", a->no_vtk, "Write HDF5 snapshots only");
   c->add_option("--restart", a->restart, "Continue from this snapshot (checkpoint) of the same scene")
       ->check(CLI::ExistingFile);
+  c->add_option("--max-particles", a->max_particles, "Refuse a scene whose boxes make more particles than this")
+      ->capture_default_str();
   return [a] { return run_main(*a); };
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -80,6 +81,46 @@ TEST(RunErrors, ThinExtrapolatedWallIsRefusedNamingTheBox) {
   EXPECT_THROW(make_engine(s, p, Device::cpu), InputError);
   s.boundaries[0].layers = 3;
   EXPECT_NO_THROW(make_engine(s, p, Device::cpu));
+}
+
+// A dp typo that makes ~10^12 lattice points is refused from the boxes' extents at once (it
+// used to count the points one by one, for hours, before any limit), naming the scene file,
+// dp, the count and its memory; run_scene's max_particles refuses a scene just over it.
+TEST(RunErrors, ParticleCountOverTheLimitIsRefusedBeforeCounting) {
+  SceneConfig s = falling_block();
+  s.dp = 1e-7;  // 0.1 m x 0.1 m: 10^12 points
+  s.fluid[0].line = "falling.yaml:7";
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    build_particles(s);
+    ADD_FAILURE() << "10^12 particles were accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("falling.yaml: dp = 1e-07 m gives 1e+12 particles", 0), 0u) << m;
+    EXPECT_NE(m.find("fluid[0] at falling.yaml:7"), std::string::npos) << m;
+    EXPECT_NE(m.find("GiB at 150 bytes/particle"), std::string::npos) << m;
+    EXPECT_NE(m.find("limit of 50000000"), std::string::npos) << m;
+    EXPECT_NE(m.find("--max-particles"), std::string::npos) << m;
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  // A hollow tank counts its walls, not its inside: 1 m x 1 m at dp 1 mm, 4 faces of 3 layers.
+  SceneConfig tank = falling_block();
+  tank.dp = 1e-3;
+  tank.fluid[0].min = {0.5, 0, 0.5};
+  tank.fluid[0].max = {0.501, 0, 0.501};
+  BoundaryBox walls;
+  walls.min = {0, 0, 0};
+  walls.max = {1, 0, 1};
+  walls.layers = 3;
+  tank.boundaries.push_back(walls);
+  EXPECT_EQ(build_particles(tank, 13'000).size(), 4u + 1005u * 1005u - 999u * 999u);
+  EXPECT_THROW(build_particles(tank, 12'000), InputError);
+
+  RunOptions opt;
+  opt.out_dir = fresh_dir("sekiryu_test_max_particles");
+  opt.device = Device::cpu;
+  opt.max_particles = build_particles(falling_block()).size() - 1;
+  EXPECT_THROW(run_scene(falling_block(), opt, {}), InputError);
 }
 
 // A gauge outside the domain stops the run before its first step (the products would refuse it

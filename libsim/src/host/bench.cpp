@@ -39,7 +39,8 @@ BenchCase bench_one(double dp, bool ds, Device dev, const BenchOptions& a) {
   if (a.scene_case == "granular-corrected")  // velocity_gradient: corrected (docs/scene.md)
     for (Material& m : scene.materials) m.velocity_gradient = VelocityGradient::corrected;
   if (a.cells_per_support > 0) scene.neighbours.cells_per_support = a.cells_per_support;
-  const ParticleSet p = a.make_scene ? std::move(made.particles) : build_particles(scene);
+  // The size is what the bench was asked for: only the lattice's own bound (2^32) applies.
+  const ParticleSet p = a.make_scene ? std::move(made.particles) : build_particles(scene, UINT32_MAX);
   const double build_s = std::chrono::duration<double>(clk::now() - tb).count();
   auto e = make_engine(scene, p, dev);
   for (long i = 0; i < a.warmup; ++i) e->step();

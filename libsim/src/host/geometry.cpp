@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "../engine/factory.h"
@@ -62,6 +64,59 @@ BoundaryShape shape_of(const BoundaryBox& bb, double dp, int dim) {
   return s;
 }
 
+// Lattice points per axis of [mn, mx], in double: a dp typo gives counts far past int64.
+double lattice_points(double mn, double mx, double dp) {
+  return std::max(0.0, std::floor(mx / dp + 1e-6) - std::ceil(mn / dp - 1e-6) + 1);
+}
+
+// An upper bound of what build_particles makes (exact for boxes that do not overlap), from the
+// boxes' extents alone, so that a scene over the limit is refused before anything is counted.
+void check_particle_count(const SceneConfig& s, size_t max_particles) {
+  const double dp = s.dp;
+  const int dim = s.dimension;
+  double total = 0, largest = -1;
+  std::string largest_what;
+  auto account = [&](double n, const std::string& what) {
+    total += n;
+    if (n > largest) {
+      largest = n;
+      largest_what = what;
+    }
+  };
+  for (size_t b = 0; b < s.fluid.size(); ++b) {
+    const FluidBox& fb = s.fluid[b];
+    double n = 1;
+    for (int a = 0; a < 3; ++a)
+      if (!(dim == 2 && a == 1)) n *= lattice_points(component(fb.min, a), component(fb.max, a), dp);
+    account(n, "fluid[" + std::to_string(b) + "]" + (fb.line.empty() ? "" : " at " + fb.line));
+  }
+  for (size_t b = 0; b < s.boundaries.size(); ++b) {
+    const BoundaryBox& bb = s.boundaries[b];
+    const bool lo[3] = {bb.faces.xmin, dim == 3 && bb.faces.ymin, bb.faces.zmin};
+    const bool hi[3] = {bb.faces.xmax, dim == 3 && bb.faces.ymax, bb.faces.zmax};
+    double outer = 1, hollow = 1;  // a surface box is its grown box less the inside no face layer reaches
+    for (int a = 0; a < 3; ++a) {
+      if (dim == 2 && a == 1) continue;
+      const double n = lattice_points(component(bb.min, a), component(bb.max, a), dp);
+      const double grown = bb.fill == BoxFill::solid ? n : n + (lo[a] ? bb.layers - 1 : 0) + (hi[a] ? bb.layers - 1 : 0);
+      outer *= grown;
+      hollow *= std::max(0.0, grown - (lo[a] ? double(bb.layers) : 0.0) - (hi[a] ? double(bb.layers) : 0.0));
+    }
+    account(bb.fill == BoxFill::solid ? outer : outer - hollow, "boundaries[" + std::to_string(b) + "]" + (bb.line.empty() ? "" : " at " + bb.line));
+  }
+  const double limit = std::min(double(max_particles), double(UINT32_MAX));
+  if (!(total <= limit)) {
+    char b[256];
+    std::snprintf(b, sizeof b,
+                  "dp = %g m gives %.4g particles (the most in %s: %.4g), about %.3g GiB at %g bytes/particle, more "
+                  "than the limit of %.0f",
+                  dp, total, largest_what.c_str(), largest, total * kBytesPerParticle / (1024.0 * 1024.0 * 1024.0),
+                  kBytesPerParticle, limit);
+    throw InputError(s.file + ": " + b + "; raise dp or the limit (sekiryu run --max-particles" +
+                     (limit < double(max_particles) ? ", at most 2^32" : "") + ")");
+  }
+}
+
 template <class F>
 void for_box(const IndexBox& b, F&& f) {
   for (int64_t k = b.lo[2]; k <= b.hi[2]; ++k)
@@ -71,7 +126,7 @@ void for_box(const IndexBox& b, F&& f) {
 
 }  // namespace
 
-ParticleSet build_particles(const SceneConfig& s) {
+ParticleSet build_particles(const SceneConfig& s, size_t max_particles) {
   if (!s.particles_file.empty()) {  // prepared by `sekiryu prepare` (libterrain)
     SnapshotMeta m;
     ParticleSet p = read_snapshot(s.particles_file, &m);
@@ -97,6 +152,7 @@ ParticleSet build_particles(const SceneConfig& s) {
       throw InputError(s.particles_file + ": holds no fluid particle (and the scene has no inlet to feed one)");
     return p;
   }
+  check_particle_count(s, max_particles);
   const double dp = s.dp;
   const int dim = s.dimension;
   ParticleSet p;

@@ -44,7 +44,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   namespace fs = std::filesystem;
   auto log = [&](const std::string& s) { if (hooks.log) hooks.log(s); };
   const double t_end = opt.t_end > 0 ? opt.t_end : scene.t_end;
-  const ParticleSet built = build_particles(scene);
+  const ParticleSet built = build_particles(scene, opt.max_particles);
   ParticleSet resumed;
   SnapshotMeta resumed_meta;
   SceneConfig sc = scene;

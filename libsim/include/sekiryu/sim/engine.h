@@ -2,6 +2,7 @@
 // The solver's public face: build an engine from a scene and its particles, step it, read
 // particles back. Backends (OpenMP CPU, CUDA) share one generic implementation; this header
 // needs no CUDA.
+#include <cstddef>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -127,7 +128,14 @@ const char* outflow_reason_name(Engine::OutflowReason r);  // "xmin", ..., "off_
 std::unique_ptr<Engine> make_engine(const SceneConfig& scene, const ParticleSet& particles,
                                     Device device);
 
+// The particle limit of `sekiryu run` and `sekiryu prepare` (--max-particles), and the memory a
+// particle costs the solver (host + device) in the messages that refuse a scene over it.
+inline constexpr size_t kDefaultMaxParticles = 50'000'000;
+inline constexpr double kBytesPerParticle = 150;
+
 // Lattice particles for the scene's fluid and boundary boxes (boundary wins where they meet).
-ParticleSet build_particles(const SceneConfig& scene);
+// Throws InputError, before any loop or allocation, when the boxes' lattice holds more than
+// max_particles points (a dp typo must not hang the run counting 10^12 points).
+ParticleSet build_particles(const SceneConfig& scene, size_t max_particles = kDefaultMaxParticles);
 
 }  // namespace sekiryu

@@ -15,6 +15,7 @@ struct RunOptions {
   double t_end = 0;          // s; 0: the scene's time.end
   long max_steps = 0;        // 0: unlimited
   std::string restart;       // snapshot to continue from (its time, step and particles)
+  size_t max_particles = kDefaultMaxParticles;  // a scene whose boxes make more is refused
 };
 
 struct Progress {
