@@ -123,6 +123,37 @@ TEST(RunErrors, ParticleCountOverTheLimitIsRefusedBeforeCounting) {
   EXPECT_THROW(run_scene(falling_block(), opt, {}), InputError);
 }
 
+// An output.every typo (1e-12 s, or a denormal 1e-320 s) is refused before the run with the
+// snapshot count it implies (the run used to loop for ever stepping the next output time past
+// the current one), and writes nothing; the next output time comes without such a loop.
+TEST(RunErrors, SnapshotCountOverTheLimitIsRefusedBeforeTheRun) {
+  for (const double every : {1e-12, 1e-320}) {
+    SceneConfig s = falling_block();
+    s.output.every = every;
+    RunOptions opt;
+    opt.out_dir = fresh_dir("sekiryu_test_every");
+    opt.device = Device::cpu;
+    try {
+      run_scene(s, opt, {});
+      ADD_FAILURE() << "output.every = " << every << " was accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind("falling.yaml: output.every = ", 0), 0u) << m;
+      EXPECT_NE(m.find(every == 1e-12 ? "1e-12 s writes 2e+12 snapshots to t = 2 s" : "writes inf snapshots"),
+                std::string::npos) << m;
+      EXPECT_NE(m.find("the limit of 100000"), std::string::npos) << m;
+    }
+    EXPECT_FALSE(std::filesystem::exists(opt.out_dir));
+  }
+  EXPECT_DOUBLE_EQ(next_output_time(0, 0.25), 0.25);
+  EXPECT_DOUBLE_EQ(next_output_time(0.25, 0.25), 0.5);
+  EXPECT_DOUBLE_EQ(next_output_time(0.3, 0.25), 0.5);
+  EXPECT_DOUBLE_EQ(next_output_time(0.5 * (1 - 1e-13), 0.25), 0.75);  // within the tolerance: that one is due
+  const double late = next_output_time(1e6, 1e-300);  // 10^306 outputs before it: no stepping through them
+  EXPECT_GT(late, 1e6);
+  EXPECT_LT(late, 1e6 * (1 + 1e-9));
+}
+
 // A gauge outside the domain stops the run before its first step (the products would refuse it
 // after hours of running), naming the gauge's line; one inside, at the domain's edge, is taken.
 TEST(RunErrors, GaugeOutsideTheDomainIsRefusedBeforeTheRun) {

@@ -40,10 +40,23 @@ std::vector<OutflowRow> read_outflow_csv(const std::string& path) {
   return rows;
 }
 
+double next_output_time(double t, double every) {
+  const double past = t * (1 + 1e-12);
+  double k = std::max(1.0, std::floor(past / every) + 1);
+  for (int i = 0; i < 4 && k * every <= past; ++i) ++k;  // floor's rounding: once at most
+  return k * every;
+}
+
 RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks) {
   namespace fs = std::filesystem;
   auto log = [&](const std::string& s) { if (hooks.log) hooks.log(s); };
   const double t_end = opt.t_end > 0 ? opt.t_end : scene.t_end;
+  if (const double n = scene.output.every > 0 ? t_end / scene.output.every + 1 : 2; !(n <= kMaxSnapshots)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "output.every = %g s writes %.4g snapshots to t = %g s, more than the limit of %.0f",
+                  scene.output.every, n, t_end, kMaxSnapshots);
+    throw InputError(scene.file + ": " + b + "; raise output.every");
+  }
   const ParticleSet built = build_particles(scene, opt.max_particles);
   ParticleSet resumed;
   SnapshotMeta resumed_meta;
@@ -323,8 +336,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   const auto w0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(); };
   const double every = scene.output.every > 0 ? scene.output.every : t_end;
-  double next_out = every;
-  while (next_out <= engine->time() * (1 + 1e-12)) next_out += every;
+  double next_out = next_output_time(engine->time(), every);
   double next_progress = 0;
   try {
     while (engine->time() < t_end * (1 - 1e-12) && (opt.max_steps == 0 || engine->steps() < opt.max_steps)) {
@@ -335,7 +347,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
         ParticleSet p;
         engine->download(p);
         write(p, engine->meta());
-        while (next_out <= engine->time() * (1 + 1e-12)) next_out += every;
+        next_out = next_output_time(engine->time(), every);
       }
       const double w = wall();
       if (hooks.on_progress && (w >= next_progress || last)) {

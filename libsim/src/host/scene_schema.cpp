@@ -387,7 +387,7 @@ const std::vector<Key<DomainConfig>>& domain_keys() {
 
 const std::vector<Key<OutputConfig>>& output_keys() {
   static const std::vector<Key<OutputConfig>> keys = {
-      num_key<&OutputConfig::every>("every", "s", kNonNegative, "", "", false, false,
+      num_key<&OutputConfig::every>("every", "s", kNonNegative, "time.end / every ≤ 100000 snapshots", "", false, false,
               "Simulated time between snapshots. 0 writes only the last one"),
       bool_key<&OutputConfig::vtk>("vtk", "",
               "Also write `.vtu` + `.pvd` files next to the HDF5 snapshots"),

@@ -9,6 +9,10 @@
 
 namespace sekiryu {
 
+// A run writes at most this many snapshots (time.end / output.every + 1): a typo in output.every
+// is refused before the run instead of filling the disk or looping.
+inline constexpr double kMaxSnapshots = 100'000;
+
 struct RunOptions {
   std::string out_dir;       // snapshots go to out_dir/snapshots/snap_NNNN.h5
   Device device = Device::automatic;
@@ -44,6 +48,10 @@ struct RunResult {
 };
 
 RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks);
+
+// The first output time k * every (k >= 1) after t, without stepping through the ones before
+// (a restart late in a run of tiny `every`).
+double next_output_time(double t, double every);
 
 // RUN/outflow.csv, which run_scene writes with outflow (docs/products.md, "Outflow"): its header,
 // and per row what its readers use (the restart, the erosion rasters) with the row's text.
