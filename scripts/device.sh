@@ -202,7 +202,7 @@ run_modes() (
       demo=*)  # a prepared scene folder carried along (.devscenes/...): time to solution; log and entrainment back
         d=${step#demo=}; n=$(basename "$d"); mkdir -p "$OUT/$n"
         TIMEFORMAT="$n: %R s wall (run, prepared scene read included)"
-        { time "$B/sekiryu" run "$d/scene.yaml" --device cuda --no-vtk --out "/tmp/runs/$n" > "$OUT/$n/run.log" 2>&1 ; } 2>> "$OUT/demo_times.txt"
+        { time "$B/sekiryu" run "$d/scene.yaml" --device cuda --no-vtk --overwrite --out "/tmp/runs/$n" > "$OUT/$n/run.log" 2>&1 ; } 2>> "$OUT/demo_times.txt"
         cp "/tmp/runs/$n/entrainment.csv" "$OUT/$n/" 2>/dev/null; tail -3 "$OUT/$n/run.log"; tail -1 "$OUT/demo_times.txt" ;;
       large=*) "$B/sekiryu" bench --device cuda --particles "${step#large=}" --settings dualsphysics --cells-per-support 1 \
                  --steps 8 --warmup 2 --no-output --json "$OUT/bench_cuda_largest.json" 2>&1 | tee "$OUT/bench_cuda_largest.log" ;;

@@ -25,7 +25,7 @@ struct RunArgs {
   std::string scene, out, device = "auto";
   double t_end = 0;
   long max_steps = 0;
-  bool no_vtk = false;
+  bool no_vtk = false, overwrite = false;
   std::string restart;
   size_t max_particles = kDefaultMaxParticles;
 };
@@ -35,12 +35,17 @@ int run_main(const RunArgs& a) {
   SceneConfig scene = load_scene(a.scene);
   if (a.no_vtk) scene.output.vtk = false;
   RunOptions opt;
-  opt.out_dir = a.out.empty() ? ("runs/" + scene.name) : a.out;
+  // A restart continues the run its checkpoint belongs to: RUN/snapshots/snap_NNNN.h5 -> RUN.
+  const fs::path from = fs::path(a.restart).lexically_normal();
+  const bool in_run = !a.restart.empty() && from.parent_path().filename() == "snapshots";
+  opt.out_dir = !a.out.empty() ? a.out : in_run ? from.parent_path().parent_path().string() : ("runs/" + scene.name);
+  if (opt.out_dir.empty()) opt.out_dir = ".";
   opt.device = parse_device(a.device);
   opt.t_end = a.t_end;
   opt.max_steps = a.max_steps;
   opt.restart = a.restart;
   opt.max_particles = a.max_particles;
+  opt.overwrite = a.overwrite;
   const bool tty = isatty(fileno(stderr));
   RunHooks hooks;
   hooks.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
@@ -98,6 +103,7 @@ std::function<int()> add_run(CLI::App& app) {
   c->add_option("--t-end", a->t_end, "Override time.end (s)")->check(CLI::PositiveNumber);
   c->add_option("--max-steps", a->max_steps, "Stop after this many steps")->check(CLI::PositiveNumber);
   c->add_flag("--no-vtk", a->no_vtk, "Write HDF5 snapshots only");
+  c->add_flag("--overwrite", a->overwrite, "Replace the run in the output folder (its snapshots and series)");
   c->add_option("--restart", a->restart, "Continue from this snapshot (checkpoint) of the same scene")
       ->check(CLI::ExistingFile);
   c->add_option("--max-particles", a->max_particles, "Refuse a scene whose boxes make more particles than this")

@@ -154,6 +154,44 @@ TEST(RunErrors, SnapshotCountOverTheLimitIsRefusedBeforeTheRun) {
   EXPECT_LT(late, 1e6 * (1 + 1e-9));
 }
 
+// A run into a folder that holds a run's snapshots is refused (it used to overwrite the first
+// snapshots and leave the old later ones, which export then read as one run), naming the
+// folder and both ways on; overwrite replaces the run's outputs and keeps other files.
+TEST(RunErrors, ExistingRunFolderIsRefusedUnlessOverwritten) {
+  SceneConfig s = falling_block();
+  s.t_end = 0.04;
+  RunOptions opt;
+  opt.out_dir = fresh_dir("sekiryu_test_existing");
+  opt.device = Device::cpu;
+  ASSERT_TRUE(run_scene(s, opt, {}).ok);
+  const std::string snaps = opt.out_dir + "/snapshots/";
+  ASSERT_TRUE(std::filesystem::exists(snaps + "snap_0002.h5"));
+  std::ofstream(opt.out_dir + "/notes.txt") << "kept\n";
+  s.t_end = 0.02;
+  try {
+    run_scene(s, opt, {});
+    ADD_FAILURE() << "a second run into the folder was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(opt.out_dir + ": holds the snapshots of an earlier run", 0), 0u) << m;
+    EXPECT_NE(m.find("--overwrite"), std::string::npos) << m;
+    EXPECT_NE(m.find("--restart"), std::string::npos) << m;
+  }
+  EXPECT_TRUE(std::filesystem::exists(snaps + "snap_0002.h5")) << "the refused run touched the folder";
+  RunOptions both = opt;
+  both.overwrite = true;
+  both.restart = snaps + "snap_0001.h5";
+  EXPECT_THROW(run_scene(s, both, {}), InputError);
+  RunOptions over = opt;
+  over.overwrite = true;
+  const RunResult r = run_scene(s, over, {});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.snapshots, 2);
+  EXPECT_TRUE(std::filesystem::exists(snaps + "snap_0001.h5"));
+  EXPECT_FALSE(std::filesystem::exists(snaps + "snap_0002.h5")) << "a snapshot of the replaced run is left";
+  EXPECT_TRUE(std::filesystem::exists(opt.out_dir + "/notes.txt"));
+}
+
 // A gauge outside the domain stops the run before its first step (the products would refuse it
 // after hours of running), naming the gauge's line; one inside, at the domain's edge, is taken.
 TEST(RunErrors, GaugeOutsideTheDomainIsRefusedBeforeTheRun) {

@@ -47,6 +47,24 @@ double next_output_time(double t, double every) {
   return k * every;
 }
 
+namespace {
+
+bool holds_snapshots(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "snapshots", ec))
+    if (e.path().extension() == ".h5") return true;
+  return false;
+}
+
+// What a run writes in its folder; --overwrite removes these and nothing else (a scene or
+// products the user keeps there stay).
+void remove_run_outputs(const std::filesystem::path& dir) {
+  for (const char* p : {"snapshots", "vtk", "outflow.csv", "inflow.csv", "entrainment.csv"})
+    std::filesystem::remove_all(dir / p);
+}
+
+}  // namespace
+
 RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks) {
   namespace fs = std::filesystem;
   auto log = [&](const std::string& s) { if (hooks.log) hooks.log(s); };
@@ -57,6 +75,12 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
                   scene.output.every, n, t_end, kMaxSnapshots);
     throw InputError(scene.file + ": " + b + "; raise output.every");
   }
+  if (opt.overwrite && !opt.restart.empty())
+    throw InputError(opt.out_dir + ": --overwrite and --restart exclude each other (a restart continues the run "
+                     "in its folder)");
+  if (opt.restart.empty() && !opt.overwrite && holds_snapshots(opt.out_dir))
+    throw InputError(opt.out_dir + ": holds the snapshots of an earlier run; give --overwrite to replace it, or "
+                     "--restart SNAP to continue it from one of its snapshots");
   const ParticleSet built = build_particles(scene, opt.max_particles);
   ParticleSet resumed;
   SnapshotMeta resumed_meta;
@@ -86,6 +110,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   if (!opt.restart.empty())
     engine->resume_at(resumed_meta.time, resumed_meta.step, resumed_meta.dt, built.size() ? built.id.back() + 1 : 0);
   const fs::path snapdir = fs::path(opt.out_dir) / "snapshots";
+  if (opt.overwrite) remove_run_outputs(opt.out_dir);
   fs::create_directories(snapdir);
 
   RunResult res;

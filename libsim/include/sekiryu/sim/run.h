@@ -20,6 +20,9 @@ struct RunOptions {
   long max_steps = 0;        // 0: unlimited
   std::string restart;       // snapshot to continue from (its time, step and particles)
   size_t max_particles = kDefaultMaxParticles;  // a scene whose boxes make more is refused
+  // An out_dir that holds a run's snapshots is refused unless this is set (its snapshots and
+  // series are then removed first) or the run continues it (restart).
+  bool overwrite = false;
 };
 
 struct Progress {
@@ -47,6 +50,8 @@ struct RunResult {
   Device device = Device::cpu;
 };
 
+// Throws InputError before anything is written on a bad scene or options (too many particles or
+// snapshots, an existing run folder without overwrite).
 RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks);
 
 // The first output time k * every (k >= 1) after t, without stepping through the ones before
