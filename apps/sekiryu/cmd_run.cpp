@@ -51,8 +51,14 @@ int run_main(const RunArgs& a) {
   hooks.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
   std::unique_ptr<post::PvdSeries> pvd;
   if (scene.output.vtk) {
-    fs::create_directories(fs::path(opt.out_dir) / "vtk");
-    pvd = std::make_unique<post::PvdSeries>((fs::path(opt.out_dir) / "vtk" / "particles.pvd").string());
+    // Made once the run has passed its checks, so that a refused scene leaves no folder; a
+    // restart keeps the series' entries up to its checkpoint.
+    hooks.on_start = [&](const SnapshotMeta& start) {
+      fs::create_directories(fs::path(opt.out_dir) / "vtk");
+      const std::string path = (fs::path(opt.out_dir) / "vtk" / "particles.pvd").string();
+      pvd = opt.restart.empty() ? std::make_unique<post::PvdSeries>(path)
+                                : std::make_unique<post::PvdSeries>(path, start.time);
+    };
     hooks.on_snapshot = [&](const ParticleSet& p, const SnapshotMeta& m, const std::string&, int idx) {
       char name[64];
       std::snprintf(name, sizeof name, "particles_%04d.vtu", idx);

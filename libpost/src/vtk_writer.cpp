@@ -6,10 +6,13 @@
 #include <array>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -61,6 +64,23 @@ std::string xml_escape(std::string_view s) {
       case '"': r += "&quot;"; break;
       default: r += ch;
     }
+  }
+  return r;
+}
+
+std::string xml_unescape(std::string_view s) {
+  static constexpr std::pair<std::string_view, char> kEntities[] = {{"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}};
+  std::string r;
+  for (size_t i = 0; i < s.size();) {
+    bool hit = false;
+    for (const auto& [e, c] : kEntities)
+      if (s.substr(i, e.size()) == e) {
+        r += c;
+        i += e.size();
+        hit = true;
+        break;
+      }
+    if (!hit) r += s[i++];
   }
   return r;
 }
@@ -189,6 +209,28 @@ void write_points_vtp(const std::string& path, const std::vector<Vec3d>& points,
 }
 
 PvdSeries::PvdSeries(std::string pvd_path) : path_(std::move(pvd_path)) {}
+
+PvdSeries::PvdSeries(std::string pvd_path, double keep_until) : path_(std::move(pvd_path)) {
+  std::ifstream in(path_);
+  auto attr = [](const std::string& line, const char* name, std::string& out) {
+    const std::string key = std::string(" ") + name + "=\"";
+    const size_t a = line.find(key);
+    if (a == std::string::npos) return false;
+    const size_t b = line.find('"', a + key.size());
+    if (b == std::string::npos) return false;
+    out = line.substr(a + key.size(), b - a - key.size());
+    return true;
+  };
+  for (std::string line; std::getline(in, line);) {
+    std::string ts, file;
+    if (line.find("<DataSet") == std::string::npos || !attr(line, "timestep", ts) || !attr(line, "file", file)) continue;
+    char* end = nullptr;
+    const double t = std::strtod(ts.c_str(), &end);
+    // %.9g in the file: the checkpoint's own entry may read back a rounding above keep_until.
+    if (end == ts.c_str() || !(t <= keep_until * (1 + 1e-8))) continue;
+    entries_.emplace_back(t, xml_unescape(file));
+  }
+}
 
 void PvdSeries::add(double time, const std::string& vtu_file_relative) {
   entries_.emplace_back(time, vtu_file_relative);

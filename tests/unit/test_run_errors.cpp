@@ -363,8 +363,14 @@ TEST(RunRestart, ContinuesFromCheckpointToTheSameState) {
   const std::string mid = a.out_dir + "/snapshots/snap_0001.h5";
   const RunOptions b = restart_options(a, "sekiryu_test_restart_b",
                                        [&](const std::string& to) { std::filesystem::copy_file(mid, to); });
-  const RunResult rb = run_scene(s, b, {});
+  RunHooks hooks;
+  double start = -1;
+  hooks.on_start = [&](const SnapshotMeta& m) { start = m.time; };
+  const RunResult rb = run_scene(s, b, hooks);
   ASSERT_TRUE(rb.ok) << rb.error;
+  SnapshotMeta mid_meta;
+  read_snapshot(mid, &mid_meta);
+  EXPECT_EQ(start, mid_meta.time) << "on_start is given the checkpoint (the VTK series is kept up to it)";
   SnapshotMeta ma, mb;
   const ParticleSet pa = read_snapshot(a.out_dir + "/snapshots/snap_0002.h5", &ma);
   const ParticleSet pb = read_snapshot(b.out_dir + "/snapshots/snap_0002.h5", &mb);

@@ -204,4 +204,39 @@ TEST_F(VtkWriter, PvdListsEntriesInOrder) {
   EXPECT_NE(slurp(pvd).find("timestep=\"1.00000001\""), std::string::npos);
 }
 
+// A restart continues the series: the index keeps the entries up to the checkpoint's time
+// (it used to list the continued run's snapshots only) and the new ones follow; entries past
+// the checkpoint, from the run being continued, go.
+TEST_F(VtkWriter, PvdContinuedKeepsEntriesUpToTheCheckpoint) {
+  const fs::path pvd = dir_ / "continued.pvd";
+  {
+    post::PvdSeries first(pvd.string());
+    for (int k = 0; k < 5; ++k) first.add(0.1 * k, "p_000" + std::to_string(k) + ".vtu");
+    first.add(0.5, "a&b.vtu");
+  }
+  post::PvdSeries continued(pvd.string(), 0.2);  // restart from p_0002 (t = 0.2)
+  EXPECT_EQ(tags(slurp(pvd), "DataSet").size(), 6u) << "nothing is rewritten before the first add";
+  continued.add(0.3, "p_0003.vtu");
+  std::vector<std::string> sets = tags(slurp(pvd), "DataSet");
+  ASSERT_EQ(sets.size(), 4u);
+  const char* files[] = {"p_0000.vtu", "p_0001.vtu", "p_0002.vtu", "p_0003.vtu"};
+  const char* times[] = {"0", "0.1", "0.2", "0.3"};
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(attr(sets[i], "file"), files[i]);
+    EXPECT_EQ(attr(sets[i], "timestep"), times[i]);
+  }
+  // Escaped names come back as written; a missing index starts empty.
+  post::PvdSeries again(pvd.string(), 1.0);
+  again.add(0.6, "a&b.vtu");
+  post::PvdSeries twice(pvd.string(), 1.0);
+  twice.add(0.7, "z.vtu");
+  sets = tags(slurp(pvd), "DataSet");
+  ASSERT_EQ(sets.size(), 6u);
+  EXPECT_EQ(attr(sets[4], "file"), "a&amp;b.vtu");
+  EXPECT_EQ(attr(sets[5], "file"), "z.vtu");
+  post::PvdSeries fresh((dir_ / "none.pvd").string(), 1.0);
+  fresh.add(0, "x.vtu");
+  EXPECT_EQ(tags(slurp(dir_ / "none.pvd"), "DataSet").size(), 1u);
+}
+
 }  // namespace

@@ -357,6 +357,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     res.last_snapshot = path;
     ++index;
   };
+  if (hooks.on_start) hooks.on_start(opt.restart.empty() ? engine->meta() : resumed_meta);
   if (opt.restart.empty()) write(initial, engine->meta());
   const auto w0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(); };

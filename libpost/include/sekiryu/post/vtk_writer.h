@@ -31,6 +31,9 @@ void write_points_vtp(const std::string& path, const std::vector<Vec3d>& points,
 class PvdSeries {
  public:
   explicit PvdSeries(std::string pvd_path);
+  // Continues the index at pvd_path (a restart): keeps its entries at times up to keep_until,
+  // the checkpoint's, and appends after them; no file or no entry starts an empty one.
+  PvdSeries(std::string pvd_path, double keep_until);
   void add(double time, const std::string& vtu_file_relative);
  private:
   std::string path_;

@@ -37,6 +37,9 @@ struct RunHooks {
       on_snapshot;
   std::function<void(const Progress&)> on_progress;
   std::function<void(const std::string&)> log;
+  // Once the run is checked and its folder ready, before the first snapshot, with the state it
+  // starts from (a restart's checkpoint: its time).
+  std::function<void(const SnapshotMeta& start)> on_start;
 };
 
 struct RunResult {
