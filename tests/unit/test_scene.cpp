@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <initializer_list>
 #include <string>
 
@@ -237,6 +239,30 @@ TEST(Scene, OutflowFacesAndTerrainOutflow) {
   expect_error(kMinimal + "domain:\n  periodic: [x]\n  outflow: [xmin]\n",
                {"mem.yaml:7:", "domain.outflow", "axis x is periodic"});
   expect_error(kMinimal + "domain:\n  terrain_outflow: maybe\n", {"mem.yaml:6:", "domain.terrain_outflow"});
+}
+
+// A gauge list is bounded before it is read (100,000), and its names are checked for
+// uniqueness in linear time: 700,000 gauges were still parsing after 60 s (each name was
+// compared with every earlier one). A list at the limit now parses in seconds.
+TEST(SceneErrors, GaugeListIsBoundedAndReadInLinearTime) {
+  std::string over = kMinimal + "gauges: [";
+  for (size_t k = 0; k <= kMaxGauges; ++k) over += "{}, ";
+  over += "{}]\n";
+  expect_error(over, {"mem.yaml:5: gauges: 100002 gauges, more than the limit of 100000"});
+  // Names of 200 characters that differ only at their end: comparing each with every earlier
+  // one took 67 s for this list, its reading takes a few.
+  std::string full = kMinimal + "gauges:\n";
+  const std::string prefix(200, 'g');
+  for (size_t k = 0; k < kMaxGauges; ++k)
+    full += "  - {name: " + prefix + std::to_string(k) + ", type: point, position: [0.5, 0.5, 0.5]}\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(parse_scene(full, "mem.yaml").gauges.size(), kMaxGauges);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("  %zu gauges parsed in %.2f s\n", kMaxGauges, s);
+  EXPECT_LT(s, 30.0);
+  expect_error(kMinimal + "gauges:\n  - {name: a, type: point, position: [0, 0, 0]}\n"
+               "  - {name: b, type: point, position: [0, 0, 0]}\n  - {name: a, type: point, position: [0, 0, 0]}\n",
+               {"mem.yaml:8:", "gauges[2].name", "duplicate gauge name 'a', already used by gauges[0]"});
 }
 
 TEST(SceneErrors, MissingFile) {

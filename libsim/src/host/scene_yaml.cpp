@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include "sekiryu/sim/scene.h"
@@ -115,6 +116,9 @@ void read_materials(const Field& list, SceneConfig& s) {
 }
 
 void read_gauges(const Field& list, int dim, std::vector<GaugeConfig>& out) {
+  if (list.present() && list.node.IsSequence() && list.node.size() > kMaxGauges)
+    list.fail(std::to_string(list.node.size()) + " gauges, more than the limit of " + std::to_string(kMaxGauges));
+  std::unordered_map<std::string, size_t> index;  // name -> first use: unique names in linear time
   for (const Field& item : items(list)) {
     const Map m(item, key_names(gauge_keys()));
     GaugeConfig& g = out.emplace_back();
@@ -124,9 +128,8 @@ void read_gauges(const Field& list, int dim, std::vector<GaugeConfig>& out) {
     if (g.name.empty()) name.fail("a gauge needs a non-empty name (it names the file gauges_<name>.csv)");
     if (g.name.find_first_of("/\\") != std::string::npos)
       name.fail(show(name.node) + " holds a path separator (the name is a file name part: gauges_<name>.csv)");
-    for (std::size_t j = 0; j + 1 < out.size(); ++j)
-      if (out[j].name == g.name)
-        name.fail("duplicate gauge name " + show(name.node) + ", already used by gauges[" + std::to_string(j) + "]");
+    if (const auto [at, fresh] = index.emplace(g.name, out.size() - 1); !fresh)
+      name.fail("duplicate gauge name " + show(name.node) + ", already used by gauges[" + std::to_string(at->second) + "]");
     read(m.need("type"), g.type, kGaugeKinds);
     const std::string type = name_in(kGaugeKinds, g.type);
     auto refuse = [&](std::string_view k, const char* types) {
@@ -360,6 +363,7 @@ SceneConfig build(const Field& top) {
   // Motions first, so that boundaries can refer to them.
   for (const Field& item : items(root["motions"])) {
     const Map m(item, key_names(motion_keys()));
+    if (s.motions.size() == 16) item.fail("motions and inlets share 16 slots: more than 16 motions");
     Motion& mo = s.motions.emplace_back();
     const Field name = m.need("name");
     read(name, mo.name);

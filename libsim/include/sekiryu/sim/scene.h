@@ -18,6 +18,10 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Sizes the reader bounds before it loops over them (docs/scene.md): a gauge list is read and
+// checked item by item.
+inline constexpr size_t kMaxGauges = 100'000;
+
 enum class KernelKind { wendland, cubic };
 enum class ViscosityKind { artificial, laminar, laminar_sps };
 // How the Morris term combines two particles' effective viscosities (materials only).
