@@ -241,6 +241,22 @@ TEST(Scene, OutflowFacesAndTerrainOutflow) {
   expect_error(kMinimal + "domain:\n  terrain_outflow: maybe\n", {"mem.yaml:6:", "domain.terrain_outflow"});
 }
 
+// Names become file names and HDF5 attributes: a 50 MB scene name used to pass the reader and
+// leave an empty snapshots/ folder. Over 255 characters is refused, quoting only the name's start.
+TEST(SceneErrors, NamesLongerThanTheLimitAreRefused) {
+  const std::string at_limit(kMaxNameLength, 'a'), over(kMaxNameLength + 45, 'b');
+  EXPECT_EQ(parse_scene(kMinimal + "name: " + at_limit + "\n", "mem.yaml").name, at_limit);
+  const std::string msg = error_of(kMinimal + "name: " + over + "\n");
+  EXPECT_EQ(msg, "mem.yaml:5: name: a name of 300 characters ('" + std::string(32, 'b') +
+                     "...'), more than the limit of 255");
+  expect_error(kMinimal + "gauges:\n  - {name: " + over + ", type: point, position: [0, 0, 0]}\n",
+               {"mem.yaml:6:", "gauges[0].name", "300 characters"});
+  expect_error("materials:\n  - {name: " + over + ", rheology: newtonian, rho0: 1000, mu: 1}\n" + kMinimal,
+               {"mem.yaml:2:", "materials[0].name", "300 characters"});
+  expect_error(kMinimal + "motions:\n  - {name: " + over + ", velocity: [1, 0, 0]}\n",
+               {"mem.yaml:6:", "motions[0].name", "300 characters"});
+}
+
 // A gauge list is bounded before it is read (100,000), and its names are checked for
 // uniqueness in linear time: 700,000 gauges were still parsing after 60 s (each name was
 // compared with every earlier one). A list at the limit now parses in seconds.

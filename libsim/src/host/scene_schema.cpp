@@ -209,7 +209,7 @@ std::string xy_text(const Vec3d& v) { return "[" + num(v.x) + ", " + num(v.y) + 
 
 const std::vector<Key<SceneConfig>>& top_keys() {
   static const std::vector<Key<SceneConfig>> keys = {
-      str_key<&SceneConfig::name>("name", "non-empty",
+      str_key<&SceneConfig::name>("name", "non-empty, ≤ 255 characters",
               "Run name; the default output folder is `runs/<name>`"),
       int_key<&SceneConfig::dimension>("dimension", "—", {.lo = 2, .hi = 3}, "", "", false, false,
               "3-D, or 2-D in the x-z plane"),
@@ -441,7 +441,7 @@ const std::vector<Key<BoundaryBox>>& boundary_keys() {
 
 const std::vector<Key<Motion>>& motion_keys() {
   static const std::vector<Key<Motion>> keys = {
-      custom_key<Motion>("name", "string", "—", "non-empty, unique", "", true, &motion_name_text,
+      custom_key<Motion>("name", "string", "—", "non-empty, unique, ≤ 255 characters", "", true, &motion_name_text,
               "Name used by `boundaries[i].motion`"),
       vec_key<&Motion::velocity, Y::must_be_zero>("velocity", "m/s", "",
               "Velocity between `start` and `end`; at rest at other times"),
@@ -456,7 +456,7 @@ const std::vector<Key<Motion>>& motion_keys() {
 // Read by read_gauges (scene_yaml.cpp): which keys a gauge takes depends on its type.
 const std::vector<Key<GaugeConfig>>& gauge_keys() {
   static const std::vector<Key<GaugeConfig>> keys = {
-      custom_key<GaugeConfig>("name", "string", "—", "non-empty, unique, no `/` or `\\`", "", true, &gauge_name_text,
+      custom_key<GaugeConfig>("name", "string", "—", "non-empty, unique, ≤ 255 characters, no `/` or `\\`", "", true, &gauge_name_text,
               "File name part: `gauges_<name>.csv`"),
       with_names<kGaugeKinds>(custom_key<GaugeConfig>("type", "name", "—", "", "", true, &gauge_type_text,
               "`point`: pressure, pore pressure, velocity and flow depth at a point; `wall`: force of the flow on the boundary particles in a box (N; N/m in 2-D); `section`: discharge through a plane (m³/s; m²/s in 2-D)")),
@@ -477,7 +477,7 @@ const std::vector<Key<GaugeConfig>>& gauge_keys() {
 // Read by read_inlets (scene_yaml.cpp): points are [x, y], and the section's rules cross keys.
 const std::vector<Key<Inlet>>& inlet_keys() {
   static const std::vector<Key<Inlet>> keys = {
-      custom_key<Inlet>("name", "string", "—", "non-empty, unique", "", true, &inlet_name_text,
+      custom_key<Inlet>("name", "string", "—", "non-empty, unique, ≤ 255 characters", "", true, &inlet_name_text,
               "Names the inlet in messages"),
       custom_key<Inlet>("material", "string", "—", "a `name` from `materials`", "the first material", false, &inlet_material_text,
               "What flows in"),
@@ -497,7 +497,7 @@ const std::vector<Key<Inlet>>& inlet_keys() {
 
 const std::vector<Key<Material>>& material_keys() {
   static const std::vector<Key<Material>> keys = {
-      custom_key<Material>("name", "string", "—", "non-empty, unique", "", true, &material_name_text,
+      custom_key<Material>("name", "string", "—", "non-empty, unique, ≤ 255 characters", "", true, &material_name_text,
               "Name used by `fluid[i].material` (and by `sekiryu prepare`)"),
       num_key<&Material::rho0>("rho0", "kg/m³", kPositive, "", "", false, false,
               "Reference density of this phase (its own Tait EOS, one `c0` for all)"),

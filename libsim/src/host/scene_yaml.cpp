@@ -34,7 +34,7 @@ void read_materials(const Field& list, SceneConfig& s) {
     Material& mat = s.materials.emplace_back();
     mat.line = item.where();
     const Field name = m.need("name");
-    read(name, mat.name);
+    read_name(name, mat.name);
     for (std::size_t j = 0; j + 1 < s.materials.size(); ++j)
       if (s.materials[j].name == mat.name)
         name.fail("duplicate material name " + show(name.node) + ", already used by materials[" +
@@ -124,7 +124,7 @@ void read_gauges(const Field& list, int dim, std::vector<GaugeConfig>& out) {
     GaugeConfig& g = out.emplace_back();
     g.line = item.where();
     const Field name = m.need("name");
-    read(name, g.name);
+    read_name(name, g.name);
     if (g.name.empty()) name.fail("a gauge needs a non-empty name (it names the file gauges_<name>.csv)");
     if (g.name.find_first_of("/\\") != std::string::npos)
       name.fail(show(name.node) + " holds a path separator (the name is a file name part: gauges_<name>.csv)");
@@ -203,7 +203,7 @@ void read_inlets(const Field& list, SceneConfig& s) {
     Inlet& in = s.inlets.emplace_back();
     in.line = item.where();
     const Field name = m.need("name");
-    read(name, in.name);
+    read_name(name, in.name);
     for (std::size_t j = 0; j + 1 < s.inlets.size(); ++j)
       if (s.inlets[j].name == in.name)
         name.fail("duplicate inlet name " + show(name.node) + ", already used by inlets[" + std::to_string(j) + "]");
@@ -252,6 +252,7 @@ SceneConfig build(const Field& top) {
   read(root["dimension"], s.dimension, {.lo = 2, .hi = 3});
   const int dim = s.dimension;
   read_keys(root, top_keys(), s, dim);
+  check_name_length(root["name"], s.name);
   read_keys(Map(root["time"], key_names(time_keys())), time_keys(), s, dim);
 
   const Map kernel(root["kernel"], key_names(kernel_keys()));
@@ -366,7 +367,7 @@ SceneConfig build(const Field& top) {
     if (s.motions.size() == 16) item.fail("motions and inlets share 16 slots: more than 16 motions");
     Motion& mo = s.motions.emplace_back();
     const Field name = m.need("name");
-    read(name, mo.name);
+    read_name(name, mo.name);
     for (std::size_t j = 0; j + 1 < s.motions.size(); ++j)
       if (s.motions[j].name == mo.name)
         name.fail("duplicate motion name " + show(name.node) + ", already used by motions[" +

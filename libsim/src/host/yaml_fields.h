@@ -163,6 +163,18 @@ inline void read(const Field& f, std::string& out) {
   out = f.node.Scalar();
 }
 
+// A name (of the scene, a gauge, a material, ...): a string of at most kMaxNameLength
+// characters; the message quotes only its start.
+inline void check_name_length(const Field& f, const std::string& name) {
+  if (name.size() > kMaxNameLength)
+    f.fail("a name of " + std::to_string(name.size()) + " characters ('" + name.substr(0, 32) + "...'), more than the limit of " +
+           std::to_string(kMaxNameLength));
+}
+inline void read_name(const Field& f, std::string& out) {
+  read(f, out);
+  check_name_length(f, out);
+}
+
 // In 2-D (x-z plane) [x, z] is accepted and y is stored as 0. A position's y is ignored so
 // that a 3-D scene can be reused; a vector's y must be 0, because dropping e.g. a gravity
 // written along -y would silently change the physics.

@@ -18,8 +18,9 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Sizes the reader bounds before it loops over them (docs/scene.md): a gauge list is read and
-// checked item by item.
+// Sizes the reader bounds before it loops over them (docs/scene.md): names become file names
+// and HDF5 attributes, and a gauge list is read and checked item by item.
+inline constexpr size_t kMaxNameLength = 255;   // characters of the scene's and any item's name
 inline constexpr size_t kMaxGauges = 100'000;
 
 enum class KernelKind { wendland, cubic };
