@@ -214,6 +214,15 @@ Dtm load_dtm(const std::string& path, const std::string& crs, double reproject_r
     if ((has_nodata && (v == ndf || (std::isnan(nd) && std::isnan(v)))) || !std::isfinite(v))
       v = std::numeric_limits<float>::quiet_NaN();
   if (d.valid_count() == 0) throw InputError(path + ": every pixel of band 1 is nodata");
+  // An undeclared nodata value (1e30, -3.4e38) read as an elevation made lattice counts wrap;
+  // no terrain or depth lies 100 km from its datum.
+  for (size_t k = 0; k < d.z.size(); ++k)
+    if (std::abs(d.z[k]) > kMaxElevation) {
+      char b[160];
+      std::snprintf(b, sizeof b, ": band 1 row %zu column %zu holds an elevation of %.6g m, outside -%g .. %g m", k / size_t(d.nx),
+                    k % size_t(d.nx), double(d.z[k]), kMaxElevation, kMaxElevation);
+      throw InputError(path + b + "; if it marks missing data, declare it as nodata (gdal_edit.py -a_nodata VALUE)");
+    }
   return d;
 }
 

@@ -1,4 +1,5 @@
 // Dtm and polygons: what GDAL/OGR give back for analytic inputs, and the refusals.
+#include <gdal_priv.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -92,6 +93,33 @@ TEST(Dtm, RefusalsNameTheFileAndTheFix) {
   }
   const std::string mc = message([&] { load_dtm((dir / "corrupt.tif").string()); });
   EXPECT_NE(mc.find("corrupt.tif"), std::string::npos) << mc;
+}
+
+// A row of 1e30 m (an undeclared nodata value) used to be read as terrain, and prepare then
+// reported an unsigned-wrapped particle count; it is refused, naming the file, the pixel and
+// the value. Declared as nodata, the same raster loads with that row missing.
+TEST(Dtm, ElevationsFarFromTheDatumAreRefusedNamingThePixel) {
+  const auto dir = fresh_dir("dtm_far");
+  FauxDtmSpec s = faux(FauxShape::plane, 10, 10);
+  s.nodata = 1e30;
+  s.hole = Bounds2{s.x0, s.y0 - 6, s.x0 + 10, s.y0 - 5};  // row 5
+  const std::string declared = write_faux_dtm(s, (dir / "declared.tif").string());
+  EXPECT_EQ(load_dtm(declared).valid_count(), 90u);
+  const std::string undeclared = write_faux_dtm(s, (dir / "undeclared.tif").string());
+  {
+    GDALDataset* ds = GDALDataset::Open(undeclared.c_str(), GDAL_OF_RASTER | GDAL_OF_UPDATE);
+    ASSERT_NE(ds, nullptr);
+    ASSERT_EQ(ds->GetRasterBand(1)->DeleteNoDataValue(), CE_None);
+    GDALClose(ds);
+  }
+  try {
+    load_dtm(undeclared);
+    ADD_FAILURE() << "a row of 1e30 m was read as terrain";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(undeclared + ": band 1 row 5 column 0 holds an elevation of 1e+30 m, outside -100000 .. 100000 m", 0), 0u) << m;
+    EXPECT_NE(m.find("-a_nodata"), std::string::npos) << m;
+  }
 }
 
 TEST(Polygons, GeoJsonGeoPackageAndShapefileGiveTheSameAreaAndAttributes) {

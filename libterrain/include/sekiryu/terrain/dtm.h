@@ -13,6 +13,9 @@ struct Bounds2 {
   bool contains(double x, double y) const { return x >= xmin && x <= xmax && y >= ymin && y <= ymax; }
 };
 
+// load_dtm refuses a value further than this from the datum (m): an undeclared nodata value.
+inline constexpr double kMaxElevation = 1e5;
+
 struct Dtm {
   std::string file;                      // where it came from (for messages)
   std::string reprojected_from;          // the geographic raster it was warped from, if any
