@@ -97,7 +97,7 @@ TEST(RunErrors, ParticleCountOverTheLimitIsRefusedBeforeCounting) {
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.rfind("falling.yaml: dp = 1e-07 m gives 1e+12 particles", 0), 0u) << m;
-    EXPECT_NE(m.find("fluid[0] at falling.yaml:7"), std::string::npos) << m;
+    EXPECT_NE(m.find("(fluid[0] at falling.yaml:7 holds the most, 1e+12)"), std::string::npos) << m;
     EXPECT_NE(m.find("GiB at 150 bytes/particle"), std::string::npos) << m;
     EXPECT_NE(m.find("limit of 50000000"), std::string::npos) << m;
     EXPECT_NE(m.find("--max-particles"), std::string::npos) << m;
@@ -121,6 +121,7 @@ TEST(RunErrors, ParticleCountOverTheLimitIsRefusedBeforeCounting) {
   opt.device = Device::cpu;
   opt.max_particles = build_particles(falling_block()).size() - 1;
   EXPECT_THROW(run_scene(falling_block(), opt, {}), InputError);
+  EXPECT_FALSE(std::filesystem::exists(opt.out_dir)) << "a refused scene left its output folder";
 }
 
 // An output.every typo (1e-12 s, or a denormal 1e-320 s) is refused before the run with the

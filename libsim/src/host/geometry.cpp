@@ -108,7 +108,7 @@ void check_particle_count(const SceneConfig& s, size_t max_particles) {
   if (!(total <= limit)) {
     char b[256];
     std::snprintf(b, sizeof b,
-                  "dp = %g m gives %.4g particles (the most in %s: %.4g), about %.3g GiB at %g bytes/particle, more "
+                  "dp = %g m gives %.4g particles (%s holds the most, %.4g), about %.3g GiB at %g bytes/particle, more "
                   "than the limit of %.0f",
                   dp, total, largest_what.c_str(), largest, total * kBytesPerParticle / (1024.0 * 1024.0 * 1024.0),
                   kBytesPerParticle, limit);
