@@ -25,8 +25,9 @@ struct RunArgs {
   std::string scene, out, device = "auto";
   double t_end = 0;
   long max_steps = 0;
-  bool no_vtk = false;
+  bool no_vtk = false, overwrite = false;
   std::string restart;
+  size_t max_particles = kDefaultMaxParticles;
 };
 
 int run_main(const RunArgs& a) {
@@ -34,18 +35,30 @@ int run_main(const RunArgs& a) {
   SceneConfig scene = load_scene(a.scene);
   if (a.no_vtk) scene.output.vtk = false;
   RunOptions opt;
-  opt.out_dir = a.out.empty() ? ("runs/" + scene.name) : a.out;
+  // A restart continues the run its checkpoint belongs to: RUN/snapshots/snap_NNNN.h5 -> RUN.
+  const fs::path from = fs::path(a.restart).lexically_normal();
+  const bool in_run = !a.restart.empty() && from.parent_path().filename() == "snapshots";
+  opt.out_dir = !a.out.empty() ? a.out : in_run ? from.parent_path().parent_path().string() : ("runs/" + scene.name);
+  if (opt.out_dir.empty()) opt.out_dir = ".";
   opt.device = parse_device(a.device);
   opt.t_end = a.t_end;
   opt.max_steps = a.max_steps;
   opt.restart = a.restart;
+  opt.max_particles = a.max_particles;
+  opt.overwrite = a.overwrite;
   const bool tty = isatty(fileno(stderr));
   RunHooks hooks;
   hooks.log = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
   std::unique_ptr<post::PvdSeries> pvd;
   if (scene.output.vtk) {
-    fs::create_directories(fs::path(opt.out_dir) / "vtk");
-    pvd = std::make_unique<post::PvdSeries>((fs::path(opt.out_dir) / "vtk" / "particles.pvd").string());
+    // Made once the run has passed its checks, so that a refused scene leaves no folder; a
+    // restart keeps the series' entries up to its checkpoint.
+    hooks.on_start = [&](const SnapshotMeta& start) {
+      fs::create_directories(fs::path(opt.out_dir) / "vtk");
+      const std::string path = (fs::path(opt.out_dir) / "vtk" / "particles.pvd").string();
+      pvd = opt.restart.empty() ? std::make_unique<post::PvdSeries>(path)
+                                : std::make_unique<post::PvdSeries>(path, start.time);
+    };
     hooks.on_snapshot = [&](const ParticleSet& p, const SnapshotMeta& m, const std::string&, int idx) {
       char name[64];
       std::snprintf(name, sizeof name, "particles_%04d.vtu", idx);
@@ -96,8 +109,11 @@ std::function<int()> add_run(CLI::App& app) {
   c->add_option("--t-end", a->t_end, "Override time.end (s)")->check(CLI::PositiveNumber);
   c->add_option("--max-steps", a->max_steps, "Stop after this many steps")->check(CLI::PositiveNumber);
   c->add_flag("--no-vtk", a->no_vtk, "Write HDF5 snapshots only");
+  c->add_flag("--overwrite", a->overwrite, "Replace the run in the output folder (its snapshots and series)");
   c->add_option("--restart", a->restart, "Continue from this snapshot (checkpoint) of the same scene")
       ->check(CLI::ExistingFile);
+  c->add_option("--max-particles", a->max_particles, "Refuse a scene whose boxes make more particles than this")
+      ->capture_default_str();
   return [a] { return run_main(*a); };
 }
 

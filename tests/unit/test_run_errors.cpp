@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -80,6 +81,116 @@ TEST(RunErrors, ThinExtrapolatedWallIsRefusedNamingTheBox) {
   EXPECT_THROW(make_engine(s, p, Device::cpu), InputError);
   s.boundaries[0].layers = 3;
   EXPECT_NO_THROW(make_engine(s, p, Device::cpu));
+}
+
+// A dp typo that makes ~10^12 lattice points is refused from the boxes' extents at once (it
+// used to count the points one by one, for hours, before any limit), naming the scene file,
+// dp, the count and its memory; run_scene's max_particles refuses a scene just over it.
+TEST(RunErrors, ParticleCountOverTheLimitIsRefusedBeforeCounting) {
+  SceneConfig s = falling_block();
+  s.dp = 1e-7;  // 0.1 m x 0.1 m: 10^12 points
+  s.fluid[0].line = "falling.yaml:7";
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    build_particles(s);
+    ADD_FAILURE() << "10^12 particles were accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("falling.yaml: dp = 1e-07 m gives 1e+12 particles", 0), 0u) << m;
+    EXPECT_NE(m.find("(fluid[0] at falling.yaml:7 holds the most, 1e+12)"), std::string::npos) << m;
+    EXPECT_NE(m.find("GiB at 150 bytes/particle"), std::string::npos) << m;
+    EXPECT_NE(m.find("limit of 50000000"), std::string::npos) << m;
+    EXPECT_NE(m.find("--max-particles"), std::string::npos) << m;
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  // A hollow tank counts its walls, not its inside: 1 m x 1 m at dp 1 mm, 4 faces of 3 layers.
+  SceneConfig tank = falling_block();
+  tank.dp = 1e-3;
+  tank.fluid[0].min = {0.5, 0, 0.5};
+  tank.fluid[0].max = {0.501, 0, 0.501};
+  BoundaryBox walls;
+  walls.min = {0, 0, 0};
+  walls.max = {1, 0, 1};
+  walls.layers = 3;
+  tank.boundaries.push_back(walls);
+  EXPECT_EQ(build_particles(tank, 13'000).size(), 4u + 1005u * 1005u - 999u * 999u);
+  EXPECT_THROW(build_particles(tank, 12'000), InputError);
+
+  RunOptions opt;
+  opt.out_dir = fresh_dir("sekiryu_test_max_particles");
+  opt.device = Device::cpu;
+  opt.max_particles = build_particles(falling_block()).size() - 1;
+  EXPECT_THROW(run_scene(falling_block(), opt, {}), InputError);
+  EXPECT_FALSE(std::filesystem::exists(opt.out_dir)) << "a refused scene left its output folder";
+}
+
+// An output.every typo (1e-12 s, or a denormal 1e-320 s) is refused before the run with the
+// snapshot count it implies (the run used to loop for ever stepping the next output time past
+// the current one), and writes nothing; the next output time comes without such a loop.
+TEST(RunErrors, SnapshotCountOverTheLimitIsRefusedBeforeTheRun) {
+  for (const double every : {1e-12, 1e-320}) {
+    SceneConfig s = falling_block();
+    s.output.every = every;
+    RunOptions opt;
+    opt.out_dir = fresh_dir("sekiryu_test_every");
+    opt.device = Device::cpu;
+    try {
+      run_scene(s, opt, {});
+      ADD_FAILURE() << "output.every = " << every << " was accepted";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind("falling.yaml: output.every = ", 0), 0u) << m;
+      EXPECT_NE(m.find(every == 1e-12 ? "1e-12 s writes 2e+12 snapshots to t = 2 s" : "writes inf snapshots"),
+                std::string::npos) << m;
+      EXPECT_NE(m.find("the limit of 100000"), std::string::npos) << m;
+    }
+    EXPECT_FALSE(std::filesystem::exists(opt.out_dir));
+  }
+  EXPECT_DOUBLE_EQ(next_output_time(0, 0.25), 0.25);
+  EXPECT_DOUBLE_EQ(next_output_time(0.25, 0.25), 0.5);
+  EXPECT_DOUBLE_EQ(next_output_time(0.3, 0.25), 0.5);
+  EXPECT_DOUBLE_EQ(next_output_time(0.5 * (1 - 1e-13), 0.25), 0.75);  // within the tolerance: that one is due
+  const double late = next_output_time(1e6, 1e-300);  // 10^306 outputs before it: no stepping through them
+  EXPECT_GT(late, 1e6);
+  EXPECT_LT(late, 1e6 * (1 + 1e-9));
+}
+
+// A run into a folder that holds a run's snapshots is refused (it used to overwrite the first
+// snapshots and leave the old later ones, which export then read as one run), naming the
+// folder and both ways on; overwrite replaces the run's outputs and keeps other files.
+TEST(RunErrors, ExistingRunFolderIsRefusedUnlessOverwritten) {
+  SceneConfig s = falling_block();
+  s.t_end = 0.04;
+  RunOptions opt;
+  opt.out_dir = fresh_dir("sekiryu_test_existing");
+  opt.device = Device::cpu;
+  ASSERT_TRUE(run_scene(s, opt, {}).ok);
+  const std::string snaps = opt.out_dir + "/snapshots/";
+  ASSERT_TRUE(std::filesystem::exists(snaps + "snap_0002.h5"));
+  std::ofstream(opt.out_dir + "/notes.txt") << "kept\n";
+  s.t_end = 0.02;
+  try {
+    run_scene(s, opt, {});
+    ADD_FAILURE() << "a second run into the folder was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(opt.out_dir + ": holds the snapshots of an earlier run", 0), 0u) << m;
+    EXPECT_NE(m.find("--overwrite"), std::string::npos) << m;
+    EXPECT_NE(m.find("--restart"), std::string::npos) << m;
+  }
+  EXPECT_TRUE(std::filesystem::exists(snaps + "snap_0002.h5")) << "the refused run touched the folder";
+  RunOptions both = opt;
+  both.overwrite = true;
+  both.restart = snaps + "snap_0001.h5";
+  EXPECT_THROW(run_scene(s, both, {}), InputError);
+  RunOptions over = opt;
+  over.overwrite = true;
+  const RunResult r = run_scene(s, over, {});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.snapshots, 2);
+  EXPECT_TRUE(std::filesystem::exists(snaps + "snap_0001.h5"));
+  EXPECT_FALSE(std::filesystem::exists(snaps + "snap_0002.h5")) << "a snapshot of the replaced run is left";
+  EXPECT_TRUE(std::filesystem::exists(opt.out_dir + "/notes.txt"));
 }
 
 // A gauge outside the domain stops the run before its first step (the products would refuse it
@@ -253,8 +364,14 @@ TEST(RunRestart, ContinuesFromCheckpointToTheSameState) {
   const std::string mid = a.out_dir + "/snapshots/snap_0001.h5";
   const RunOptions b = restart_options(a, "sekiryu_test_restart_b",
                                        [&](const std::string& to) { std::filesystem::copy_file(mid, to); });
-  const RunResult rb = run_scene(s, b, {});
+  RunHooks hooks;
+  double start = -1;
+  hooks.on_start = [&](const SnapshotMeta& m) { start = m.time; };
+  const RunResult rb = run_scene(s, b, hooks);
   ASSERT_TRUE(rb.ok) << rb.error;
+  SnapshotMeta mid_meta;
+  read_snapshot(mid, &mid_meta);
+  EXPECT_EQ(start, mid_meta.time) << "on_start is given the checkpoint (the VTK series is kept up to it)";
   SnapshotMeta ma, mb;
   const ParticleSet pa = read_snapshot(a.out_dir + "/snapshots/snap_0002.h5", &ma);
   const ParticleSet pb = read_snapshot(b.out_dir + "/snapshots/snap_0002.h5", &mb);

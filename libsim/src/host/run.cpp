@@ -40,11 +40,48 @@ std::vector<OutflowRow> read_outflow_csv(const std::string& path) {
   return rows;
 }
 
+double next_output_time(double t, double every) {
+  const double past = t * (1 + 1e-12);
+  double k = std::max(1.0, std::floor(past / every) + 1);
+  for (int i = 0; i < 4 && k * every <= past; ++i) ++k;  // floor's rounding: once at most
+  return k * every;
+}
+
+namespace {
+
+bool holds_snapshots(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "snapshots", ec))
+    if (e.path().extension() == ".h5") return true;
+  return false;
+}
+
+// What a run writes in its folder; --overwrite removes these and nothing else (a scene or
+// products the user keeps there stay).
+void remove_run_outputs(const std::filesystem::path& dir) {
+  for (const char* p : {"snapshots", "vtk", "outflow.csv", "inflow.csv", "entrainment.csv"})
+    std::filesystem::remove_all(dir / p);
+}
+
+}  // namespace
+
 RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHooks& hooks) {
   namespace fs = std::filesystem;
   auto log = [&](const std::string& s) { if (hooks.log) hooks.log(s); };
   const double t_end = opt.t_end > 0 ? opt.t_end : scene.t_end;
-  const ParticleSet built = build_particles(scene);
+  if (const double n = scene.output.every > 0 ? t_end / scene.output.every + 1 : 2; !(n <= kMaxSnapshots)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "output.every = %g s writes %.4g snapshots to t = %g s, more than the limit of %.0f",
+                  scene.output.every, n, t_end, kMaxSnapshots);
+    throw InputError(scene.file + ": " + b + "; raise output.every");
+  }
+  if (opt.overwrite && !opt.restart.empty())
+    throw InputError(opt.out_dir + ": --overwrite and --restart exclude each other (a restart continues the run "
+                     "in its folder)");
+  if (opt.restart.empty() && !opt.overwrite && holds_snapshots(opt.out_dir))
+    throw InputError(opt.out_dir + ": holds the snapshots of an earlier run; give --overwrite to replace it, or "
+                     "--restart SNAP to continue it from one of its snapshots");
+  const ParticleSet built = build_particles(scene, opt.max_particles);
   ParticleSet resumed;
   SnapshotMeta resumed_meta;
   SceneConfig sc = scene;
@@ -73,6 +110,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
   if (!opt.restart.empty())
     engine->resume_at(resumed_meta.time, resumed_meta.step, resumed_meta.dt, built.size() ? built.id.back() + 1 : 0);
   const fs::path snapdir = fs::path(opt.out_dir) / "snapshots";
+  if (opt.overwrite) remove_run_outputs(opt.out_dir);
   fs::create_directories(snapdir);
 
   RunResult res;
@@ -325,12 +363,12 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
     res.last_snapshot = path;
     ++index;
   };
+  if (hooks.on_start) hooks.on_start(opt.restart.empty() ? engine->meta() : resumed_meta);
   if (opt.restart.empty()) write(initial, engine->meta());
   const auto w0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(); };
   const double every = scene.output.every > 0 ? scene.output.every : t_end;
-  double next_out = every;
-  while (next_out <= engine->time() * (1 + 1e-12)) next_out += every;
+  double next_out = next_output_time(engine->time(), every);
   double next_progress = 0;
   try {
     while (engine->time() < t_end * (1 - 1e-12) && (opt.max_steps == 0 || engine->steps() < opt.max_steps)) {
@@ -341,7 +379,7 @@ RunResult run_scene(const SceneConfig& scene, const RunOptions& opt, const RunHo
         ParticleSet p;
         engine->download(p);
         write(p, engine->meta());
-        while (next_out <= engine->time() * (1 + 1e-12)) next_out += every;
+        next_out = next_output_time(engine->time(), every);
       }
       const double w = wall();
       if (hooks.on_progress && (w >= next_progress || last)) {

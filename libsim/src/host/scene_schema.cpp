@@ -209,7 +209,7 @@ std::string xy_text(const Vec3d& v) { return "[" + num(v.x) + ", " + num(v.y) + 
 
 const std::vector<Key<SceneConfig>>& top_keys() {
   static const std::vector<Key<SceneConfig>> keys = {
-      str_key<&SceneConfig::name>("name", "non-empty",
+      str_key<&SceneConfig::name>("name", "non-empty, ≤ 255 characters",
               "Run name; the default output folder is `runs/<name>`"),
       int_key<&SceneConfig::dimension>("dimension", "—", {.lo = 2, .hi = 3}, "", "", false, false,
               "3-D, or 2-D in the x-z plane"),
@@ -231,13 +231,13 @@ const std::vector<Key<SceneConfig>>& top_keys() {
       custom_key<SceneConfig>("fluid", "list", "", "≥ 1 entry", "**required** unless `particles`", false, nullptr,
               "Fluid boxes, `fluid[i]` below"),
       custom_key<SceneConfig>("boundaries", "list", "", "", "empty", false, nullptr, "Boundary boxes, `boundaries[i]` below"),
-      custom_key<SceneConfig>("motions", "list", "", "", "empty", false, nullptr, "Named prescribed motions, `motions[i]` below"),
+      custom_key<SceneConfig>("motions", "list", "", "≤ 16 entries, with `inlets`", "empty", false, nullptr, "Named prescribed motions, `motions[i]` below"),
       custom_key<SceneConfig>("materials", "list", "", "≤ 8 entries", "empty", false, nullptr,
               "Materials (rheology, yield, erodible beds; [rheology.md](rheology.md)), `materials[i]` below. Empty: one Newtonian phase from `eos` and `viscosity`, and the rheology module costs nothing"),
       custom_key<SceneConfig>("particles", "string", "—", "an HDF5 file", "—", false, &particles_text,
               "Prepared particles (snapshot format, e.g. from `sekiryu prepare`) instead of `fluid`/`boundaries` boxes; relative paths are relative to the scene file; its `dp` must equal the scene's"),
       custom_key<SceneConfig>("georef", "mapping", "", "", "absent", false, nullptr, "Where x, y sit on the Earth; see `georef` below"),
-      custom_key<SceneConfig>("gauges", "list", "", "", "empty", false, nullptr,
+      custom_key<SceneConfig>("gauges", "list", "", "≤ 100000 entries", "empty", false, nullptr,
               "Measuring points, walls and sections, checked with the scene and evaluated by the products (`sekiryu export`, `sekiryu gauges`), never by the solver; `gauges[i]` below"),
       custom_key<SceneConfig>("inlets", "list", "", "", "empty", false, nullptr,
               "Hydrograph inlets: material fed through a cross-section of the terrain at a discharge Q(t), `inlets[i]` below"),
@@ -391,7 +391,7 @@ const std::vector<Key<DomainConfig>>& domain_keys() {
 
 const std::vector<Key<OutputConfig>>& output_keys() {
   static const std::vector<Key<OutputConfig>> keys = {
-      num_key<&OutputConfig::every>("every", "s", kNonNegative, "", "", false, false,
+      num_key<&OutputConfig::every>("every", "s", kNonNegative, "time.end / every ≤ 100000 snapshots", "", false, false,
               "Simulated time between snapshots. 0 writes only the last one"),
       bool_key<&OutputConfig::vtk>("vtk", "",
               "Also write `.vtu` + `.pvd` files next to the HDF5 snapshots"),
@@ -445,7 +445,7 @@ const std::vector<Key<BoundaryBox>>& boundary_keys() {
 
 const std::vector<Key<Motion>>& motion_keys() {
   static const std::vector<Key<Motion>> keys = {
-      custom_key<Motion>("name", "string", "—", "non-empty, unique", "", true, &motion_name_text,
+      custom_key<Motion>("name", "string", "—", "non-empty, unique, ≤ 255 characters", "", true, &motion_name_text,
               "Name used by `boundaries[i].motion`"),
       vec_key<&Motion::velocity, Y::must_be_zero>("velocity", "m/s", "",
               "Velocity between `start` and `end`; at rest at other times"),
@@ -460,7 +460,7 @@ const std::vector<Key<Motion>>& motion_keys() {
 // Read by read_gauges (scene_yaml.cpp): which keys a gauge takes depends on its type.
 const std::vector<Key<GaugeConfig>>& gauge_keys() {
   static const std::vector<Key<GaugeConfig>> keys = {
-      custom_key<GaugeConfig>("name", "string", "—", "non-empty, unique, no `/` or `\\`", "", true, &gauge_name_text,
+      custom_key<GaugeConfig>("name", "string", "—", "non-empty, unique, ≤ 255 characters, no `/` or `\\`", "", true, &gauge_name_text,
               "File name part: `gauges_<name>.csv`"),
       with_names<kGaugeKinds>(custom_key<GaugeConfig>("type", "name", "—", "", "", true, &gauge_type_text,
               "`point`: pressure, pore pressure, velocity and flow depth at a point; `wall`: force of the flow on the boundary particles in a box (N; N/m in 2-D); `section`: discharge through a plane (m³/s; m²/s in 2-D)")),
@@ -481,7 +481,7 @@ const std::vector<Key<GaugeConfig>>& gauge_keys() {
 // Read by read_inlets (scene_yaml.cpp): points are [x, y], and the section's rules cross keys.
 const std::vector<Key<Inlet>>& inlet_keys() {
   static const std::vector<Key<Inlet>> keys = {
-      custom_key<Inlet>("name", "string", "—", "non-empty, unique", "", true, &inlet_name_text,
+      custom_key<Inlet>("name", "string", "—", "non-empty, unique, ≤ 255 characters", "", true, &inlet_name_text,
               "Names the inlet in messages"),
       custom_key<Inlet>("material", "string", "—", "a `name` from `materials`", "the first material", false, &inlet_material_text,
               "What flows in"),
@@ -501,7 +501,7 @@ const std::vector<Key<Inlet>>& inlet_keys() {
 
 const std::vector<Key<Material>>& material_keys() {
   static const std::vector<Key<Material>> keys = {
-      custom_key<Material>("name", "string", "—", "non-empty, unique", "", true, &material_name_text,
+      custom_key<Material>("name", "string", "—", "non-empty, unique, ≤ 255 characters", "", true, &material_name_text,
               "Name used by `fluid[i].material` (and by `sekiryu prepare`)"),
       num_key<&Material::rho0>("rho0", "kg/m³", kPositive, "", "", false, false,
               "Reference density of this phase (its own Tait EOS, one `c0` for all)"),
