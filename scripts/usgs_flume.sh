@@ -72,6 +72,7 @@ run_one() {
   dir=$(dirname "$scene")
   row=$(basename "$dir")
   local t0=$SECONDS
+  rm -rf "$dir/run"  # a row not measured yet is run again from the start
   local limit=()
   [ -n "${RUN_TIMEOUT:-}" ] && limit=(timeout "$RUN_TIMEOUT")
   if "${limit[@]}" "$SEKIRYU" run "$scene" --device "$DEVICE" --no-vtk --out "$dir/run" >"$dir/run.log" 2>&1; then :; else
