@@ -12,6 +12,8 @@
 #include <set>
 #include <utility>
 
+#include <omp.h>
+
 #include "engine/backend_cpu.h"
 #include "engine/cell_index.h"
 #include "engine/passes.h"
@@ -172,6 +174,34 @@ void terrain_cloud(int dim, int reach, uint32_t seed, bool periodic_x) {
 }
 
 class NeighbourReach : public ::testing::TestWithParam<int> {};
+// The thread policy (issue 39): a loop below CpuBackend::kSerialBelow items runs on the calling
+// thread alone whatever OMP_NUM_THREADS says; a larger one on the team.
+struct TeamSize {
+  int* most;
+  void operator()(uint32_t) const {
+#pragma omp critical
+    *most = std::max(*most, omp_get_num_threads());
+  }
+};
+struct TeamSizeOf {
+  int operator()(uint32_t) const { return omp_get_num_threads(); }
+};
+struct MaxInt {
+  int operator()(int a, int b) const { return std::max(a, b); }
+};
+TEST(CpuBackendThreads, SmallLoopsRunOnOneThread) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  int small = 0, large = 0;
+  CpuBackend::for_each(CpuBackend::kSerialBelow - 1, TeamSize{&small});
+  CpuBackend::for_each(64 * CpuBackend::kSerialBelow, TeamSize{&large});
+  EXPECT_EQ(small, 1);
+  EXPECT_EQ(large, 2);
+  EXPECT_EQ(CpuBackend::reduce(CpuBackend::kSerialBelow - 1, 0, TeamSizeOf{}, MaxInt{}), 1);
+  EXPECT_EQ(CpuBackend::reduce(64 * CpuBackend::kSerialBelow, 0, TeamSizeOf{}, MaxInt{}), 2);
+  omp_set_num_threads(saved);
+}
+
 TEST_P(NeighbourReach, MatchBruteForce3D) { random_cloud(3, false, false, 1, GetParam()); }
 TEST_P(NeighbourReach, MatchBruteForce2D) { random_cloud(2, false, false, 2, GetParam()); }
 TEST_P(NeighbourReach, MatchBruteForcePeriodicX3D) { random_cloud(3, true, false, 3, GetParam()); }

@@ -11,6 +11,10 @@ namespace sekiryu::detail {
 
 struct CpuBackend {
   static constexpr const char* name = "cpu";
+  // Loops over fewer items run on the calling thread: a parallel region's wake-up and barriers
+  // cost more than such a loop's work, and far more on a busy machine (a 136-particle scene took
+  // 13.8 s on 2 threads of a loaded 2-core machine, 0.87 s on 1; issue 39).
+  static constexpr uint32_t kSerialBelow = 1024;
 
   template <class T>
   class Buffer {
@@ -27,7 +31,7 @@ struct CpuBackend {
 
   template <class F>
   static void for_each(uint32_t n, const F& f) {
-#pragma omp parallel for schedule(static, 512)
+#pragma omp parallel for schedule(static, 512) if (n >= kSerialBelow)
     for (int64_t i = 0; i < int64_t(n); ++i) f(uint32_t(i));
   }
 
@@ -35,7 +39,7 @@ struct CpuBackend {
   static T reduce(uint32_t n, T init, const F& f, const C& combine) {
     const int nt = omp_get_max_threads();
     std::vector<T> part(size_t(nt), init);
-#pragma omp parallel
+#pragma omp parallel if (n >= kSerialBelow)
     {
       T acc = init;
 #pragma omp for schedule(static) nowait
