@@ -57,7 +57,8 @@ if not sep:
     sys.exit(f"{path}: no bed material")
 bed = re.sub(r"(\n    water_content: )[^\n]*", r"\g<1>" + wc, bed, count=1)
 bed = re.sub(r"(\n    pore_pressure: )[^\n]*", r"\g<1>" + form, bed, count=1)
-if form == "off":
+if form == "off":  # no material transports p_w: no pore_water section either
+    head = re.sub(r"\npore_water:[^\n]*(\n  [^\n]*)*", "", head, count=1)
     bed = re.sub(r"\n    (pore_pressure_start|hydraulic_conductivity|permeability|pore_fluid_viscosity|water_bulk_modulus"
                  r"|air_bulk_modulus): [^\n]*", "", bed)
 open(path, "w").write(head + sep + bed)
