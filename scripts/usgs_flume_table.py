@@ -158,8 +158,6 @@ def plot(runs, ref, out_svg):
     for k, (key, name) in enumerate((("S", "S (front speed / 9.8 m/s)"), ("V", "V (volume / 6 m3)"), ("gain", "gain V S"))):
         ax = axes[0][k]
         ax.plot([float(w) for w in wcs], [float(ref[w][key]) for w in wcs], "ks-", label="experiment")
-        for (dp, row), r in sorted(runs.items()):
-            pass
         for dp in sorted({dp for dp, _ in runs}, reverse=True):
             for form in FORMS:
                 pts = [(float(w), runs[(dp, f"{form}-{w}")][key]) for w in wcs if (dp, f"{form}-{w}") in runs]
